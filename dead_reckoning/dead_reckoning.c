@@ -11,6 +11,7 @@
 #define DR_BAM32_QUARTER_TURN 0x40000000u
 #define DR_Q30_ONE 0x40000000u
 
+
 /* round(2^62 / (2 pi)) = 733972625820500307, as 16-bit digits, most significant first. */
 static const uint16_t dr_inv_two_pi_q62[4] = {0x0A2Fu, 0x9836u, 0xE4E4u, 0x4153u};
 
@@ -81,19 +82,61 @@ static uint32_t dr_lerp_u32(const uint32_t *t, uint16_t i, uint16_t frac_q16)
 }
 
 /* sqrt(R) for R in [2^30, 2^32): returns sqrt(R / 2^30) in Q30, i.e. sqrt(R) = result / 2^15.
- * Quadratic (Newton forward) interpolation: P(f) = T0 + f d1 + f (f - 1) / 2 d2; error < 1e-9. */
+ * Quadratic (Newton forward) interpolation in dr_sqrt_q30: P(f) = T0 + f d1 + f (1 - f) / 2 (-d2); error
+ * < 1e-9 (a Q24 result would not do: a node's rounding repeats on every sample with the same readings). */
 static uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
 {
-    uint32_t t = r_norm - DR_Q30_ONE; /* [0, 3 * 2^30) */
-    uint16_t i = (uint16_t)(t >> 22);
-    uint16_t f = (uint16_t)((t >> 6) & 0xFFFFu);
+    uint32_t w = (r_norm - DR_Q30_ONE) >> 6; /* [0, 3 * 2^24): 10 index bits, 16 fraction bits */
+    uint16_t i = (uint16_t)(w >> 16);
+    uint16_t f = (uint16_t)(w & 0xFFFFu);
     uint32_t t0 = dr_sqrt_q30[i];
     uint32_t t1 = dr_sqrt_q30[i + 1u];
-    uint32_t t2 = dr_sqrt_q30[i + 2u];
-    /* sqrt is concave: -d2 = 2 t1 - t0 - t2 > 0 and < 2^13; f (1 - f) in Q16 is <= 2^14. */
-    uint16_t neg_d2 = (uint16_t)((t1 - t0) - (t2 - t1));
-    uint16_t g = (uint16_t)((f == 0u) ? 0u : (dr_mul_u16_u16(f, (uint16_t)(0u - f)) >> 16)); /* f (1 - f), Q16 */
-    return t0 + dr_mul_u32_u16_shr16(t1 - t0, f) + (dr_mul_u16_u16(neg_d2, g) >> 17);
+    uint32_t d1 = t1 - t0; /* < 2^21 */
+    uint32_t v = t0 + dr_mul_u32_u16_shr16(d1, f);
+    if (f != 0u) {
+        /* sqrt is concave: -d2 = d1 - (t2 - t1) > 0 and < 2^13; f (1 - f) in Q16 is <= 2^14. */
+        uint16_t neg_d2 = (uint16_t)(d1 - (dr_sqrt_q30[i + 2u] - t1));
+        uint16_t g = (uint16_t)(dr_mul_u16_u16(f, (uint16_t)(0u - f)) >> 16);
+        v += (uint16_t)((uint16_t)(dr_mul_u16_u16(neg_d2, g) >> 16) >> 1);
+    }
+    return v;
+}
+
+/* round(a * b / 2^32) up to one unit (the low 16 x 16 partial product is left out): three 16 x 16 products. */
+static uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
+{
+    uint16_t ah = (uint16_t)(a >> 16);
+    uint16_t al = (uint16_t)(a & 0xFFFFu);
+    uint16_t bh = (uint16_t)(b >> 16);
+    uint16_t bl = (uint16_t)(b & 0xFFFFu);
+    uint32_t hl = dr_mul_u16_u16(ah, bl);
+    uint32_t lh = dr_mul_u16_u16(al, bh);
+    uint32_t mid = (hl & 0xFFFFu) + (lh & 0xFFFFu) + 0x8000u;
+    return dr_mul_u16_u16(ah, bh) + (hl >> 16) + (lh >> 16) + (mid >> 16);
+}
+
+/* v * 2^shift as a 64-bit value, 0 <= shift <= 63 - bits(v): word, byte, then bit moves (short loops). */
+static dr_u64_t dr_u32_shl64(uint32_t v, uint8_t shift)
+{
+    dr_u64_t r;
+    r.hi = 0u;
+    r.lo = v;
+    if (shift >= 16u) {
+        r.hi = r.lo >> 16;
+        r.lo <<= 16;
+        shift = (uint8_t)(shift - 16u);
+    }
+    while (shift >= 8u) {
+        r.hi = (r.hi << 8) | (r.lo >> 24);
+        r.lo <<= 8;
+        shift = (uint8_t)(shift - 8u);
+    }
+    while (shift != 0u) {
+        r.hi = (r.hi << 1) | (r.lo >> 31);
+        r.lo <<= 1;
+        --shift;
+    }
+    return r;
 }
 
 dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated)
@@ -121,23 +164,37 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
         /* Eq. 5: c^2 = l_r^2 + l_l^2 - 2 l_r l_l cos(gamma) = (x_r - x_l)^2 + (y_r - y_l)^2, up to 33 bits. */
         uint32_t a2 = dr_mul_u16_u16((uint16_t)a, (uint16_t)a); /* a, b <= 65535: 16 x 16 products */
         uint32_t r = a2 + dr_mul_u16_u16((uint16_t)b, (uint16_t)b);
-        uint8_t carry = (uint8_t)((r < a2) ? 1u : 0u);
-        int8_t n = 0; /* sqrt(c^2) = sqrt(r_norm) * 2^-n */
-        dr_u64_t prod;
-        int8_t shift; /* |dtheta| = prod * 2^-shift (2^-48 turn units) */
-        if (carry != 0u) {
+        int8_t n = 0; /* r = c^2 * 4^n, in [2^30, 2^32) */
+        uint32_t m;
+        uint32_t p_top;
+        if (r < a2) {
             r = (r >> 2) | DR_Q30_ONE; /* the 33-bit value / 4, in [2^30, 2^31) */
             n = -1;
         } else {
-            while (r < DR_Q30_ONE) {
+            /* Normalise by 16, 8, 4 and 2 bits: word and byte moves, then two short shifts. */
+            if (r < 0x10000u) {
+                r <<= 16;
+                n = 8;
+            }
+            if (r < 0x1000000u) {
+                r <<= 8;
+                n = (int8_t)(n + 4);
+            }
+            if (r < 0x10000000u) {
+                r <<= 4;
+                n = (int8_t)(n + 2);
+            }
+            if (r < DR_Q30_ONE) {
                 r <<= 2;
-                ++n;
+                n = (int8_t)(n + 1);
             }
         }
-        /* sqrt(c^2) = dr_sqrt_norm_q30(r) * 2^-(15 + n) */
-        prod = dr_mul_u32_u32(dr_sqrt_norm_q30(r), cfg->rot_mant);
-        shift = (int8_t)(15 + n + (int8_t)cfg->rot_shift - 16);
-        mag = (shift >= 0) ? dr_u64_shr_round64(prod, (uint8_t)shift) : dr_u64_shl(prod, (uint8_t)(-shift));
+        /* c = m * 2^-(15 + n), m in [2^30, 2^31). Eq. 6: |dtheta| = c * 2^48 / (2 pi D) in 2^-48 turn units,
+         * = m * rot_mant * 2^(16 - rot_shift - 15 - n) = top32(m * rot_mant) * 2^(33 - rot_shift - n); the
+         * exponent is 0..28 for every D and n (rot_shift 6..18, n -1..15): a left shift only. */
+        m = dr_sqrt_norm_q30(r);
+        p_top = dr_mul_u32_u32_top32(m, cfg->rot_mant);
+        mag = dr_u32_shl64(p_top, (uint8_t)(33 - (int8_t)cfg->rot_shift - n));
     }
     if (mag.hi >= 0x8000u) { /* >= 2^47: half a turn or more */
         *saturated = 1u;
@@ -164,6 +221,17 @@ int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t d
     return dr_bam48_to_bam32(dr_eq6_dtheta_bam48(cfg, dx_counts, dy_counts, saturated));
 }
 
+/* sin of quadrant-local angle (i + f / 2^16) * (pi/2) / 512, Q24, by linear interpolation in dr_sin_q24
+ * (i <= 512, f = 0 when i = 512). Consecutive entries differ by < 2^16: one 16 x 16 product. */
+static uint32_t dr_sin_lerp_q24(uint16_t i, uint16_t f)
+{
+    uint32_t t0 = dr_sin_q24[i];
+    if (f == 0u) {
+        return t0;
+    }
+    return t0 + ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), f) + 0x8000u) >> 16);
+}
+
 void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30)
 {
     uint8_t quadrant = (uint8_t)(angle_bam32 >> 30);
@@ -171,12 +239,21 @@ void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30)
     uint32_t wc = DR_BAM32_QUARTER_TURN - w;                /* its complement, (0, 2^30] */
     int32_t s;
     int32_t c;
-    /* 512 intervals per quadrant: index = top 9 bits of the 30, fraction = the next 16. */
-    s = (int32_t)dr_lerp_u32(dr_sin_q30, (uint16_t)(w >> 21), (uint16_t)((w >> 5) & 0xFFFFu));
+    /* 512 intervals per quadrant: index = top 9 bits of the 30, fraction = the next 21, of which the product
+     * keeps 16 and the Q24 nodes 6 more bits: value = node * 2^6 + delta * f / 2^10. */
+    {
+        uint16_t i = (uint16_t)(w >> 21);
+        uint32_t t0 = dr_sin_q24[i];
+        s = (int32_t)((t0 << 6) +
+                      ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), (uint16_t)((w >> 5) & 0xFFFFu)) + 0x200u) >> 10));
+    }
     if (wc == DR_BAM32_QUARTER_TURN) {
         c = (int32_t)DR_Q30_ONE;
     } else {
-        c = (int32_t)dr_lerp_u32(dr_sin_q30, (uint16_t)(wc >> 21), (uint16_t)((wc >> 5) & 0xFFFFu));
+        uint16_t i = (uint16_t)(wc >> 21);
+        uint32_t t0 = dr_sin_q24[i];
+        c = (int32_t)((t0 << 6) +
+                      ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), (uint16_t)((wc >> 5) & 0xFFFFu)) + 0x200u) >> 10));
     }
     switch (quadrant) {
     case 0u:
@@ -237,12 +314,6 @@ static void dr_pos_add_parts(dr_pos_t *pos, int32_t whole, uint32_t frac_add, ui
     pos->frac_q16 = (uint16_t)(frac & 0xFFFFu);
 }
 
-/* pos += d_q15 / 2^15 (constant shifts). */
-static void dr_pos_add_q15(dr_pos_t *pos, int32_t d_q15, uint8_t *saturated)
-{
-    dr_pos_add_parts(pos, d_q15 >> 15, ((uint32_t)d_q15 & 0x7FFFu) << 1, saturated);
-}
-
 /* pos += d / 2^q (q = 14 or 15), saturating at the int32 count limits (flagged). */
 static void dr_pos_add_q(dr_pos_t *pos, int32_t d, uint8_t q, uint8_t *saturated)
 {
@@ -251,69 +322,201 @@ static void dr_pos_add_q(dr_pos_t *pos, int32_t d, uint8_t q, uint8_t *saturated
     dr_pos_add_parts(pos, whole, rem << (uint8_t)(16u - q), saturated);
 }
 
-/* x / 2^8 and x / 2^1, rounded to nearest, ties to even (constant shifts: byte moves on 8-bit MCUs). */
-static int32_t dr_shr_round8(int32_t x)
+/* x / 2^2 and x / 2^7, rounded to nearest, ties to even. */
+static int32_t dr_shr_round2(int32_t x)
 {
-    int32_t q = x >> 8; /* arithmetic: see dr_fixed.c */
-    uint8_t rem = (uint8_t)((uint32_t)x & 0xFFu);
-    if (rem > 0x80u || (rem == 0x80u && ((uint32_t)q & 1u) != 0u)) {
+    int32_t q = x >> 2;
+    uint8_t rem = (uint8_t)((uint32_t)x & 0x3u);
+    if (rem > 2u || (rem == 2u && ((uint32_t)q & 1u) != 0u)) {
         ++q;
     }
     return q;
 }
 
-static int32_t dr_shr_round1(int32_t x)
+static int32_t dr_shr_round7(int32_t x)
 {
-    int32_t q = x >> 1;
-    if (((uint32_t)x & 1u) != 0u && ((uint32_t)q & 1u) != 0u) {
-        ++q; /* an odd x is a tie: to even */
+    /* floor(x / 2^7) = 2 floor(x / 2^8) + bit 7: a byte move and a one-bit shift, no 7-step loop. */
+    int32_t q = (int32_t)(((uint32_t)(x >> 8) << 1) | (uint32_t)((uint8_t)x >> 7));
+    uint8_t rem = (uint8_t)((uint8_t)x & 0x7Fu);
+    if (rem > 0x40u || (rem == 0x40u && ((uint32_t)q & 1u) != 0u)) {
+        ++q;
     }
     return q;
 }
 
-/* The fast path's bound on the step rotation: pi/16 (chord-gain deficit < 1.6e-3, < 2^23 in Q32). */
+/* The fast path's bounds: |dtheta| < pi/16 (chord-gain deficit < 1.6e-3) and |S_x| + |S_y| <= 511 for the
+ * reading sums S = 2 m (then every rotated Q22 product and their sums fit int32). */
 #define DR_FAST_DTHETA_MAX_BAM32 0x08000000u
+#define DR_FAST_SUM_MAX_COUNTS 511
 
-/* a_q30 * u - b_q30 * v as Q15 counts of half the result: (a u - b v) / 2^16, rounded, for |a|, |b| <= 2^30
- * and int16 u, v. Each Q30 factor is split into its high (int16) and low (uint16) halves, so the work is
- * four 16 x 16 -> 32 products: (ah u - bh v) + round((al u - bl v) / 2^16). */
-static int32_t dr_rotate_q15(int32_t a_q30, int32_t b_q30, int16_t u, int16_t v)
+/* Eqs. 10-15 in continuous form for |dtheta| < pi/16: 1 - k(dtheta) = phi^2/24 - phi^4/1920 + O(phi^6) (the
+ * phi^6 term is < 2e-10 there), in units of 2^-25 (< 53,902: 16 bits), from q = |dtheta_bam32| / 2^11 < 2^16:
+ * phi^2 / 24 * 2^25 = q2h * 0.822467 and phi^4 / 1920 * 2^25 = q2h^2 * 0.811742 * 2^-27, q2h = q^2 / 2^16. */
+#define DR_OMK_C1 53901u /* round(0.8224670334 * 2^16) */
+#define DR_OMK_C2 26u    /* 0.811742 * 2^-11 * 2^16 = 25.98 */
+static uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
 {
-    int16_t ah = (int16_t)(a_q30 >> 16);
-    int16_t bh = (int16_t)(b_q30 >> 16);
-    uint16_t al = (uint16_t)((uint32_t)a_q30 & 0xFFFFu);
-    uint16_t bl = (uint16_t)((uint32_t)b_q30 & 0xFFFFu);
-    int32_t hi = dr_mul_s16_s16(ah, u) - dr_mul_s16_s16(bh, v); /* |.| <= 2^30 */
-    int32_t lo1 = dr_shr_round8(dr_mul_u16_s16(al, u));         /* each |.| < 2^23 */
-    int32_t lo2 = dr_shr_round8(dr_mul_u16_s16(bl, v));
-    return hi + dr_shr_round8(lo1 - lo2);
+    /* q = bits 11-26 of |dtheta| (< 2^27) from its top word and byte 1: short shifts, not an 11-step loop. */
+    uint16_t q = (uint16_t)((uint16_t)((uint16_t)(dtheta_abs_bam32 >> 16) << 5) |
+                            (uint16_t)((uint8_t)(dtheta_abs_bam32 >> 8) >> 3));
+    uint16_t q2h = (uint16_t)(dr_mul_u16_u16(q, q) >> 16);
+    uint16_t c = (uint16_t)(DR_OMK_C1 - (uint16_t)(dr_mul_u16_u16(q2h, DR_OMK_C2) >> 16));
+    return (uint16_t)((dr_mul_u16_u16(q2h, c) + 0x8000u) >> 16);
 }
 
-/* 1 - k(dtheta) in Q32 for |dtheta| < DR_FAST_DTHETA_MAX_BAM32, from the first interval of the table
- * (dr_omk_q32[0] = 0; exact to 2e-9 there), with dtheta^2 from a 16 x 16 product. */
-static uint32_t dr_chord_deficit_small_q32(int32_t dtheta_bam32)
+/* k * t for a quadrant-local sin or cos t (Q24, 0 <= t <= 2^24) and 1 - k in Q25: t - t (1 - k), rounded to
+ * Q22. The correction (< 1.6e-3 t) needs only t's top 16 bits (t = 2^24 is taken as 0xFFFF / 2^16, 2e-8 off). */
+static int32_t dr_gain_q22(uint32_t t_q24, uint16_t omk_q25)
 {
-    uint16_t q = (uint16_t)(dr_u32_abs(dtheta_bam32) >> 11); /* < 2^16 */
-    uint32_t q2 = dr_mul_u16_u16(q, q);                       /* dtheta^2 * 2^40 / pi^2 ~ u * 2^8 */
-    return dr_mul_u32_u16_shr16(dr_omk_q32[1], (uint16_t)(q2 >> 16));
+    uint16_t t_q16 = (t_q24 >= 0xFFFF80u) ? 0xFFFFu : (uint16_t)((t_q24 + 0x80u) >> 8);
+    uint16_t corr_q24 = (uint16_t)((uint16_t)((dr_mul_u16_u16(t_q16, omk_q25) + 0x10000u) >> 16) >> 1);
+    return dr_shr_round2((int32_t)(t_q24 - corr_q24));
 }
 
-/* round(x * f / 2^32) for |x| < 2^31 and f < 2^23 (the chord-gain deficit), with 16 x 16 products. */
-static int32_t dr_mul_s32_small_q32(int32_t x, uint32_t f_q32)
+/* pos += d_q16 / 2^16 for |d_q16| < 2^24 (the fast path's step: |increment| <= 256 counts), saturating at the
+ * int32 count limits: only a position whose top byte is 0x7F or 0x80 can reach them, and takes the full check. */
+static void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *saturated)
 {
-    uint32_t m = dr_u32_abs(x);
-    uint16_t mh = (uint16_t)(m >> 16);
-    uint16_t ml = (uint16_t)(m & 0xFFFFu);
-    uint32_t r;
-    if (f_q32 < 0x10000u) {
-        uint16_t f = (uint16_t)f_q32;
-        /* (mh f 2^16 + ml f) / 2^32 */
-        r = (dr_mul_u16_u16(mh, f) + (dr_mul_u16_u16(ml, f) >> 16) + 0x8000u) >> 16;
+    uint8_t top = (uint8_t)((uint32_t)pos->counts >> 24);
+    if (top == 0x7Fu || top == 0x80u) {
+        dr_pos_add_parts(pos, d_q16 >> 16, (uint32_t)d_q16 & 0xFFFFu, saturated);
     } else {
-        uint16_t f = (uint16_t)((f_q32 + 0x80u) >> 8); /* f_q32 < 2^23: 15 significant bits, rounded */
-        r = (dr_mul_u16_u16(mh, f) + (dr_mul_u16_u16(ml, f) >> 16) + 0x80u) >> 8;
+        uint32_t frac = (uint32_t)pos->frac_q16 + ((uint32_t)d_q16 & 0xFFFFu);
+        pos->counts += (int32_t)(int16_t)(uint16_t)((uint32_t)d_q16 >> 16) + (int32_t)(frac >> 16);
+        pos->frac_q16 = (uint16_t)(frac & 0xFFFFu);
     }
-    return (x < 0) ? -(int32_t)r : (int32_t)r;
+}
+
+/* Fast path of Eqs. 7-17: world displacement k R(psi) S / 2 in Q16 counts for |dtheta| < pi/16 and
+ * |S_x| + |S_y| <= 511, with 16-bit products only (and four 32 x 16 ones). psi in binary angle units. */
+static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam32, int16_t sum_x, int16_t sum_y,
+                                     int32_t *dx_q16, int32_t *dy_q16)
+{
+    /* psi rounded to 2^-27 turn: bits 31-30 the quadrant, then 9 index bits and 16 fraction bits (one shift). */
+    uint32_t v = psi_bam32 + 16u;
+    uint32_t w = v >> 5;
+    uint8_t top = (uint8_t)(v >> 24);
+    uint16_t i = (uint16_t)((uint16_t)(w >> 16) & 0x1FFu);
+    uint16_t f = (uint16_t)(w & 0xFFFFu);
+    /* Eqs. 16-17 (the rotation by the heading): sin and cos within the quadrant, cos = sin of the complement. */
+    uint32_t s_q24 = dr_sin_lerp_q24(i, f);
+    uint32_t c_q24 = (f == 0u) ? dr_sin_lerp_q24((uint16_t)(512u - i), 0u) : dr_sin_lerp_q24((uint16_t)(511u - i), (uint16_t)(0u - f));
+    /* Eqs. 7-15: the chord gain k folded into sin and cos. */
+    uint16_t omk_q25 = dr_chord_deficit_q25(dtheta_abs_bam32);
+    int32_t ks = dr_gain_q22(s_q24, omk_q25);
+    int32_t kc = dr_gain_q22(c_q24, omk_q25);
+    /* Quadrant 0: dx = kc Sx - ks Sy, dy = ks Sx + kc Sy; Q22 * counts of S = 2 m is the displacement in Q23. */
+    int32_t ax = dr_mul_s32_s16(kc, sum_x) - dr_mul_s32_s16(ks, sum_y);
+    int32_t ay = dr_mul_s32_s16(ks, sum_x) + dr_mul_s32_s16(kc, sum_y);
+    int32_t dx_q23;
+    int32_t dy_q23;
+    /* Quadrants 0-3: (cos, sin) of psi = (c, s), (-s, c), (-c, -s), (s, -c); bit 30 swaps, bit 31 negates. */
+    if ((top & 0x40u) != 0u) {
+        dx_q23 = -ay;
+        dy_q23 = ax;
+    } else {
+        dx_q23 = ax;
+        dy_q23 = ay;
+    }
+    if ((top & 0x80u) != 0u) {
+        dx_q23 = -dx_q23;
+        dy_q23 = -dy_q23;
+    }
+    *dx_q16 = dr_shr_round7(dx_q23);
+    *dy_q16 = dr_shr_round7(dy_q23);
+}
+
+/* Readings the fast step takes: |each| <= 255 counts (a PS/2 mouse's range per packet), so that sums and
+ * differences are int16 and |x_r - x_l|, |y_r - y_l| <= 510. */
+#define DR_FAST_READING_MAX_COUNTS 255
+
+/* The whole step for readings within DR_FAST_READING_MAX_COUNTS, |dtheta| < pi/16 and |S_x| + |S_y| <= 511:
+ * 16-bit arithmetic where the values allow it, 16 x 16 products, no 64-bit emulation on the common path.
+ * Returns 0 (pose untouched) when the readings are outside those bounds: the caller takes the general path. */
+static uint8_t dr_step_fast(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
+                            const dr_mouse_counts_t *right, dr_step_report_t *report, dr_step_status_t *status)
+{
+    int16_t xl = left->dx_counts;
+    int16_t yl = left->dy_counts;
+    int16_t xr = right->dx_counts;
+    int16_t yr = right->dy_counts;
+    int16_t dxd;
+    int16_t dyd;
+    int16_t sum_x;
+    int16_t sum_y;
+    uint16_t a;
+    uint32_t mag_hi32 = 0u; /* |dtheta| = mag_hi32 + mag_lo16 / 2^16 binary-angle units */
+    uint16_t mag_lo16 = 0u;
+    uint32_t dabs;          /* |dtheta| rounded to whole units (ties to even) */
+    int32_t dtheta;
+    uint32_t psi;
+    int32_t dx_q16;
+    int32_t dy_q16;
+    uint8_t pose_sat = 0u;
+
+    if ((uint16_t)(xl + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS ||
+        (uint16_t)(yl + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS ||
+        (uint16_t)(xr + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS ||
+        (uint16_t)(yr + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS) {
+        return 0u;
+    }
+    dxd = (int16_t)(xr - xl);
+    dyd = (int16_t)(yr - yl);
+    sum_x = (int16_t)(xl + xr);
+    sum_y = (int16_t)(yl + yr);
+    if ((uint16_t)((sum_x < 0) ? -sum_x : sum_x) + (uint16_t)((sum_y < 0) ? -sum_y : sum_y) >
+        (uint16_t)DR_FAST_SUM_MAX_COUNTS) {
+        return 0u;
+    }
+    /* Eqs. 3-6 (continuous form): |dtheta| = |reading difference| * 2^48 / (2 pi D), sign of y_r - y_l. */
+    a = (uint16_t)((dyd < 0) ? -dyd : dyd);
+    if (a != 0u) {
+        if (dxd == 0) {
+            /* x_r = x_l: the difference is |y_r - y_l| exactly; times the 48-bit constant, three products. */
+            uint32_t p0 = dr_mul_u16_u16(a, cfg->rot48[0]);
+            uint32_t p1 = dr_mul_u16_u16(a, cfg->rot48[1]);
+            uint32_t p2 = dr_mul_u16_u16(a, cfg->rot48[2]);
+            mag_lo16 = (uint16_t)(p0 & 0xFFFFu);
+            mag_hi32 = (p0 >> 16) + p1 + (p2 << 16);
+        } else {
+            uint8_t sat = 0u;
+            dr_u64_t m = dr_eq6_dtheta_bam48(cfg, (int32_t)dxd, (int32_t)a, &sat); /* the square-root branch */
+            mag_lo16 = (uint16_t)(m.lo & 0xFFFFu);
+            mag_hi32 = (m.hi << 16) | (m.lo >> 16);
+        }
+        if (mag_hi32 >= DR_FAST_DTHETA_MAX_BAM32) {
+            return 0u;
+        }
+    }
+    dabs = mag_hi32;
+    if (mag_lo16 > 0x8000u || (mag_lo16 == 0x8000u && (mag_hi32 & 1u) != 0u)) {
+        ++dabs;
+    }
+    dtheta = (dyd < 0) ? -(int32_t)dabs : (int32_t)dabs;
+    /* Eqs. 16-17: the displacement turned by psi = theta + dtheta / 2. */
+    psi = pose->heading_bam32 + (uint32_t)(dtheta >> 1) + ((pose->heading_frac_q16 >= 0x8000u) ? 1u : 0u);
+    dr_displacement_fast_q16(psi, dabs, sum_x, sum_y, &dx_q16, &dy_q16);
+    dr_pos_add_q16(&pose->x, dx_q16, &pose_sat);
+    dr_pos_add_q16(&pose->y, dy_q16, &pose_sat);
+    /* Eq. 18: theta += dtheta in 48 bits (wraps by itself). */
+    if (dyd < 0) {
+        uint16_t f = pose->heading_frac_q16;
+        pose->heading_frac_q16 = (uint16_t)(f - mag_lo16);
+        pose->heading_bam32 -= mag_hi32 + ((f < mag_lo16) ? 1u : 0u);
+    } else {
+        uint16_t f = (uint16_t)(pose->heading_frac_q16 + mag_lo16);
+        pose->heading_frac_q16 = f;
+        pose->heading_bam32 += mag_hi32 + ((f < mag_lo16) ? 1u : 0u);
+    }
+    *status = (dr_step_status_t)(pose_sat ? (unsigned)DR_STEP_POSE_SATURATED : 0u);
+    if (report != NULL) {
+        report->dtheta_bam32 = dtheta;
+        report->residual_x_counts = dxd;
+        report->dx_world_q14 = dr_shr_round2(dx_q16);
+        report->dy_world_q14 = dr_shr_round2(dy_q16);
+        report->status = *status;
+    }
+    return 1u;
 }
 
 dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
@@ -326,21 +529,18 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     int32_t yr = right->dy_counts;
     uint8_t rot_sat = 0u;
     uint8_t pose_sat = 0u;
-    uint8_t ovf = 0u;
     dr_u64_t dtheta48;
     int32_t dtheta;
-    uint32_t k_q30;
     uint32_t psi;
-    int32_t s_q30;
-    int32_t c_q30;
-    int32_t ks_q30;
-    int32_t kc_q30;
     int32_t sum_x;
     int32_t sum_y;
     int32_t dx_q14;
     int32_t dy_q14;
     dr_step_status_t status;
 
+    if (dr_step_fast(cfg, pose, left, right, report, &status) != 0u) {
+        return status;
+    }
     /* Eqs. 3-6: directions alpha, arc lengths l and the law of cosines give |dtheta| D as the length
      * of the difference of the two reading vectors; the continuous form needs no alpha or l. */
     dtheta48 = dr_eq6_dtheta_bam48(cfg, xr - xl, yr - yl, &rot_sat);
@@ -350,30 +550,21 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     sum_y = yl + yr;
     /* Eqs. 16-18: composed with the old heading, the world displacement is k R(theta + dtheta/2) m,
      * with m = (sum of readings) / 2; no atan, so no quadrant is lost. */
-    psi = pose->heading_bam32 + (uint32_t)dr_s32_shr_round(dtheta, 1u) + ((pose->heading_frac_q16 >= 0x8000u) ? 1u : 0u);
-    dr_sin_cos_q30(psi, &s_q30, &c_q30);
+    psi = pose->heading_bam32 + (uint32_t)(dtheta >> 1) + ((pose->heading_frac_q16 >= 0x8000u) ? 1u : 0u);
 
-    if (dr_u32_abs(dtheta) < DR_FAST_DTHETA_MAX_BAM32 && sum_x >= -32767 && sum_x <= 32767 && sum_y >= -32767 &&
-        sum_y <= 32767) {
-        /* Fast path (|dtheta| < pi/16, |sums| < 2^15): 16 x 16 -> 32 bit products and fixed shifts only.
-         * Eqs. 16-17: main = R(psi) (sum of readings) in Q15 counts (half the sum, times 2^16), then the
-         * chord gain of Eqs. 7-15 as a correction: k main = main - omk main. */
-        int32_t mx_q15 = dr_rotate_q15(c_q30, s_q30, (int16_t)sum_x, (int16_t)sum_y);    /* c Sx - s Sy */
-        int32_t my_q15 = dr_rotate_q15(s_q30, c_q30, (int16_t)sum_x, (int16_t)(-sum_y)); /* s Sx + c Sy */
-        uint32_t omk_q32 = dr_chord_deficit_small_q32(dtheta);
-        int32_t dx_q15 = mx_q15 - dr_mul_s32_small_q32(mx_q15, omk_q32);
-        int32_t dy_q15 = my_q15 - dr_mul_s32_small_q32(my_q15, omk_q32);
-        dr_pos_add_q15(&pose->x, dx_q15, &pose_sat);
-        dr_pos_add_q15(&pose->y, dy_q15, &pose_sat);
-        dx_q14 = dr_shr_round1(dx_q15);
-        dy_q14 = dr_shr_round1(dy_q15);
-    } else {
+    {
         /* General path (any reading up to the int16 limits, any rotation below half a turn): the same
          * equations with 64-bit products built from 16 x 16 multiplies.
          * Eqs. 7-15: each mouse's end point on its arc of radius r = l / dtheta is its reading turned by
          * dtheta/2 and scaled by the chord gain k = sin(dtheta/2)/(dtheta/2); the centre's displacement
          * is the mean of the two, i.e. k R(dtheta/2) (mean reading). Finite at dtheta = 0 (k = 1). */
-        k_q30 = dr_chord_gain_q30(dtheta);
+        uint8_t ovf = 0u;
+        int32_t s_q30;
+        int32_t c_q30;
+        uint32_t k_q30 = dr_chord_gain_q30(dtheta);
+        int32_t ks_q30;
+        int32_t kc_q30;
+        dr_sin_cos_q30(psi, &s_q30, &c_q30);
         ks_q30 = dr_s64_shr_round(dr_mul_s32_u32(s_q30, k_q30), 30u, &ovf);
         kc_q30 = dr_s64_shr_round(dr_mul_s32_u32(c_q30, k_q30), 30u, &ovf);
         /* (Q30 * counts) = displacement * 2^31; to Q14: / 2^17. |result| <= 46341 * 2^14 < 2^30. */

@@ -50,6 +50,11 @@ int32_t dr_mul_u16_s16(uint16_t a, int16_t b)
     return (int32_t)a * b;
 }
 
+int32_t dr_mul_s32_s16(int32_t a, int16_t b)
+{
+    return a * (int32_t)b;
+}
+
 dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b)
 {
     dr_u64_t r;

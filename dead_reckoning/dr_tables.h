@@ -10,11 +10,11 @@
 extern "C" {
 #endif
 
-#define DR_SIN_TABLE_SIZE 513u  /* quarter wave, 512 intervals, last entry = 1.0 */
+#define DR_SIN_TABLE_SIZE 513u  /* quarter wave, 512 intervals, Q24, last entry = 1.0 */
 #define DR_OMK_TABLE_SIZE 257u  /* 1 - chord gain over phi^2 in [0, pi^2], 256 intervals */
 #define DR_SQRT_TABLE_SIZE 770u /* sqrt over [1, 4], 768 intervals + 1 point for quadratic interpolation */
 
-extern const uint32_t dr_sin_q30[DR_SIN_TABLE_SIZE];
+extern const uint32_t dr_sin_q24[DR_SIN_TABLE_SIZE];
 extern const uint32_t dr_omk_q32[DR_OMK_TABLE_SIZE];
 extern const uint32_t dr_sqrt_q30[DR_SQRT_TABLE_SIZE];
 

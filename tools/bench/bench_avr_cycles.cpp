@@ -5,6 +5,7 @@
 // the call (minus the cost of one MARK, measured with two MARKs back to back): docs/benchmarks.md.
 //
 //   bench_avr_cycles FIXED_ELF FLOAT_ELF [--samples N] [--baseline-counts D] [--seed S] [--profile NM_FILE]
+//                    [--profile-pcs OUT]   (OUT: "byte_address cycles_per_update" per instruction, for avr-objdump -d)
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
@@ -105,14 +106,14 @@ void print_profile(const std::vector<std::uint64_t>& prof, const std::string& nm
 int main(int argc, char** argv) {
     if (argc < 3) {
         std::fprintf(stderr, "usage: bench_avr_cycles FIXED_ELF FLOAT_ELF [--samples N] [--baseline-counts D] [--seed S] "
-                             "[--profile NM_FILE]\n");
+                             "[--profile NM_FILE] [--profile-pcs OUT]\n");
         return 2;
     }
     const std::string fixed_elf = argv[1], float_elf = argv[2];
     std::size_t n = 20000;
     unsigned long baseline = 1600;
     std::uint64_t seed = 0xbe7c4u;
-    std::string nm_file;
+    std::string nm_file, pcs_file;
     for (int i = 3; i < argc; ++i) {
         const std::string a = argv[i];
         if (i + 1 >= argc) {
@@ -123,6 +124,7 @@ int main(int argc, char** argv) {
         else if (a == "--baseline-counts") baseline = std::strtoul(argv[++i], nullptr, 10);
         else if (a == "--seed") seed = std::strtoull(argv[++i], nullptr, 0);
         else if (a == "--profile") nm_file = argv[++i];
+        else if (a == "--profile-pcs") pcs_file = argv[++i];
         else {
             std::fprintf(stderr, "bench_avr_cycles: unknown option %s\n", a.c_str());
             return 2;
@@ -152,7 +154,7 @@ int main(int argc, char** argv) {
         dr_config_t cfg{};
         if (fixed.configure(d, cfg) != DR_CONFIG_OK) throw dr_avr::SimError("dr_config_init failed on the AVR");
         const std::uint64_t overhead = fixed.mark_overhead();
-        if (!nm_file.empty()) fixed.sim().enable_profile(true);
+        if (!nm_file.empty() || !pcs_file.empty()) fixed.sim().enable_profile(true);
         std::vector<dr_avr::StepState> states;
         std::vector<std::uint64_t> fixed_cycles;
         for (std::size_t b = 0; b < n; b += 4096) fixed.steps(trace, b, std::min(n, b + 4096), states, &fixed_cycles);
@@ -215,6 +217,15 @@ int main(int argc, char** argv) {
                     "); x_r != x_l: mean %.1f (min %" PRIu64 ", max %" PRIu64 ")\n",
                     ga.min, ga.max, g_eq.mean, g_eq.min, g_eq.max, g_ne.mean, g_ne.min, g_ne.max);
         if (!nm_file.empty()) print_profile(fixed.sim().profile(), nm_file, n);
+        if (!pcs_file.empty()) {
+            std::FILE* out = std::fopen(pcs_file.c_str(), "w");
+            if (out == nullptr) throw dr_avr::SimError("cannot write " + pcs_file);
+            const auto& prof = fixed.sim().profile();
+            for (std::size_t pc = 0; pc < prof.size(); ++pc)
+                if (prof[pc] != 0)
+                    std::fprintf(out, "%zx %.2f\n", pc, static_cast<double>(prof[pc]) / static_cast<double>(n));
+            std::fclose(out);
+        }
         std::printf("fixed_cycles_per_update=%.0f\n", fa.mean);
         std::printf("float_cycles_per_update=%.0f\n", ga.mean);
         std::printf("speedup=%.2f\n", ga.mean / fa.mean);
