@@ -164,4 +164,78 @@ TEST_F(ReplayCli, CheckBoardComparesTheOnBoardPoseBitForBit) {
     EXPECT_NE(r.out.find("bad.csv:4: on-board pose"), std::string::npos) << r.out;
 }
 
+// The reader takes 1 MiB blocks: traces longer than one, lines across and longer than a block, CRLF.
+std::string big_trace(int n_rows, const std::string& eol = "\n") {
+    std::string t = "# baseline_counts=1600" + eol + "# cpi=400" + eol + "seq,left_dx,left_dy,right_dx,right_dy" + eol;
+    for (int i = 0; i < n_rows; ++i)
+        t += std::to_string(i) + "," + std::to_string(i % 7 - 3) + "," + std::to_string(20 + i % 9) + "," +
+             std::to_string(i % 5 - 2) + "," + std::to_string(21 + i % 11) + eol;
+    return t;
+}
+
+std::string slurp(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::stringstream ss;
+    ss << in.rdbuf();
+    return ss.str();
+}
+
+TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {
+    const auto lf = write("lf.csv", big_trace(70000));  // about 1.3 MB: more than one block
+    std::string crlf_text = big_trace(70000, "\r\n");
+    crlf_text.insert(crlf_text.find("\r\n1000,") + 2, "\r\n   \r\n\n");  // blank lines mid-file
+    crlf_text.resize(crlf_text.size() - 2);                               // no line end after the last row
+    const auto crlf = write("crlf.csv", crlf_text);
+    const auto a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string();
+    Result ra = run("replay " + lf + " -o " + a), rb = run("replay " + crlf + " -o " + b);
+    ASSERT_EQ(ra.code, 0) << ra.out;
+    ASSERT_EQ(rb.code, 0) << rb.out;
+    EXPECT_EQ(lines(a).size(), 70001u);
+    EXPECT_TRUE(slurp(a) == slurp(b)) << "the CRLF trace replays differently";
+    EXPECT_EQ(ra.out.substr(ra.out.find(':')), rb.out.substr(rb.out.find(':')));  // the summary after the file name
+}
+
+TEST_F(ReplayCli, StandardInputThroughAPipeGivesTheSameRowsAsTheFile) {
+    const auto t = write("t.csv", big_trace(120000));  // about 2.3 MB: several blocks
+    const auto a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string();
+    Result ra = run("replay " + t + " -o " + a);
+    Result rb = drtest::run_command("cat " + t + " | " + std::string(DRTOOL_PATH) + " replay - -o - > " + b + " 2>&1");
+    ASSERT_EQ(ra.code, 0) << ra.out;
+    ASSERT_EQ(rb.code, 0) << rb.out;
+    const std::string from_stdin = slurp(b);
+    const std::string summary = from_stdin.substr(from_stdin.rfind("replay (fixed-point core"));
+    EXPECT_TRUE(slurp(a) + summary == from_stdin) << "stdin replays differently";
+    EXPECT_NE(summary.find("120000 samples"), std::string::npos) << summary;
+}
+
+TEST_F(ReplayCli, AMalformedRowPastTheFirstBlockStopsAtItsLineAfterWritingTheRowsBefore) {
+    std::string text = big_trace(100000);
+    const std::string bad_row = "90000,0,1,x9,1";
+    const auto at = text.find("\n90000,") + 1;
+    text.replace(at, text.find('\n', at) - at, bad_row);
+    const auto t = write("bad.csv", text);
+    const auto out = (dir_ / "out.csv").string();
+    Result r = run("replay " + t + " -o " + out);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("bad.csv:90004: right_dx is not an integer ('x9'): '" + bad_row + "'"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("90000 samples"), std::string::npos) << r.out;
+    const auto l = lines(out);
+    ASSERT_EQ(l.size(), 90001u);  // the header and rows 0..89999
+    EXPECT_EQ(l.back().rfind("89999,", 0), 0u) << l.back();
+}
+
+TEST_F(ReplayCli, ALineLongerThanABlockIsCarriedThroughWhole) {
+    const std::string note(3 << 20, 'n');  // 3 MiB in one field
+    const auto t = write("long.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,note\n0,10,0,10,a\n0,10,0,10," +
+                                         note + "\n0,10,0,10,c\n");
+    const auto out = (dir_ / "out.csv").string();
+    Result r = run("replay " + t + " -o " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto l = lines(out);
+    ASSERT_EQ(l.size(), 4u);
+    EXPECT_EQ(l[1], "0,0.00000,10.00000,0.0000000,0.000000000,0,0,a");
+    EXPECT_TRUE(l[2] == "1,0.00000,20.00000,0.0000000,0.000000000,0,0," + note) << l[2].substr(0, 80);
+    EXPECT_EQ(l[3], "2,0.00000,30.00000,0.0000000,0.000000000,0,0,c");
+}
+
 }  // namespace

@@ -17,6 +17,11 @@ if(EXPAT_FOUND)
   target_link_libraries(test_tools PRIVATE EXPAT::EXPAT)
 endif()
 gtest_discover_tests(test_tools PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
+# The trace reader's blocks and fast parse, in process.
+add_executable(test_trace_io test_trace_io.cpp)
+target_link_libraries(test_trace_io PRIVATE drtool_common GTest::gtest_main)
+target_compile_options(test_trace_io PRIVATE ${DR_CXX_WARNINGS})
+gtest_discover_tests(test_trace_io PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
 # The README demo script is valid bash (running it builds the default preset, so CTest does not).
 add_test(NAME tools_run_demo_script_parses COMMAND bash -n ${PROJECT_SOURCE_DIR}/tools/run-demo.sh)
 set_tests_properties(tools_run_demo_script_parses PROPERTIES LABELS tools)

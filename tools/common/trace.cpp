@@ -1,41 +1,94 @@
 // SPDX-License-Identifier: MIT
 #include "trace.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <iostream>
+#include <cstring>
 #include <limits>
 
 #include "errors.hpp"
 
 namespace drtool {
 
-LineSource::LineSource(const std::string& path) : name_(path == "-" ? std::string("<stdin>") : path) {
+LineSource::LineSource(const std::string& path, std::size_t block_bytes)
+    : name_(path == "-" ? std::string("<stdin>") : path), buf_(block_bytes < 16 ? 16 : block_bytes) {
     if (path == "-") {
-        in_ = &std::cin;
+        fd_ = STDIN_FILENO;
     } else {
-        file_ = std::make_unique<std::ifstream>(path, std::ios::binary);
-        if (!*file_) {
-            throw InputError(path + ": cannot open file for reading");
+        do {
+            fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+        } while (fd_ < 0 && errno == EINTR);
+        struct stat st {};
+        if (fd_ >= 0 && (::fstat(fd_, &st) != 0 || S_ISDIR(st.st_mode))) {  // ifstream refused a folder too
+            ::close(fd_);
+            fd_ = -1;
         }
-        in_ = file_.get();
+        if (fd_ < 0) throw InputError(path + ": cannot open file for reading");
+        owned_ = true;
     }
 }
 
-bool LineSource::next(std::string& line) {
-    if (!std::getline(*in_, line)) {
-        if (in_->bad()) throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": read error");
-        return false;
+LineSource::~LineSource() {
+    if (owned_) ::close(fd_);
+}
+
+bool LineSource::refill() {
+    if (eof_) return false;
+    if (begin_ > 0) {  // move the unread bytes (a partial line) to the front
+        std::memmove(buf_.data(), buf_.data() + begin_, end_ - begin_);
+        end_ -= begin_;
+        begin_ = 0;
+    }
+    if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);  // one line longer than the buffer
+    for (;;) {
+        const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
+        if (n > 0) {
+            end_ += static_cast<std::size_t>(n);
+            return true;
+        }
+        if (n == 0) {
+            eof_ = true;
+            return false;
+        }
+        if (errno != EINTR) throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": read error");
+    }
+}
+
+bool LineSource::next(std::string_view& line) {
+    for (;;) {
+        const char* base = buf_.data();
+        const void* nl = std::memchr(base + begin_ + scanned_, '\n', end_ - begin_ - scanned_);
+        if (nl != nullptr) {
+            const std::size_t stop = static_cast<std::size_t>(static_cast<const char*>(nl) - base);
+            line = std::string_view(base + begin_, stop - begin_);
+            begin_ = stop + 1;
+            scanned_ = 0;
+            break;
+        }
+        scanned_ = end_ - begin_;
+        if (!refill()) {
+            if (begin_ == end_) return false;
+            line = std::string_view(buf_.data() + begin_, end_ - begin_);  // a last line without '\n'
+            begin_ = end_;
+            scanned_ = 0;
+            break;
+        }
     }
     ++line_;
-    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     return true;
 }
 
-std::string_view trim(std::string_view s) {
-    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-    return s;
+bool LineSource::next(std::string& line) {
+    std::string_view v;
+    if (!next(v)) return false;
+    line.assign(v.data(), v.size());
+    return true;
 }
 
 void split_csv(std::string_view line, std::vector<std::string_view>& out) {
@@ -52,13 +105,6 @@ void split_csv(std::string_view line, std::vector<std::string_view>& out) {
     }
 }
 
-bool parse_i64(std::string_view s, long long& out) {
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-    if (s.empty()) return false;
-    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
-    return ec == std::errc() && p == s.data() + s.size();
-}
-
 bool parse_double(std::string_view s, double& out) {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);
     if (s.empty()) return false;
@@ -66,9 +112,10 @@ bool parse_double(std::string_view s, double& out) {
     return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
 }
 
-TraceReader::TraceReader(const std::string& path) : src_(path) {
-    while (src_.next(line_)) {
-        std::string_view v = trim(line_);
+TraceReader::TraceReader(const std::string& path, std::size_t block_bytes) : src_(path, block_bytes) {
+    std::string_view line;
+    while (src_.next(line)) {
+        std::string_view v = trim(line);
         if (v.empty()) continue;
         if (v.front() == '#') {
             parse_comment(v);
@@ -134,7 +181,11 @@ void TraceReader::parse_header(std::string_view line) {
                                    std::string(line)));
     }
     columns_ = std::move(cols);
-    for (int k = 0; k < 4; ++k) idx_[k] = idx[k];
+    kind_.assign(columns_.size(), -1);
+    for (int k = 0; k < 4; ++k) {
+        idx_[k] = idx[k];
+        kind_[static_cast<std::size_t>(idx[k])] = static_cast<signed char>(k);
+    }
 }
 
 int TraceReader::column_index(std::string_view name) const {
@@ -153,19 +204,123 @@ std::vector<std::string> TraceReader::extra_columns() const {
     return out;
 }
 
+namespace {
+
+inline bool is_blank(char c) { return c == ' ' || c == '\t'; }
+
+// A count field of the common form: an optional sign and 1..5 digits (so no overflow). Anything else
+// (more digits, other characters, empty) returns false and goes to the general path with its message.
+inline bool parse_short_count(std::string_view f, std::int32_t& out) {
+    const char* p = f.data();
+    const char* end = p + f.size();
+    bool neg = false;
+    if (p != end && (*p == '-' || *p == '+')) neg = *p++ == '-';
+    const std::size_t digits = static_cast<std::size_t>(end - p);
+    if (digits == 0 || digits > 5) return false;
+    std::int32_t v = 0;
+    for (; p != end; ++p) {
+        const unsigned d = static_cast<unsigned char>(*p) - static_cast<unsigned>('0');
+        if (d > 9) return false;
+        v = v * 10 + static_cast<std::int32_t>(d);
+    }
+    out = neg ? -v : v;
+    return true;
+}
+
+}  // namespace
+
+bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
+    const std::size_t n = columns_.size();
+    s.fields.resize(n);
+    const char* p = v.data();
+    const char* const end = p + v.size();
+    std::int32_t counts[4] = {0, 0, 0, 0};
+    for (std::size_t i = 0; i < n; ++i) {
+        const char* const start = p;
+        const int k = kind_[i];
+        if (k >= 0) {
+            bool neg = false;
+            if (p != end && (*p == '-' || *p == '+')) neg = *p++ == '-';
+            const char* const digits = p;
+            std::int32_t val = 0;
+            while (p != end && p - digits < 6) {
+                const unsigned d = static_cast<unsigned>(static_cast<unsigned char>(*p)) - static_cast<unsigned>('0');
+                if (d > 9) break;
+                val = val * 10 + static_cast<std::int32_t>(d);
+                ++p;
+            }
+            const auto nd = p - digits;
+            if (nd == 0 || nd > 5) return false;
+            if (neg) val = -val;
+            if (val < -32768 || val > 32767) return false;
+            counts[k] = val;
+        } else {
+            while (p != end && *p != ',') ++p;
+            if (p != start && (is_blank(*start) || is_blank(p[-1]))) return false;  // needs trimming
+            if (p - start == 7 && std::memcmp(start, kCountColumns[0], 7) == 0) return false;  // a header row
+        }
+        s.fields[i] = std::string_view(start, static_cast<std::size_t>(p - start));
+        if (i + 1 < n) {
+            if (p == end || *p != ',') return false;
+            ++p;
+        } else if (p != end) {
+            return false;
+        }
+    }
+    s.left_dx = static_cast<std::int16_t>(counts[0]);
+    s.left_dy = static_cast<std::int16_t>(counts[1]);
+    s.right_dx = static_cast<std::int16_t>(counts[2]);
+    s.right_dy = static_cast<std::int16_t>(counts[3]);
+    return true;
+}
+
+std::int16_t TraceReader::parse_count_slow(int k, std::string_view fld, std::string_view v) const {
+    long long n = 0;
+    if (!parse_i64(fld, n))
+        throw InputError(where(src_.name(), src_.line_number(),
+                               std::string(kCountColumns[k]) + " is not an integer ('" + std::string(fld) + "')",
+                               std::string(v)));
+    if (n < std::numeric_limits<std::int16_t>::min() || n > std::numeric_limits<std::int16_t>::max())
+        throw InputError(where(src_.name(), src_.line_number(),
+                               std::string(kCountColumns[k]) + " = " + std::to_string(n) +
+                                   " is outside the int16 range of a sample's counts",
+                               std::string(v)));
+    return static_cast<std::int16_t>(n);
+}
+
 bool TraceReader::next(TraceSample& s) {
-    while (src_.next(line_)) {
-        std::string_view v = trim(line_);
+    std::string_view line;
+    while (src_.next(line)) {
+        std::string_view v = line;
+        if (!v.empty() && (is_blank(v.front()) || is_blank(v.back()))) v = trim(v);
         if (v.empty()) continue;
         if (v.front() == '#') {
             parse_comment(v);
             continue;
         }
-        split_csv(v, s.fields);
-        // A repeated header row (after a firmware reset) starts a new segment.
+        if (parse_row_fast(v, s)) {
+            s.line = src_.line_number();
+            s.segment_start = pending_segment_;
+            pending_segment_ = false;
+            ++rows_;
+            return true;
+        }
+        // The general path: split on commas (as split_csv), trimming only the fields that start or end with a blank.
+        s.fields.clear();
         bool is_header = false;
-        for (auto fld : s.fields)
-            if (fld == kCountColumns[0]) is_header = true;
+        const char* p = v.data();
+        const char* const end = p + v.size();
+        for (;;) {
+            const char* c = p;
+            while (c != end && *c != ',') ++c;
+            std::string_view f(p, static_cast<std::size_t>(c - p));
+            if (!f.empty() && (is_blank(f.front()) || is_blank(f.back()))) f = trim(f);
+            // A repeated header row (after a firmware reset) starts a new segment.
+            if (f.size() == 7 && std::memcmp(f.data(), kCountColumns[0], 7) == 0) is_header = true;
+            s.fields.push_back(f);
+            if (c == end) break;
+            p = c + 1;
+        }
         if (is_header) {
             std::vector<std::string> old = columns_;
             parse_header(v);
@@ -182,18 +337,13 @@ bool TraceReader::next(TraceSample& s) {
                                    std::string(v)));
         std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
         for (int k = 0; k < 4; ++k) {
-            std::string_view fld = s.fields[static_cast<std::size_t>(idx_[k])];
-            long long n = 0;
-            if (!parse_i64(fld, n))
-                throw InputError(where(src_.name(), src_.line_number(),
-                                       std::string(kCountColumns[k]) + " is not an integer ('" + std::string(fld) + "')",
-                                       std::string(v)));
-            if (n < std::numeric_limits<std::int16_t>::min() || n > std::numeric_limits<std::int16_t>::max())
-                throw InputError(where(src_.name(), src_.line_number(),
-                                       std::string(kCountColumns[k]) + " = " + std::to_string(n) +
-                                           " is outside the int16 range of a sample's counts",
-                                       std::string(v)));
-            *dst[k] = static_cast<std::int16_t>(n);
+            const std::string_view fld = s.fields[static_cast<std::size_t>(idx_[k])];
+            std::int32_t n = 0;
+            if (parse_short_count(fld, n) && n >= -32768 && n <= 32767) {
+                *dst[k] = static_cast<std::int16_t>(n);
+            } else {
+                *dst[k] = parse_count_slow(k, fld, v);  // the general parse, or the error with its reason
+            }
         }
         s.line = src_.line_number();
         s.segment_start = pending_segment_;

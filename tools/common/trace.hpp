@@ -12,9 +12,9 @@
 // the reader then starts a new segment, and replay restarts from the start pose.
 #pragma once
 
+#include <charconv>
+#include <cstddef>
 #include <cstdint>
-#include <fstream>
-#include <istream>
 #include <map>
 #include <memory>
 #include <optional>
@@ -40,34 +40,59 @@ struct TraceSample {
     std::vector<std::string_view> fields;  // all fields of the row, in header order (valid until next())
 };
 
-// Reads a line-oriented text file or standard input ("-"), one line at a time (constant memory).
+// Reads a line-oriented text file or standard input ("-"), one line at a time, in constant memory: it
+// reads blocks of block_bytes with read() and finds the line ends with memchr. A line longer than a
+// block grows the buffer to hold that line (memory is bounded by the longest line, not the file).
 class LineSource {
   public:
-    explicit LineSource(const std::string& path);  // throws InputError if the file cannot be opened
-    bool next(std::string& line);                  // strips a trailing '\r'
+    static constexpr std::size_t kDefaultBlockBytes = std::size_t{1} << 20;
+    // Throws InputError if the file cannot be opened.
+    explicit LineSource(const std::string& path, std::size_t block_bytes = kDefaultBlockBytes);
+    ~LineSource();
+    LineSource(const LineSource&) = delete;
+    LineSource& operator=(const LineSource&) = delete;
+    // The next line without its '\n' and a trailing '\r'; false at the end. The view stays valid until
+    // the next call. Throws InputError (file:line) on a read error.
+    bool next(std::string_view& line);
+    bool next(std::string& line);  // the same, copied
     const std::string& name() const { return name_; }
     unsigned long line_number() const { return line_; }
 
   private:
+    bool refill();  // reads more after the unread bytes; false at the end of the input
+
     std::string name_;
-    std::unique_ptr<std::ifstream> file_;
-    std::istream* in_ = nullptr;
+    int fd_ = -1;
+    bool owned_ = false;
+    bool eof_ = false;
+    std::vector<char> buf_;
+    std::size_t begin_ = 0, end_ = 0;  // unread bytes: buf_[begin_, end_)
+    std::size_t scanned_ = 0;          // bytes after begin_ already known to hold no '\n'
     unsigned long line_ = 0;
 };
 
 // Splits a CSV row on commas (no quoting: the formats here never need it).
 void split_csv(std::string_view line, std::vector<std::string_view>& out);
-std::string_view trim(std::string_view s);
+inline std::string_view trim(std::string_view s) {
+    while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
+    while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
+    return s;
+}
 
 // Parses an integer / a number; false if s is not entirely one.
-bool parse_i64(std::string_view s, long long& out);
+inline bool parse_i64(std::string_view s, long long& out) {
+    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    if (s.empty()) return false;
+    auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+    return ec == std::errc() && p == s.data() + s.size();
+}
 bool parse_double(std::string_view s, double& out);
 
 class TraceReader {
   public:
     // Opens the trace and reads up to and including the first header row. Throws InputError (file:line)
     // on a missing file, an empty file, a header without the required columns, bad metadata.
-    explicit TraceReader(const std::string& path);
+    explicit TraceReader(const std::string& path, std::size_t block_bytes = LineSource::kDefaultBlockBytes);
 
     // Next data row; false at the end. Throws InputError with file:line, the text and the reason.
     bool next(TraceSample& sample);
@@ -84,12 +109,18 @@ class TraceReader {
   private:
     void parse_comment(std::string_view line);
     void parse_header(std::string_view line);
+    // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
+    // one pass and returns true. Anything else returns false, and the general path decides.
+    bool parse_row_fast(std::string_view v, TraceSample& s) const;
+    // Count column k of row v that the fast parse did not take (e.g. "+-5", "000012"): parse_i64, or throw
+    // the error with its reason.
+    std::int16_t parse_count_slow(int k, std::string_view fld, std::string_view v) const;
 
     LineSource src_;
     TraceMetadata meta_;
     std::vector<std::string> columns_;
     int idx_[4] = {-1, -1, -1, -1};
-    std::string line_;
+    std::vector<signed char> kind_;  // per column: 0..3 = which count column, -1 = carried through
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
 };

@@ -1,0 +1,185 @@
+// SPDX-License-Identifier: MIT
+// The trace reader's block reading and fast row parse (tools/common/trace.cpp), in process: every block
+// size gives the lines std::getline gives, and the fast parse gives the general path's result and errors.
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "errors.hpp"
+#include "temp_dir_test.hpp"
+#include "trace.hpp"
+
+namespace {
+
+using drtool::InputError;
+using drtool::LineSource;
+using drtool::TraceReader;
+using drtool::TraceSample;
+
+// Block sizes around the interesting ones: below the minimum (16), a few bytes, and the default.
+const std::size_t kBlockSizes[] = {1, 16, 17, 31, 64, 1000, LineSource::kDefaultBlockBytes};
+
+// The lines as the previous reader (std::getline, then one trailing '\r' removed) gave them.
+std::vector<std::string> getline_lines(const std::string& text) {
+    std::vector<std::string> v;
+    std::istringstream in(text);
+    for (std::string l; std::getline(in, l);) {
+        if (!l.empty() && l.back() == '\r') l.pop_back();
+        v.push_back(l);
+    }
+    return v;
+}
+
+std::vector<std::string> source_lines(const std::string& path, std::size_t block) {
+    LineSource src(path, block);
+    std::vector<std::string> v;
+    std::string_view l;
+    while (src.next(l)) {
+        v.emplace_back(l);
+        EXPECT_EQ(src.line_number(), v.size());
+    }
+    return v;
+}
+
+class TraceIo : public drtest::TempDirTest {};
+
+TEST_F(TraceIo, EveryBlockSizeGivesTheLinesOfGetline) {
+    const std::string long_line(100000, 'x');  // longer than most of the blocks: the buffer grows
+    const std::string texts[] = {
+        "",
+        "\n",
+        "a",
+        "a\n",
+        "a\nb",                      // a last line without '\n'
+        "a\r\nb\r\n\r\nc\r",         // CRLF, a blank CRLF line, a last '\r' without '\n'
+        "one\n\ntwo\n\n\n",          // blank lines
+        "x\r\r\n",                   // only one '\r' is removed
+        std::string("nul\0byte\n", 9),
+        "head\n" + long_line + "\nshort\n" + long_line,
+    };
+    for (const auto& t : texts) {
+        const std::string path = write("t.txt", t);
+        for (const std::size_t b : kBlockSizes) {
+            SCOPED_TRACE("block " + std::to_string(b) + ", text of " + std::to_string(t.size()) + " bytes");
+            EXPECT_EQ(source_lines(path, b), getline_lines(t));
+        }
+    }
+}
+
+TEST_F(TraceIo, ACopyingNextGivesTheSameLines) {
+    const std::string path = write("t.txt", "a,b\r\n\nlast");
+    LineSource src(path, 16);
+    std::string l;
+    ASSERT_TRUE(src.next(l));
+    EXPECT_EQ(l, "a,b");
+    ASSERT_TRUE(src.next(l));
+    EXPECT_EQ(l, "");
+    ASSERT_TRUE(src.next(l));
+    EXPECT_EQ(l, "last");
+    EXPECT_FALSE(src.next(l));
+    EXPECT_FALSE(src.next(l));  // and stays at the end
+    EXPECT_EQ(src.line_number(), 3u);
+}
+
+TEST_F(TraceIo, AMissingFileOrAFolderCannotBeOpened) {
+    EXPECT_THROW(LineSource(path("missing.csv")), InputError);
+    EXPECT_THROW(LineSource(dir_.string()), InputError);
+    try {
+        LineSource s(path("missing.csv"));
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), path("missing.csv") + ": cannot open file for reading");
+    }
+}
+
+struct Row {
+    int l_dx, l_dy, r_dx, r_dy;
+    unsigned long line;
+    bool segment_start;
+    std::vector<std::string> fields;
+    bool operator==(const Row&) const = default;
+};
+
+// All rows of a trace, and the error that stopped it ("" if none).
+std::pair<std::vector<Row>, std::string> read_all(const std::string& path, std::size_t block) {
+    std::vector<Row> rows;
+    try {
+        TraceReader r(path, block);
+        TraceSample s;
+        while (r.next(s))
+            rows.push_back({s.left_dx, s.left_dy, s.right_dx, s.right_dy, s.line, s.segment_start,
+                            std::vector<std::string>(s.fields.begin(), s.fields.end())});
+    } catch (const InputError& e) {
+        return {rows, e.what()};
+    }
+    return {rows, ""};
+}
+
+TEST_F(TraceIo, RowsWithBlanksCrlfSignsAndLongCountsParseAsBefore) {
+    // Rows the fast parse hands to the general path (blanks, "+-5", more than 5 digits) and rows it takes.
+    const std::string text =
+        "# baseline_counts=1600\r\n"
+        "  seq , left_dx,left_dy ,right_dx,right_dy,note\r\n"
+        "0, 1,+10,0,10 ,a b\r\n"
+        "\r\n"
+        "   \t\n"
+        "1,\t-3,10,-32768,32767,\r\n"
+        "# cpi=300\n"
+        "2,0,0000010,-0,+0,c\n"
+        "3,+-5,10,0,10,d\n"
+        "4,1,2,3,4,\n"
+        "# baseline_counts=1600\n"
+        "seq,left_dx,left_dy,right_dx,right_dy,note\n"
+        "5,0,10,0,10,e";
+    const std::string path = write("t.csv", text);
+    const std::vector<Row> expect = {
+        {1, 10, 0, 10, 3, false, {"0", "1", "+10", "0", "10", "a b"}},
+        {-3, 10, -32768, 32767, 6, false, {"1", "-3", "10", "-32768", "32767", ""}},
+        {0, 10, 0, 0, 8, false, {"2", "0", "0000010", "-0", "+0", "c"}},
+        {-5, 10, 0, 10, 9, false, {"3", "+-5", "10", "0", "10", "d"}},
+        {1, 2, 3, 4, 10, false, {"4", "1", "2", "3", "4", ""}},
+        {0, 10, 0, 10, 13, true, {"5", "0", "10", "0", "10", "e"}},
+    };
+    for (const std::size_t b : kBlockSizes) {
+        SCOPED_TRACE("block " + std::to_string(b));
+        const auto [rows, err] = read_all(path, b);
+        EXPECT_EQ(err, "");
+        EXPECT_EQ(rows, expect);
+    }
+}
+
+TEST_F(TraceIo, AMalformedRowAfterABlockBoundaryStopsAtItsOwnLine) {
+    // 3000 good rows (about 40 kB), then bad ones of each kind; the block sizes put boundaries everywhere.
+    std::string good = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy\n";
+    for (int i = 0; i < 3000; ++i)
+        good += std::to_string(i) + "," + std::to_string(i % 7 - 3) + ",10," + std::to_string(i % 5 - 2) + ",11\n";
+    const struct {
+        std::string row;
+        std::string reason;
+    } bad[] = {
+        {"3000,0,1,zz,1", "right_dx is not an integer ('zz')"},
+        {"3000,0,1,0", "expected 5 fields, found 4"},
+        {"3000,0,1,0,1,2", "expected 5 fields, found 6"},
+        {"3000,0,40000,0,1", "left_dy = 40000 is outside the int16 range of a sample's counts"},
+        {"3000,0,-32769,0,1", "left_dy = -32769 is outside the int16 range of a sample's counts"},
+        {"3000,0,123456789012345678901,0,1", "left_dy is not an integer ('123456789012345678901')"},
+        {"3000,0,,0,1", "left_dy is not an integer ('')"},
+        {"3000,0,1 2,0,1", "left_dy is not an integer ('1 2')"},
+        {"seq,left_dx,left_dy,right_dx", "header row lacks the required column 'right_dy'"},
+        {"left_dx,left_dy,right_dx,right_dy,seq", "a repeated header row must name the same columns as the first"},
+    };
+    for (const auto& c : bad) {
+        const std::string path = write("bad.csv", good + c.row + "\n0,0,0,0,0\n");
+        for (const std::size_t b : {std::size_t{16}, std::size_t{4096}, std::size_t{4099}, LineSource::kDefaultBlockBytes}) {
+            SCOPED_TRACE(c.row + ", block " + std::to_string(b));
+            const auto [rows, err] = read_all(path, b);
+            EXPECT_EQ(rows.size(), 3000u);
+            EXPECT_EQ(rows.back().line, 3002u);
+            EXPECT_EQ(err, path + ":3003: " + c.reason + ": '" + c.row + "'");
+        }
+    }
+}
+
+}  // namespace
