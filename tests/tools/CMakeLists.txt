@@ -17,7 +17,7 @@ if(EXPAT_FOUND)
   target_link_libraries(test_tools PRIVATE EXPAT::EXPAT)
 endif()
 gtest_discover_tests(test_tools PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
-# The trace reader's blocks and fast parse, in process.
+# The trace reader's blocks and fast parse, and the replay output's number formatting, in process.
 add_executable(test_trace_io test_trace_io.cpp)
 target_link_libraries(test_trace_io PRIVATE drtool_common GTest::gtest_main)
 target_compile_options(test_trace_io PRIVATE ${DR_CXX_WARNINGS})

@@ -1,14 +1,22 @@
 // SPDX-License-Identifier: MIT
-// The trace reader's block reading and fast row parse (tools/common/trace.cpp), in process: every block
-// size gives the lines std::getline gives, and the fast parse gives the general path's result and errors.
+// The trace reader's block reading and fast row parse (tools/common/trace.cpp) and the replay output's
+// number formatting (tools/common/fixed_format.hpp), in process: every block size gives the lines
+// std::getline gives, the fast parse gives the general path's result and errors, and put_fixed prints
+// what printf prints.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <limits>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "errors.hpp"
+#include "fixed_format.hpp"
 #include "temp_dir_test.hpp"
 #include "trace.hpp"
 
@@ -179,6 +187,69 @@ TEST_F(TraceIo, AMalformedRowAfterABlockBoundaryStopsAtItsOwnLine) {
             EXPECT_EQ(rows.back().line, 3002u);
             EXPECT_EQ(err, path + ":3003: " + c.reason + ": '" + c.row + "'");
         }
+    }
+}
+
+// ---- put_fixed against printf -------------------------------------------------------------------------------
+
+template <int D>
+void expect_as_printf(double v) {
+    char want[512], got[512];
+    std::snprintf(want, sizeof want, "%.*f", D, v);
+    *drtool::put_fixed<D>(got, v) = '\0';
+    ASSERT_STREQ(got, want) << "value " << std::hexfloat << v << ", " << D << " decimals";
+}
+
+template <int D>
+void both_signs(double v) {
+    expect_as_printf<D>(v);
+    expect_as_printf<D>(-v);
+}
+
+TEST(FixedFormat, PositionsOfTheCoreArePrintedAsPrintfDoes) {
+    // The core's positions: counts + k/65536, exact binary fractions, among them the decimal ties
+    // (k a multiple of 1024: 0.015625 -> 0.01562 at 5 decimals, ties to even).
+    for (const std::int32_t counts : {0, 1, 7, 12345, 999999, 2147483647}) {
+        for (int k = 0; k < 65536; ++k) {
+            const double v = static_cast<double>(counts) + k / 65536.0;
+            both_signs<5>(v);
+            both_signs<6>(v / 400.0);  // inches
+        }
+    }
+}
+
+TEST(FixedFormat, AnglesAndRandomDoublesArePrintedAsPrintfDoes) {
+    std::mt19937_64 rng(0x7e9);
+    for (int i = 0; i < 200000; ++i) {
+        const double deg = static_cast<double>(static_cast<std::int32_t>(rng())) * (360.0 / 4294967296.0);
+        both_signs<7>(deg);
+        both_signs<9>(deg);
+        both_signs<9>(deg * 1e-5);
+        std::uint64_t bits = rng();
+        double any = 0;
+        std::memcpy(&any, &bits, sizeof any);  // every exponent, NaNs and infinities too
+        both_signs<0>(any);
+        both_signs<5>(any);
+        both_signs<9>(any);
+    }
+    // Exact ties at each precision, and the edges of the integer path (2^52, 2^63 after scaling).
+    for (int j = 0; j <= 40; ++j) {
+        for (int k = 0; k < 2000; ++k) {
+            const double v = std::ldexp(static_cast<double>(k), -j);
+            both_signs<0>(v);
+            both_signs<1>(v);
+            both_signs<5>(v);
+            both_signs<9>(v);
+        }
+    }
+    for (const double v : {0.0, 0.5, 1.5, 2.5, 5e-324, 1e-300, 0.000005, 0.0000005, 4503599627370495.5, 4503599627370496.0,
+                           9223372036.854775807, 9223372036.854777, 1e22, std::numeric_limits<double>::max(),
+                           std::numeric_limits<double>::infinity(), std::numeric_limits<double>::quiet_NaN()}) {
+        both_signs<0>(v);
+        both_signs<5>(v);
+        both_signs<6>(v);
+        both_signs<7>(v);
+        both_signs<9>(v);
     }
 }
 

@@ -2,12 +2,15 @@
 #include "replay.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <sstream>
 
 #include "errors.hpp"
+#include "fixed_format.hpp"
 #include "fw_flags.h"
 #include "units.hpp"
 
@@ -183,25 +186,75 @@ void Replayer::check_board(const TraceReader& reader, unsigned long line, const 
     }
 }
 
+namespace {
+template <typename Int>
+inline char* put_int(char* p, Int v) {
+    return std::to_chars(p, p + 24, v).ptr;
+}
+}  // namespace
+
 void Replayer::write_row(const TraceReader& reader, unsigned long long sample, const std::vector<std::string_view>& fields,
                          std::FILE* out) {
-    std::fprintf(out, "%llu,%.5f,%.5f,%.7f", sample, pose_.x_counts, pose_.y_counts, pose_.theta_deg);
+    // The whole row goes into one buffer and out with one fwrite; the doubles as printf's "%.Nf" would print
+    // them (fixed_format.hpp: printf of doubles was 75 % of the time).
+    char buf[8 * kFixedMaxChars + 4096];
+    char* p = buf;
+    p = put_int(p, sample);
+    *p++ = ',';
+    p = put_fixed<5>(p, pose_.x_counts);
+    *p++ = ',';
+    p = put_fixed<5>(p, pose_.y_counts);
+    *p++ = ',';
+    p = put_fixed<7>(p, pose_.theta_deg);
     if (settings_.calib) {
-        std::fprintf(out, ",%.6f,%.6f", tp_x_in_, tp_y_in_);
+        *p++ = ',';
+        p = put_fixed<6>(p, tp_x_in_);
+        *p++ = ',';
+        p = put_fixed<6>(p, tp_y_in_);
     } else if (settings_.cpi) {
-        std::fprintf(out, ",%.6f,%.6f", pose_.x_counts / *settings_.cpi, pose_.y_counts / *settings_.cpi);
+        *p++ = ',';
+        p = put_fixed<6>(p, pose_.x_counts / *settings_.cpi);
+        *p++ = ',';
+        p = put_fixed<6>(p, pose_.y_counts / *settings_.cpi);
     }
-    std::fprintf(out, ",%.9f,%" PRId32 ",%u", dtheta_deg_, residual_, status_);
-    if (settings_.calib) std::fprintf(out, ",%u", flags_);
+    *p++ = ',';
+    p = put_fixed<9>(p, dtheta_deg_);
+    *p++ = ',';
+    p = put_int(p, residual_);
+    *p++ = ',';
+    p = put_int(p, status_);
+    if (settings_.calib) {
+        *p++ = ',';
+        p = put_int(p, flags_);
+    }
     // Carry the other columns through (their order in the header is the order of extras_).
-    std::size_t e = 0;
-    for (std::size_t i = 0; i < reader.columns().size() && e < extras_.size(); ++i) {
-        if (reader.columns()[i] != extras_[e]) continue;
-        std::fputc(',', out);
-        std::fwrite(fields[i].data(), 1, fields[i].size(), out);
-        ++e;
+    if (!carried_known_) {  // the header's columns are the same for the whole trace (repeats must match)
+        carried_known_ = true;
+        std::size_t e = 0;
+        for (std::size_t i = 0; i < reader.columns().size() && e < extras_.size(); ++i) {
+            if (reader.columns()[i] != extras_[e]) continue;
+            carried_.push_back(i);
+            ++e;
+        }
     }
-    std::fputc('\n', out);
+    const char* const buf_end = buf + sizeof buf;
+    for (const std::size_t i : carried_) {
+        const std::string_view f = fields[i];
+        if (static_cast<std::size_t>(buf_end - p) < f.size() + 2) {  // no room (',', field, '\n'): flush
+            std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), out);
+            p = buf;
+        }
+        if (f.size() + 2 > sizeof buf) {  // longer than the buffer: straight out
+            std::fputc(',', out);
+            std::fwrite(f.data(), 1, f.size(), out);
+        } else {
+            *p++ = ',';
+            std::memcpy(p, f.data(), f.size());
+            p += f.size();
+        }
+    }
+    *p++ = '\n';
+    std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), out);
 }
 
 void Replayer::step(const TraceReader& reader, const TraceSample& s, std::FILE* out) {

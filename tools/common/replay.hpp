@@ -105,6 +105,8 @@ class Replayer {
 
     ReplaySettings settings_;
     std::vector<std::string> extras_;
+    std::vector<std::size_t> carried_;  // indices in the trace's columns of extras_, found at the first row
+    bool carried_known_ = false;
     dr_config_t cfg_{};
     dr_pose_t core_pose_{};
     dr_oracle::Pose ref_pose_{};
