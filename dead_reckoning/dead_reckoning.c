@@ -11,6 +11,17 @@
 #define DR_BAM32_QUARTER_TURN 0x40000000u
 #define DR_Q30_ONE 0x40000000u
 
+/* Keeps a function out of line: dr_step's general path and its fast step each get their own small stack
+ * frame on 8-bit MCUs instead of one large frame that every access must reach through (an optimisation
+ * hint only; other compilers ignore it). */
+#if defined(__GNUC__)
+#define DR_NOINLINE __attribute__((noinline))
+#define DR_INLINE __attribute__((always_inline)) inline
+#else
+#define DR_NOINLINE
+#define DR_INLINE
+#endif
+
 
 /* round(2^62 / (2 pi)) = 733972625820500307, as 16-bit digits, most significant first. */
 static const uint16_t dr_inv_two_pi_q62[4] = {0x0A2Fu, 0x9836u, 0xE4E4u, 0x4153u};
@@ -81,12 +92,38 @@ static uint32_t dr_lerp_u32(const uint32_t *t, uint16_t i, uint16_t frac_q16)
     return a + dr_mul_u32_u16_shr16(t[i + 1u] - a, frac_q16);
 }
 
-/* sqrt(R) for R in [2^30, 2^32): returns sqrt(R / 2^30) in Q30, i.e. sqrt(R) = result / 2^15.
- * Quadratic (Newton forward) interpolation in dr_sqrt_q30: P(f) = T0 + f d1 + f (1 - f) / 2 (-d2); error
- * < 1e-9 (a Q24 result would not do: a node's rounding repeats on every sample with the same readings). */
-static uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
+/* r * 4^k in [2^24, 2^26) for 1 <= r < 2^26, adding k to *n: steps of 16, 8, 4 and 2 bits (word and byte moves,
+ * then two short shifts). */
+static DR_INLINE uint32_t dr_norm_sq_up(uint32_t r, int8_t *n)
 {
-    uint32_t w = (r_norm - DR_Q30_ONE) >> 6; /* [0, 3 * 2^24): 10 index bits, 16 fraction bits */
+    int8_t k = *n;
+    if (r < 0x400u) {
+        r <<= 16;
+        k = (int8_t)(k + 8);
+    }
+    if (r < 0x40000u) {
+        r <<= 8;
+        k = (int8_t)(k + 4);
+    }
+    if (r < 0x400000u) {
+        r <<= 4;
+        k = (int8_t)(k + 2);
+    }
+    if (r < 0x1000000u) {
+        r <<= 2;
+        k = (int8_t)(k + 1);
+    }
+    *n = k;
+    return r;
+}
+
+/* sqrt(R) for R in [2^24, 2^26): returns sqrt(R / 2^24) in Q30, i.e. sqrt(R) = result / 2^18.
+ * Quadratic (Newton forward) interpolation in dr_sqrt_q30: P(f) = T0 + f d1 + f (1 - f) / 2 (-d2); error
+ * < 1e-9 (a Q24 result would not do: a node's rounding repeats on every sample with the same readings).
+ * R - 2^24 is the table index (top word, 0..767) and the fraction (low word): no shift. */
+static DR_INLINE uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
+{
+    uint32_t w = r_norm - 0x1000000u;
     uint16_t i = (uint16_t)(w >> 16);
     uint16_t f = (uint16_t)(w & 0xFFFFu);
     uint32_t t0 = dr_sqrt_q30[i];
@@ -103,7 +140,7 @@ static uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
 }
 
 /* round(a * b / 2^32) up to one unit (the low 16 x 16 partial product is left out): three 16 x 16 products. */
-static uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
+static DR_INLINE uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
 {
     uint16_t ah = (uint16_t)(a >> 16);
     uint16_t al = (uint16_t)(a & 0xFFFFu);
@@ -164,37 +201,32 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
         /* Eq. 5: c^2 = l_r^2 + l_l^2 - 2 l_r l_l cos(gamma) = (x_r - x_l)^2 + (y_r - y_l)^2, up to 33 bits. */
         uint32_t a2 = dr_mul_u16_u16((uint16_t)a, (uint16_t)a); /* a, b <= 65535: 16 x 16 products */
         uint32_t r = a2 + dr_mul_u16_u16((uint16_t)b, (uint16_t)b);
-        int8_t n = 0; /* r = c^2 * 4^n, in [2^30, 2^32) */
+        int8_t n; /* r = c^2 * 4^n, in [2^24, 2^26) */
         uint32_t m;
         uint32_t p_top;
         if (r < a2) {
-            r = (r >> 2) | DR_Q30_ONE; /* the 33-bit value / 4, in [2^30, 2^31) */
+            /* c^2 >= 2^32: the 33-bit value / 4, then rounded down to [2^24, 2^26) (relative error < 2^-24:
+             * only for |reading differences| > 8192 counts, far beyond a mouse's range per sample). */
+            r = (r >> 2) | DR_Q30_ONE;
             n = -1;
+            while (r >= 0x4000000u) {
+                r = (r + 2u) >> 2;
+                --n;
+            }
         } else {
-            /* Normalise by 16, 8, 4 and 2 bits: word and byte moves, then two short shifts. */
-            if (r < 0x10000u) {
-                r <<= 16;
-                n = 8;
+            n = 0;
+            while (r >= 0x4000000u) {
+                r = (r + 2u) >> 2;
+                --n;
             }
-            if (r < 0x1000000u) {
-                r <<= 8;
-                n = (int8_t)(n + 4);
-            }
-            if (r < 0x10000000u) {
-                r <<= 4;
-                n = (int8_t)(n + 2);
-            }
-            if (r < DR_Q30_ONE) {
-                r <<= 2;
-                n = (int8_t)(n + 1);
-            }
+            r = dr_norm_sq_up(r, &n);
         }
-        /* c = m * 2^-(15 + n), m in [2^30, 2^31). Eq. 6: |dtheta| = c * 2^48 / (2 pi D) in 2^-48 turn units,
-         * = m * rot_mant * 2^(16 - rot_shift - 15 - n) = top32(m * rot_mant) * 2^(33 - rot_shift - n); the
-         * exponent is 0..28 for every D and n (rot_shift 6..18, n -1..15): a left shift only. */
+        /* c = m * 2^-(18 + n), m in [2^30, 2^31). Eq. 6: |dtheta| = c * 2^48 / (2 pi D) in 2^-48 turn units,
+         * = m * rot_mant * 2^(16 - rot_shift - 18 - n) = top32(m * rot_mant) * 2^(30 - rot_shift - n); the
+         * exponent is 0..28 for every D and n (rot_shift 6..18, n -4..12): a left shift only. */
         m = dr_sqrt_norm_q30(r);
         p_top = dr_mul_u32_u32_top32(m, cfg->rot_mant);
-        mag = dr_u32_shl64(p_top, (uint8_t)(33 - (int8_t)cfg->rot_shift - n));
+        mag = dr_u32_shl64(p_top, (uint8_t)(30 - (int8_t)cfg->rot_shift - n));
     }
     if (mag.hi >= 0x8000u) { /* >= 2^47: half a turn or more */
         *saturated = 1u;
@@ -223,7 +255,7 @@ int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t d
 
 /* sin of quadrant-local angle (i + f / 2^16) * (pi/2) / 512, Q24, by linear interpolation in dr_sin_q24
  * (i <= 512, f = 0 when i = 512). Consecutive entries differ by < 2^16: one 16 x 16 product. */
-static uint32_t dr_sin_lerp_q24(uint16_t i, uint16_t f)
+static DR_INLINE uint32_t dr_sin_lerp_q24(uint16_t i, uint16_t f)
 {
     uint32_t t0 = dr_sin_q24[i];
     if (f == 0u) {
@@ -294,7 +326,7 @@ uint32_t dr_chord_gain_q30(int32_t dtheta_bam32)
 
 /* pos += inc counts, frac16 / 2^16 more (0 <= frac16 < 2^16 before the carry), saturating at the int32
  * count limits (flagged). */
-static void dr_pos_add_parts(dr_pos_t *pos, int32_t whole, uint32_t frac_add, uint8_t *saturated)
+static DR_NOINLINE void dr_pos_add_parts(dr_pos_t *pos, int32_t whole, uint32_t frac_add, uint8_t *saturated)
 {
     uint32_t frac = (uint32_t)pos->frac_q16 + frac_add;
     int32_t inc = whole + (int32_t)(frac >> 16); /* |inc| <= 2^17 + 1 */
@@ -354,28 +386,35 @@ static int32_t dr_shr_round7(int32_t x)
  * phi^2 / 24 * 2^25 = q2h * 0.822467 and phi^4 / 1920 * 2^25 = q2h^2 * 0.811742 * 2^-27, q2h = q^2 / 2^16. */
 #define DR_OMK_C1 53901u /* round(0.8224670334 * 2^16) */
 #define DR_OMK_C2 26u    /* 0.811742 * 2^-11 * 2^16 = 25.98 */
-static uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
+#define DR_OMK_C4_FROM 2521u /* smallest q2h with q2h * DR_OMK_C2 >= 2^16 */
+static DR_INLINE uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
 {
     /* q = bits 11-26 of |dtheta| (< 2^27) from its top word and byte 1: short shifts, not an 11-step loop. */
     uint16_t q = (uint16_t)((uint16_t)((uint16_t)(dtheta_abs_bam32 >> 16) << 5) |
                             (uint16_t)((uint8_t)(dtheta_abs_bam32 >> 8) >> 3));
     uint16_t q2h = (uint16_t)(dr_mul_u16_u16(q, q) >> 16);
-    uint16_t c = (uint16_t)(DR_OMK_C1 - (uint16_t)(dr_mul_u16_u16(q2h, DR_OMK_C2) >> 16));
+    uint16_t c = DR_OMK_C1;
+    if (q2h == 0u) {
+        return 0u; /* |dtheta| < 2^-13 turn: 1 - k < 2.5e-8, under one Q25 unit (the product below is 0 too) */
+    }
+    if (q2h >= DR_OMK_C4_FROM) { /* below, q2h * DR_OMK_C2 < 2^16: the phi^4 term is 0 at this precision */
+        c = (uint16_t)(c - (uint16_t)(dr_mul_u16_u16(q2h, DR_OMK_C2) >> 16));
+    }
     return (uint16_t)((dr_mul_u16_u16(q2h, c) + 0x8000u) >> 16);
 }
 
 /* k * t for a quadrant-local sin or cos t (Q24, 0 <= t <= 2^24) and 1 - k in Q25: t - t (1 - k), rounded to
  * Q22. The correction (< 1.6e-3 t) needs only t's top 16 bits (t = 2^24 is taken as 0xFFFF / 2^16, 2e-8 off). */
-static int32_t dr_gain_q22(uint32_t t_q24, uint16_t omk_q25)
+static DR_INLINE int32_t dr_gain_q22(uint32_t t_q24, uint16_t omk_q25)
 {
     uint16_t t_q16 = (t_q24 >= 0xFFFF80u) ? 0xFFFFu : (uint16_t)((t_q24 + 0x80u) >> 8);
     uint16_t corr_q24 = (uint16_t)((uint16_t)((dr_mul_u16_u16(t_q16, omk_q25) + 0x10000u) >> 16) >> 1);
-    return dr_shr_round2((int32_t)(t_q24 - corr_q24));
+    return (int32_t)((t_q24 - corr_q24 + 2u) >> 2); /* an intermediate: to nearest, ties up */
 }
 
 /* pos += d_q16 / 2^16 for |d_q16| < 2^24 (the fast path's step: |increment| <= 256 counts), saturating at the
  * int32 count limits: only a position whose top byte is 0x7F or 0x80 can reach them, and takes the full check. */
-static void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *saturated)
+static DR_INLINE void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *saturated)
 {
     uint8_t top = (uint8_t)((uint32_t)pos->counts >> 24);
     if (top == 0x7Fu || top == 0x80u) {
@@ -426,15 +465,46 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
     *dy_q16 = dr_shr_round7(dy_q23);
 }
 
-/* Readings the fast step takes: |each| <= 255 counts (a PS/2 mouse's range per packet), so that sums and
- * differences are int16 and |x_r - x_l|, |y_r - y_l| <= 510. */
+/* Readings the fast step takes: -255..256 counts (a PS/2 mouse reports -256..255 per packet), so that sums and
+ * differences are int16 and |x_r - x_l|, |y_r - y_l| <= 511. */
 #define DR_FAST_READING_MAX_COUNTS 255
+
+/* Eqs. 5-6's square-root branch for the fast step (1 <= a, b <= 511: c^2 < 2^19): the same arithmetic as in
+ * dr_eq6_dtheta_bam48, so both paths give the same bits. Returns |dtheta| * 2^-16 (binary-angle units; the
+ * 16 fraction bits in *lo16), or DR_FAST_DTHETA_MAX_BAM32 when |dtheta| >= pi/16. */
+static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b, uint16_t *lo16)
+{
+    int8_t n = 0; /* r = c^2 * 4^n in [2^24, 2^26), n = 3..11 */
+    uint32_t r = dr_norm_sq_up(dr_mul_u16_u16(a, a) + dr_mul_u16_u16(b, b), &n);
+    uint32_t p = dr_mul_u32_u32_top32(dr_sqrt_norm_q30(r), cfg->rot_mant);
+    uint8_t shift = (uint8_t)(30 - (int8_t)cfg->rot_shift - n); /* |dtheta| = p * 2^shift (2^-48 turn), 1..21 */
+    if (shift >= 16u) {
+        shift = (uint8_t)(shift - 16u);
+        *lo16 = 0u;
+        if ((p >> (uint8_t)(27u - shift)) != 0u) {
+            return DR_FAST_DTHETA_MAX_BAM32;
+        }
+        return p << shift;
+    }
+    /* shift < 16: the low 16 bits are p's low bits moved up, the rest is p / 2^(16 - shift). */
+    *lo16 = (uint16_t)((uint16_t)(p & 0xFFFFu) << shift);
+    shift = (uint8_t)(16u - shift); /* 1..16 */
+    if (shift >= 8u) {
+        p >>= 8;
+        shift = (uint8_t)(shift - 8u);
+    }
+    return p >> shift;
+}
 
 /* The whole step for readings within DR_FAST_READING_MAX_COUNTS, |dtheta| < pi/16 and |S_x| + |S_y| <= 511:
  * 16-bit arithmetic where the values allow it, 16 x 16 products, no 64-bit emulation on the common path.
- * Returns 0 (pose untouched) when the readings are outside those bounds: the caller takes the general path. */
-static uint8_t dr_step_fast(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
-                            const dr_mouse_counts_t *right, dr_step_report_t *report, dr_step_status_t *status)
+ * Readings outside those bounds go to dr_step_general() (a tail call, with the pose untouched). */
+static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_pose_t *pose,
+                                                    const dr_mouse_counts_t *left, const dr_mouse_counts_t *right,
+                                                    dr_step_report_t *report);
+
+dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
+                         const dr_mouse_counts_t *right, dr_step_report_t *report)
 {
     int16_t xl = left->dx_counts;
     int16_t yl = left->dy_counts;
@@ -454,11 +524,10 @@ static uint8_t dr_step_fast(const dr_config_t *cfg, dr_pose_t *pose, const dr_mo
     int32_t dy_q16;
     uint8_t pose_sat = 0u;
 
-    if ((uint16_t)(xl + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS ||
-        (uint16_t)(yl + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS ||
-        (uint16_t)(xr + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS ||
-        (uint16_t)(yr + DR_FAST_READING_MAX_COUNTS) > 2u * DR_FAST_READING_MAX_COUNTS) {
-        return 0u;
+    /* Each reading + 255 in [0, 511] (readings -255..256): one test on the OR of the four, as 511 = 0x1FF. */
+    if (((uint16_t)(xl + DR_FAST_READING_MAX_COUNTS) | (uint16_t)(yl + DR_FAST_READING_MAX_COUNTS) |
+         (uint16_t)(xr + DR_FAST_READING_MAX_COUNTS) | (uint16_t)(yr + DR_FAST_READING_MAX_COUNTS)) > 0x1FFu) {
+        return dr_step_general(cfg, pose, left, right, report);
     }
     dxd = (int16_t)(xr - xl);
     dyd = (int16_t)(yr - yl);
@@ -466,7 +535,7 @@ static uint8_t dr_step_fast(const dr_config_t *cfg, dr_pose_t *pose, const dr_mo
     sum_y = (int16_t)(yl + yr);
     if ((uint16_t)((sum_x < 0) ? -sum_x : sum_x) + (uint16_t)((sum_y < 0) ? -sum_y : sum_y) >
         (uint16_t)DR_FAST_SUM_MAX_COUNTS) {
-        return 0u;
+        return dr_step_general(cfg, pose, left, right, report);
     }
     /* Eqs. 3-6 (continuous form): |dtheta| = |reading difference| * 2^48 / (2 pi D), sign of y_r - y_l. */
     a = (uint16_t)((dyd < 0) ? -dyd : dyd);
@@ -479,13 +548,10 @@ static uint8_t dr_step_fast(const dr_config_t *cfg, dr_pose_t *pose, const dr_mo
             mag_lo16 = (uint16_t)(p0 & 0xFFFFu);
             mag_hi32 = (p0 >> 16) + p1 + (p2 << 16);
         } else {
-            uint8_t sat = 0u;
-            dr_u64_t m = dr_eq6_dtheta_bam48(cfg, (int32_t)dxd, (int32_t)a, &sat); /* the square-root branch */
-            mag_lo16 = (uint16_t)(m.lo & 0xFFFFu);
-            mag_hi32 = (m.hi << 16) | (m.lo >> 16);
+            mag_hi32 = dr_eq6_sqrt_fast(cfg, a, (uint16_t)((dxd < 0) ? -dxd : dxd), &mag_lo16);
         }
         if (mag_hi32 >= DR_FAST_DTHETA_MAX_BAM32) {
-            return 0u;
+            return dr_step_general(cfg, pose, left, right, report);
         }
     }
     dabs = mag_hi32;
@@ -508,19 +574,21 @@ static uint8_t dr_step_fast(const dr_config_t *cfg, dr_pose_t *pose, const dr_mo
         pose->heading_frac_q16 = f;
         pose->heading_bam32 += mag_hi32 + ((f < mag_lo16) ? 1u : 0u);
     }
-    *status = (dr_step_status_t)(pose_sat ? (unsigned)DR_STEP_POSE_SATURATED : 0u);
+    pose_sat = (uint8_t)(pose_sat ? (unsigned)DR_STEP_POSE_SATURATED : 0u);
     if (report != NULL) {
         report->dtheta_bam32 = dtheta;
         report->residual_x_counts = dxd;
         report->dx_world_q14 = dr_shr_round2(dx_q16);
         report->dy_world_q14 = dr_shr_round2(dy_q16);
-        report->status = *status;
+        report->status = pose_sat;
     }
-    return 1u;
+    return pose_sat;
 }
 
-dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
-                         const dr_mouse_counts_t *right, dr_step_report_t *report)
+/* The general path: any reading up to the int16 limits, any rotation (clamped below half a turn). */
+static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_pose_t *pose,
+                                                    const dr_mouse_counts_t *left, const dr_mouse_counts_t *right,
+                                                    dr_step_report_t *report)
 {
     /* Eqs. 1-2: the readings (x_l, y_l), (x_r, y_r), counts, in each mouse's own axes. */
     int32_t xl = left->dx_counts;
@@ -538,9 +606,6 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     int32_t dy_q14;
     dr_step_status_t status;
 
-    if (dr_step_fast(cfg, pose, left, right, report, &status) != 0u) {
-        return status;
-    }
     /* Eqs. 3-6: directions alpha, arc lengths l and the law of cosines give |dtheta| D as the length
      * of the difference of the two reading vectors; the continuous form needs no alpha or l. */
     dtheta48 = dr_eq6_dtheta_bam48(cfg, xr - xl, yr - yl, &rot_sat);
