@@ -545,6 +545,9 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
             uint32_t p0 = dr_mul_u16_u16(a, cfg->rot48[0]);
             uint32_t p1 = dr_mul_u16_u16(a, cfg->rot48[1]);
             uint32_t p2 = dr_mul_u16_u16(a, cfg->rot48[2]);
+            if (p2 >= (DR_FAST_DTHETA_MAX_BAM32 >> 16)) {
+                return dr_step_general(cfg, pose, left, right, report); /* |dtheta| >= pi/16 (and p2 << 16 could wrap) */
+            }
             mag_lo16 = (uint16_t)(p0 & 0xFFFFu);
             mag_hi32 = (p0 >> 16) + p1 + (p2 << 16);
         } else {

@@ -176,6 +176,51 @@ TEST(Eq3to6, EqualForwardReadingsGiveNoRotationAndReportTheResidual) {
     EXPECT_DOUBLE_EQ(y_of(p), 50.0);
 }
 
+// dr_step's fast step has its own copy of Eq. 6's square-root branch (16-bit inputs); it must give the same bits
+// as dr_eq6_dtheta_bam32 for every reading difference it takes, and the general path the same beyond.
+TEST(Eq3to6, FastStepRotationIsBitIdenticalToEq6ForEveryDifference) {
+    for (const std::uint16_t d : {std::uint16_t{16}, std::uint16_t{400}, std::uint16_t{1600}, std::uint16_t{65535}}) {
+        const dr_config_t cfg = config(d);
+        for (int dx = -511; dx <= 511; dx += (d == 1600 ? 1 : 7)) {
+            for (int dy = -511; dy <= 511; ++dy) {
+                // Readings within the fast range (-255..256) whose differences are (dx, dy).
+                const dr_mouse_counts_t l{static_cast<std::int16_t>(-(dx / 2)), static_cast<std::int16_t>(-(dy / 2))};
+                const dr_mouse_counts_t r{static_cast<std::int16_t>(l.dx_counts + dx), static_cast<std::int16_t>(l.dy_counts + dy)};
+                dr_pose_t p;
+                dr_pose_reset(&p);
+                dr_step_report_t rep;
+                dr_step(&cfg, &p, &l, &r, &rep);
+                std::uint8_t sat = 0;
+                ASSERT_EQ(rep.dtheta_bam32, dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat)) << "D=" << d << " dx=" << dx << " dy=" << dy;
+            }
+        }
+    }
+}
+
+// Readings just inside and just outside the fast step's range (-255..256, |S_x| + |S_y| <= 511, |dtheta| < pi/16)
+// move the pose like the oracle on both sides of each bound.
+TEST(Motion, FastAndGeneralPathsAgreeAcrossTheirBoundaries) {
+    const std::uint16_t d = 1600;
+    const dr_config_t cfg = config(d);
+    const std::vector<CountSample> cases = {
+        {{0, 256}, {0, 255}},       // fast (sum 511)
+        {{0, 256}, {0, 256}},       // general: sum 512
+        {{0, -255}, {0, -256}},     // general: reading -256
+        {{3, 250}, {-2, 257}},      // general: reading 257
+        {{100, 150}, {100, 150}},   // general: |S_x| + |S_y| = 500 fast, next one 502
+        {{101, 150}, {101, 150}},
+        {{0, -150}, {0, 163}},      // dtheta = 313 / 1600 rad = just under pi/16: fast
+        {{0, -150}, {0, 165}},      // just over: general
+        {{-1, -150}, {2, 164}},     // square-root branch at the bound
+    };
+    for (const auto& c : cases) {
+        Fidelity f = run_both(repeat(c, 400), d);
+        EXPECT_LT(f.max_dx, 0.01) << c.left.dx_counts << "," << c.left.dy_counts << " " << c.right.dx_counts << "," << c.right.dy_counts;
+        EXPECT_LT(f.max_dy, 0.01) << c.left.dx_counts << "," << c.left.dy_counts << " " << c.right.dx_counts << "," << c.right.dy_counts;
+        EXPECT_LT(f.max_dtheta_deg, 1e-5);  // after 400 steps of up to 0.2 rad: 80 rad, relative 2e-9
+    }
+}
+
 TEST(Eq3to6, RotationSaturatesAtHalfATurnAndSaysSo) {
     const dr_config_t cfg = config(16);  // pi * D = 50.3 counts
     std::uint8_t sat = 0;
