@@ -4,9 +4,11 @@
 add_library(drtool_common STATIC
   common/errors.cpp
   common/trace.cpp
-  common/replay.cpp)
+  common/replay.cpp
+  common/trace_prefetch.cpp)
 target_include_directories(drtool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-target_link_libraries(drtool_common PUBLIC dead_reckoning dr_oracle fw_flags)
+find_package(Threads REQUIRED)
+target_link_libraries(drtool_common PUBLIC dead_reckoning dr_oracle fw_flags Threads::Threads)
 target_compile_options(drtool_common PRIVATE ${DR_CXX_WARNINGS})
 
 # Host-only libraries under tools/ (e.g. sim/: the simulated robot) come first so drtool can link them.

@@ -238,4 +238,27 @@ TEST_F(ReplayCli, ALineLongerThanABlockIsCarriedThroughWhole) {
     EXPECT_EQ(l[3], "2,0.00000,30.00000,0.0000000,0.000000000,0,0,c");
 }
 
+TEST_F(ReplayCli, TheReaderThreadGivesTheRowsOfTheSingleThreadedPath) {
+    // No column to carry: a second thread reads the file. A carried column (seq) or a pipe: one thread.
+    std::string with_seq = big_trace(50000), counts_only;
+    std::istringstream in(with_seq);
+    for (std::string l; std::getline(in, l);) counts_only += (l[0] == '#' ? l : l.substr(l.find(',') + 1)) + "\n";
+    const auto t1 = write("seq.csv", with_seq), t2 = write("counts.csv", counts_only);
+    const auto a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string(), c = (dir_ / "c.csv").string();
+    Result ra = run("replay " + t1 + " -o " + a), rb = run("replay " + t2 + " -o " + b);
+    Result rc = drtest::run_command("cat " + t2 + " | " + std::string(DRTOOL_PATH) + " replay - -o " + c + " 2>&1");
+    ASSERT_EQ(ra.code, 0) << ra.out;
+    ASSERT_EQ(rb.code, 0) << rb.out;
+    ASSERT_EQ(rc.code, 0) << rc.out;
+    EXPECT_EQ(ra.out, rb.out);
+    EXPECT_EQ(rb.out, rc.out);
+    const auto la = lines(a), lb = lines(b);
+    ASSERT_EQ(la.size(), 50001u);
+    ASSERT_EQ(lb.size(), la.size());
+    for (std::size_t i = 0; i < la.size(); ++i) {
+        ASSERT_EQ(la[i].substr(0, la[i].rfind(',')), lb[i]) << "row " << i;  // a's last column is seq
+    }
+    EXPECT_TRUE(slurp(b) == slurp(c));
+}
+
 }  // namespace

@@ -156,15 +156,37 @@ void Replayer::step_counts(std::int16_t ldx, std::int16_t ldy, std::int16_t rdx,
     do_step(ldx, ldy, rdx, rdy);
 }
 
-void Replayer::check_board(const TraceReader& reader, unsigned long line, const std::vector<std::string_view>& fields) {
-    if (!board_idx_known_) {
-        board_idx_known_ = true;
-        for (int k = 0; k < 3; ++k) {
-            board_idx_[k] = reader.column_index(kBoardColumns[k]);
-            if (board_idx_[k] < 0)
-                throw InputError(reader.name() + ": --check-board needs the column '" + kBoardColumns[k] + "' in the trace");
-        }
+void Replayer::find_board_columns(const TraceReader& reader) {
+    board_idx_known_ = true;
+    for (int k = 0; k < 3; ++k) {
+        board_idx_[k] = reader.column_index(kBoardColumns[k]);
+        if (board_idx_[k] < 0)
+            throw InputError(reader.name() + ": --check-board needs the column '" + kBoardColumns[k] + "' in the trace");
     }
+}
+
+void Replayer::find_carried(const TraceReader& reader) {
+    // The header's columns are the same for the whole trace (a repeated header must match).
+    carried_known_ = true;
+    carried_.clear();
+    std::size_t e = 0;
+    for (std::size_t i = 0; i < reader.columns().size() && e < extras_.size(); ++i) {
+        if (reader.columns()[i] != extras_[e]) continue;
+        carried_.push_back(i);
+        ++e;
+    }
+}
+
+void Replayer::prepare(const TraceReader& reader, bool with_output) {
+    find_carried(reader);
+    fw_flags_idx_ = reader.column_index("flags");
+    const bool board = settings_.check_board && !settings_.reference;  // its columns: at the first row, as before
+    needs_fields_ = board || (with_output && !carried_.empty()) ||
+                    (settings_.calib && settings_.firmware_flags && fw_flags_idx_ >= 0);
+}
+
+void Replayer::check_board(const TraceReader& reader, unsigned long line, const std::vector<std::string_view>& fields) {
+    if (!board_idx_known_) find_board_columns(reader);
     long long v[3];
     for (int k = 0; k < 3; ++k) {
         std::string_view f = fields[static_cast<std::size_t>(board_idx_[k])];
@@ -228,15 +250,7 @@ void Replayer::write_row(const TraceReader& reader, unsigned long long sample, c
         p = put_int(p, flags_);
     }
     // Carry the other columns through (their order in the header is the order of extras_).
-    if (!carried_known_) {  // the header's columns are the same for the whole trace (repeats must match)
-        carried_known_ = true;
-        std::size_t e = 0;
-        for (std::size_t i = 0; i < reader.columns().size() && e < extras_.size(); ++i) {
-            if (reader.columns()[i] != extras_[e]) continue;
-            carried_.push_back(i);
-            ++e;
-        }
-    }
+    if (!carried_known_) find_carried(reader);
     const char* const buf_end = buf + sizeof buf;
     for (const std::size_t i : carried_) {
         const std::string_view f = fields[i];

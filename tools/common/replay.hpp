@@ -65,6 +65,13 @@ class Replayer {
 
     // The CSV header: sample,x_counts,y_counts,theta_deg[,x_in,y_in],dtheta_deg,residual_x_counts,status[,flags],<extras>
     void write_header(std::FILE* out) const;
+    // Looks up now the trace's columns that step() uses (carried through, flags), so that step() reads
+    // nothing more from the reader than the sample unless it needs_fields() (optional: step() looks them
+    // up at the first row otherwise).
+    void prepare(const TraceReader& reader, bool with_output);
+    // After prepare(): whether step() reads the sample's fields (its carried-through, flags or board
+    // columns); if not, a sample with only the counts, line and segment start is enough.
+    bool needs_fields() const { return needs_fields_; }
     // One sample; writes its row when out != nullptr. Segment starts reset the pose.
     void step(const TraceReader& reader, const TraceSample& s, std::FILE* out);
     // Steps the counts without a reader (for in-process use). With a calibration the pose lags the
@@ -93,6 +100,8 @@ class Replayer {
   private:
     // Returns false when the calibrated path emitted no sample yet (detector priming).
     bool do_step(std::int16_t ldx, std::int16_t ldy, std::int16_t rdx, std::int16_t rdy);
+    void find_carried(const TraceReader& reader);
+    void find_board_columns(const TraceReader& reader);
     void check_board(const TraceReader& reader, unsigned long line, const std::vector<std::string_view>& fields);
     void write_row(const TraceReader& reader, unsigned long long sample, const std::vector<std::string_view>& fields,
                    std::FILE* out);
@@ -107,6 +116,7 @@ class Replayer {
     std::vector<std::string> extras_;
     std::vector<std::size_t> carried_;  // indices in the trace's columns of extras_, found at the first row
     bool carried_known_ = false;
+    bool needs_fields_ = true;
     dr_config_t cfg_{};
     dr_pose_t core_pose_{};
     dr_oracle::Pose ref_pose_{};

@@ -57,6 +57,8 @@ class LineSource {
     bool next(std::string& line);  // the same, copied
     const std::string& name() const { return name_; }
     unsigned long line_number() const { return line_; }
+    // True for a file on disk (or standard input redirected from one): reads never wait for a writer.
+    bool is_regular_file() const { return regular_; }
 
   private:
     bool refill();  // reads more after the unread bytes; false at the end of the input
@@ -65,6 +67,7 @@ class LineSource {
     int fd_ = -1;
     bool owned_ = false;
     bool eof_ = false;
+    bool regular_ = false;
     std::vector<char> buf_;
     std::size_t begin_ = 0, end_ = 0;  // unread bytes: buf_[begin_, end_)
     std::size_t scanned_ = 0;          // bytes after begin_ already known to hold no '\n'
@@ -105,6 +108,7 @@ class TraceReader {
     std::vector<std::string> extra_columns() const;
     const std::string& name() const { return src_.name(); }
     unsigned long rows_read() const { return rows_; }
+    bool is_regular_file() const { return src_.is_regular_file(); }
 
   private:
     void parse_comment(std::string_view line);

@@ -13,6 +13,7 @@
 #include "replay.hpp"
 #include "subcommand.hpp"
 #include "trace.hpp"
+#include "trace_prefetch.hpp"
 #include "units.hpp"
 
 namespace drtool {
@@ -97,12 +98,20 @@ ExitCode run_replay(const ReplayOptions& o) {
     Replayer replayer(settings, reader.extra_columns());
     if (out) replayer.write_header(out->get());
 
+    // When step() needs only the counts and the input is a file, a second thread reads and parses the rows
+    // while this one steps the core (in order). A pipe is read here, so a live capture replays as it arrives.
+    replayer.prepare(reader, out != nullptr);
+    const bool read_ahead = !replayer.needs_fields() && reader.is_regular_file();
+
     Progress progress("replay");
     TraceSample s;
+    unsigned long long rows = 0;
     try {
-        while (reader.next(s)) {
+        std::optional<TracePrefetcher> ahead;  // joined before the handler below uses the reader
+        if (read_ahead) ahead.emplace(reader);
+        while (ahead ? ahead->next(s) : reader.next(s)) {
             replayer.step(reader, s, out ? out->get() : nullptr);
-            progress.update(reader.rows_read());
+            progress.update(++rows);
         }
     } catch (const InputError&) {
         // Nothing measured is lost: the rows before the bad one are written, and the summary printed.
