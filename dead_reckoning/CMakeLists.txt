@@ -9,3 +9,11 @@ set(DR_CORE_SOURCES
 add_library(dead_reckoning STATIC ${DR_CORE_SOURCES})
 target_include_directories(dead_reckoning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dead_reckoning PRIVATE ${DR_C_WARNINGS} -Werror)
+# Host builds: link-time optimisation lets the compiler inline dr_fixed.c's helpers into dr_step (28 % fewer
+# instructions per step; drtool replay throughput, docs/benchmarks.md section 2). The AVR and PIC images are
+# built from DR_CORE_SOURCES by their own rules, so this does not change them.
+include(CheckIPOSupported)
+check_ipo_supported(RESULT _dr_ipo OUTPUT _dr_ipo_output LANGUAGES C)
+if(_dr_ipo AND NOT CMAKE_CROSSCOMPILING)
+  set_property(TARGET dead_reckoning PROPERTY INTERPROCEDURAL_OPTIMIZATION TRUE)
+endif()
