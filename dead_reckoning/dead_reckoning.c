@@ -129,7 +129,8 @@ static DR_INLINE uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
     uint32_t t0 = dr_sqrt_q30[i];
     uint32_t t1 = dr_sqrt_q30[i + 1u];
     uint32_t d1 = t1 - t0; /* < 2^21 */
-    uint32_t v = t0 + dr_mul_u32_u16_shr16(d1, f);
+    /* d1 f / 2^16, truncated, from d1's two words (the top one < 2^5) */
+    uint32_t v = t0 + dr_mul_u16_u16((uint16_t)(d1 >> 16), f) + (dr_mul_u16_u16((uint16_t)(d1 & 0xFFFFu), f) >> 16);
     if (f != 0u) {
         /* sqrt is concave: -d2 = d1 - (t2 - t1) > 0 and < 2^13; f (1 - f) in Q16 is <= 2^14. */
         uint16_t neg_d2 = (uint16_t)(d1 - (dr_sqrt_q30[i + 2u] - t1));
@@ -365,21 +366,22 @@ static int32_t dr_shr_round2(int32_t x)
     return q;
 }
 
-static int32_t dr_shr_round7(int32_t x)
+/* x / 2^8, rounded to nearest, ties to even (a byte move). */
+static DR_INLINE int32_t dr_shr_round8(int32_t x)
 {
-    /* floor(x / 2^7) = 2 floor(x / 2^8) + bit 7: a byte move and a one-bit shift, no 7-step loop. */
-    int32_t q = (int32_t)(((uint32_t)(x >> 8) << 1) | (uint32_t)((uint8_t)x >> 7));
-    uint8_t rem = (uint8_t)((uint8_t)x & 0x7Fu);
-    if (rem > 0x40u || (rem == 0x40u && ((uint32_t)q & 1u) != 0u)) {
+    int32_t q = x >> 8;
+    uint8_t rem = (uint8_t)((uint32_t)x & 0xFFu);
+    if (rem > 0x80u || (rem == 0x80u && ((uint32_t)q & 1u) != 0u)) {
         ++q;
     }
     return q;
 }
 
-/* The fast path's bounds: |dtheta| < pi/16 (chord-gain deficit < 1.6e-3) and |S_x| + |S_y| <= 511 for the
- * reading sums S = 2 m (then every rotated Q22 product and their sums fit int32). */
+/* The fast path's bounds: |dtheta| < pi/16 (chord-gain deficit < 1.6e-3) and |S_x| + |S_y| <= 255 for the
+ * reading sums S = 2 m (then the rotated Q23 components fit int32; 127 counts per sample and mouse, 32 in/s
+ * at 400 cpi and 100 Hz). */
 #define DR_FAST_DTHETA_MAX_BAM32 0x08000000u
-#define DR_FAST_SUM_MAX_COUNTS 511
+#define DR_FAST_SUM_MAX_COUNTS 255
 
 /* Eqs. 10-15 in continuous form for |dtheta| < pi/16: 1 - k(dtheta) = phi^2/24 - phi^4/1920 + O(phi^6) (the
  * phi^6 term is < 2e-10 there), in units of 2^-25 (< 53,902: 16 bits), from q = |dtheta_bam32| / 2^11 < 2^16:
@@ -404,12 +406,12 @@ static DR_INLINE uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
 }
 
 /* k * t for a quadrant-local sin or cos t (Q24, 0 <= t <= 2^24) and 1 - k in Q25: t - t (1 - k), rounded to
- * Q22. The correction (< 1.6e-3 t) needs only t's top 16 bits (t = 2^24 is taken as 0xFFFF / 2^16, 2e-8 off). */
-static DR_INLINE int32_t dr_gain_q22(uint32_t t_q24, uint16_t omk_q25)
+ * Q23. The correction (< 1.6e-3 t) needs only t's top 16 bits (t = 2^24 is taken as 0xFFFF / 2^16, 2e-8 off). */
+static DR_INLINE uint32_t dr_gain_q23(uint32_t t_q24, uint16_t omk_q25)
 {
     uint16_t t_q16 = (t_q24 >= 0xFFFF80u) ? 0xFFFFu : (uint16_t)((t_q24 + 0x80u) >> 8);
     uint16_t corr_q24 = (uint16_t)((uint16_t)((dr_mul_u16_u16(t_q16, omk_q25) + 0x10000u) >> 16) >> 1);
-    return (int32_t)((t_q24 - corr_q24 + 2u) >> 2); /* an intermediate: to nearest, ties up */
+    return (t_q24 - corr_q24 + 1u) >> 1; /* an intermediate: to nearest, ties up */
 }
 
 /* pos += d_q16 / 2^16 for |d_q16| < 2^24 (the fast path's step: |increment| <= 256 counts), saturating at the
@@ -427,7 +429,7 @@ static DR_INLINE void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *satu
 }
 
 /* Fast path of Eqs. 7-17: world displacement k R(psi) S / 2 in Q16 counts for |dtheta| < pi/16 and
- * |S_x| + |S_y| <= 511, with 16-bit products only (and four 32 x 16 ones). psi in binary angle units. */
+ * |S_x| + |S_y| <= 255, with 16-bit products only (and three 32 x 16 ones). psi in binary angle units. */
 static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam32, int16_t sum_x, int16_t sum_y,
                                      int32_t *dx_q16, int32_t *dy_q16)
 {
@@ -442,27 +444,30 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
     uint32_t c_q24 = (f == 0u) ? dr_sin_lerp_q24((uint16_t)(512u - i), 0u) : dr_sin_lerp_q24((uint16_t)(511u - i), (uint16_t)(0u - f));
     /* Eqs. 7-15: the chord gain k folded into sin and cos. */
     uint16_t omk_q25 = dr_chord_deficit_q25(dtheta_abs_bam32);
-    int32_t ks = dr_gain_q22(s_q24, omk_q25);
-    int32_t kc = dr_gain_q22(c_q24, omk_q25);
-    /* Quadrant 0: dx = kc Sx - ks Sy, dy = ks Sx + kc Sy; Q22 * counts of S = 2 m is the displacement in Q23. */
-    int32_t ax = dr_mul_s32_s16(kc, sum_x) - dr_mul_s32_s16(ks, sum_y);
-    int32_t ay = dr_mul_s32_s16(ks, sum_x) + dr_mul_s32_s16(kc, sum_y);
-    int32_t dx_q23;
-    int32_t dy_q23;
+    uint32_t ks = dr_gain_q23(s_q24, omk_q25);
+    uint32_t kc = dr_gain_q23(c_q24, omk_q25);
+    /* Quadrant 0: dx = kc Sx - ks Sy, dy = ks Sx + kc Sy (Q23 * counts of S = 2 m: the displacement in Q24), as
+     * three products (k1 = (kc + ks) Sx, dx = k1 - ks (Sx + Sy), dy = k1 + kc (Sy - Sx)) modulo 2^32: k1 may
+     * wrap, dx and dy fit int32 (|.| <= 255 * 2^23). */
+    uint32_t k1 = dr_mul_u32_s16_wrap(kc + ks, sum_x);
+    int32_t ax = (int32_t)(k1 - dr_mul_u32_s16_wrap(ks, (int16_t)(sum_x + sum_y)));
+    int32_t ay = (int32_t)(k1 + dr_mul_u32_s16_wrap(kc, (int16_t)(sum_y - sum_x)));
+    int32_t dx_q24;
+    int32_t dy_q24;
     /* Quadrants 0-3: (cos, sin) of psi = (c, s), (-s, c), (-c, -s), (s, -c); bit 30 swaps, bit 31 negates. */
     if ((top & 0x40u) != 0u) {
-        dx_q23 = -ay;
-        dy_q23 = ax;
+        dx_q24 = -ay;
+        dy_q24 = ax;
     } else {
-        dx_q23 = ax;
-        dy_q23 = ay;
+        dx_q24 = ax;
+        dy_q24 = ay;
     }
     if ((top & 0x80u) != 0u) {
-        dx_q23 = -dx_q23;
-        dy_q23 = -dy_q23;
+        dx_q24 = -dx_q24;
+        dy_q24 = -dy_q24;
     }
-    *dx_q16 = dr_shr_round7(dx_q23);
-    *dy_q16 = dr_shr_round7(dy_q23);
+    *dx_q16 = dr_shr_round8(dx_q24);
+    *dy_q16 = dr_shr_round8(dy_q24);
 }
 
 /* Readings the fast step takes: -255..256 counts (a PS/2 mouse reports -256..255 per packet), so that sums and
@@ -496,7 +501,7 @@ static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a,
     return p >> shift;
 }
 
-/* The whole step for readings within DR_FAST_READING_MAX_COUNTS, |dtheta| < pi/16 and |S_x| + |S_y| <= 511:
+/* The whole step for readings within DR_FAST_READING_MAX_COUNTS, |dtheta| < pi/16 and |S_x| + |S_y| <= 255:
  * 16-bit arithmetic where the values allow it, 16 x 16 products, no 64-bit emulation on the common path.
  * Readings outside those bounds go to dr_step_general() (a tail call, with the pose untouched). */
 static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_pose_t *pose,

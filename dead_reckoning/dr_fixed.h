@@ -30,6 +30,8 @@ int32_t dr_mul_s16_s16(int16_t a, int16_t b);
 int32_t dr_mul_u16_s16(uint16_t a, int16_t b); /* |result| < 2^31 */
 /* a * b for a product that fits int32 (the caller's contract): avr-gcc's 32 x 16 __mulshisi3, not __mulsi3. */
 int32_t dr_mul_s32_s16(int32_t a, int16_t b);
+/* a * b modulo 2^32 (two's complement): for sums of products whose total fits although a term may not. */
+uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b);
 
 /* a * b, exact (unsigned 32 x 32 -> 64 from four 16 x 16 -> 32 products). */
 dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b);

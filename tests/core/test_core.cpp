@@ -197,18 +197,19 @@ TEST(Eq3to6, FastStepRotationIsBitIdenticalToEq6ForEveryDifference) {
     }
 }
 
-// Readings just inside and just outside the fast step's range (-255..256, |S_x| + |S_y| <= 511, |dtheta| < pi/16)
+// Readings just inside and just outside the fast step's range (-255..256, |S_x| + |S_y| <= 255, |dtheta| < pi/16)
 // move the pose like the oracle on both sides of each bound.
 TEST(Motion, FastAndGeneralPathsAgreeAcrossTheirBoundaries) {
     const std::uint16_t d = 1600;
-    const dr_config_t cfg = config(d);
     const std::vector<CountSample> cases = {
-        {{0, 256}, {0, 255}},       // fast (sum 511)
-        {{0, 256}, {0, 256}},       // general: sum 512
-        {{0, -255}, {0, -256}},     // general: reading -256
-        {{3, 250}, {-2, 257}},      // general: reading 257
-        {{100, 150}, {100, 150}},   // general: |S_x| + |S_y| = 500 fast, next one 502
-        {{101, 150}, {101, 150}},
+        {{0, 128}, {0, 127}},       // fast (|S| = 255)
+        {{0, 128}, {0, 128}},       // general: |S| = 256
+        {{0, -128}, {0, -127}},     // fast
+        {{0, -128}, {0, -128}},     // general
+        {{-50, 100}, {-50, 2}},     // fast: |S_x| + |S_y| = 100 + 102 = 202; turning
+        {{-60, 100}, {-60, 100}},   // general: 120 + 200 = 320
+        {{0, 256}, {0, -255}},      // general: spin, readings at the limits of the fast range
+        {{0, 257}, {0, -257}},      // general: readings outside it
         {{0, -150}, {0, 163}},      // dtheta = 313 / 1600 rad = just under pi/16: fast
         {{0, -150}, {0, 165}},      // just over: general
         {{-1, -150}, {2, 164}},     // square-root branch at the bound
