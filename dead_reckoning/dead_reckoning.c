@@ -200,32 +200,38 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
         mag.hi = p2 + (p1 >> 16) + (t >> 16);
     } else {
         /* Eq. 5: c^2 = l_r^2 + l_l^2 - 2 l_r l_l cos(gamma) = (x_r - x_l)^2 + (y_r - y_l)^2, up to 33 bits. */
-        uint32_t a2 = dr_mul_u16_u16((uint16_t)a, (uint16_t)a); /* a, b <= 65535: 16 x 16 products */
-        uint32_t r = a2 + dr_mul_u16_u16((uint16_t)b, (uint16_t)b);
-        int8_t n; /* r = c^2 * 4^n, in [2^24, 2^26) */
+        int8_t n; /* c^2 * 4^n in [2^24, 2^26) */
         uint32_t m;
         uint32_t p_top;
-        if (r < a2) {
-            /* c^2 >= 2^32: the 33-bit value / 4, then rounded down to [2^24, 2^26) (relative error < 2^-24:
-             * only for |reading differences| > 8192 counts, far beyond a mouse's range per sample). */
-            r = (r >> 2) | DR_Q30_ONE;
-            n = -1;
-            while (r >= 0x4000000u) {
-                r = (r + 2u) >> 2;
-                --n;
-            }
+        if (a <= DR_HYP_A_MAX && b <= DR_HYP_B_MAX) {
+            uint16_t k = (uint16_t)((uint16_t)((uint16_t)(b - 1u) << 6) | (uint16_t)a); /* a small c^2: exact */
+            m = dr_hyp_mant_q30[k];
+            n = (int8_t)dr_hyp_exp[k];
         } else {
-            n = 0;
-            while (r >= 0x4000000u) {
-                r = (r + 2u) >> 2;
-                --n;
+            uint32_t a2 = dr_mul_u16_u16((uint16_t)a, (uint16_t)a); /* a, b <= 65535: 16 x 16 products */
+            uint32_t r = a2 + dr_mul_u16_u16((uint16_t)b, (uint16_t)b);
+            if (r < a2) {
+                /* c^2 >= 2^32: the 33-bit value / 4, then rounded down to [2^24, 2^26) (relative error < 2^-24:
+                 * only for |reading differences| > 8192 counts, far beyond a mouse's range per sample). */
+                r = (r >> 2) | DR_Q30_ONE;
+                n = -1;
+                while (r >= 0x4000000u) {
+                    r = (r + 2u) >> 2;
+                    --n;
+                }
+            } else {
+                n = 0;
+                while (r >= 0x4000000u) {
+                    r = (r + 2u) >> 2;
+                    --n;
+                }
+                r = dr_norm_sq_up(r, &n);
             }
-            r = dr_norm_sq_up(r, &n);
+            m = dr_sqrt_norm_q30(r);
         }
         /* c = m * 2^-(18 + n), m in [2^30, 2^31). Eq. 6: |dtheta| = c * 2^48 / (2 pi D) in 2^-48 turn units,
          * = m * rot_mant * 2^(16 - rot_shift - 18 - n) = top32(m * rot_mant) * 2^(30 - rot_shift - n); the
          * exponent is 0..28 for every D and n (rot_shift 6..18, n -4..12): a left shift only. */
-        m = dr_sqrt_norm_q30(r);
         p_top = dr_mul_u32_u32_top32(m, cfg->rot_mant);
         mag = dr_u32_shl64(p_top, (uint8_t)(30 - (int8_t)cfg->rot_shift - n));
     }
@@ -479,10 +485,19 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
  * 16 fraction bits in *lo16), or DR_FAST_DTHETA_MAX_BAM32 when |dtheta| >= pi/16. */
 static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b, uint16_t *lo16)
 {
-    int8_t n = 0; /* r = c^2 * 4^n in [2^24, 2^26), n = 3..11 */
-    uint32_t r = dr_norm_sq_up(dr_mul_u16_u16(a, a) + dr_mul_u16_u16(b, b), &n);
-    uint32_t p = dr_mul_u32_u32_top32(dr_sqrt_norm_q30(r), cfg->rot_mant);
-    uint8_t shift = (uint8_t)(30 - (int8_t)cfg->rot_shift - n); /* |dtheta| = p * 2^shift (2^-48 turn), 1..21 */
+    int8_t n = 0; /* c^2 * 4^n in [2^24, 2^26), n = 3..11 */
+    uint32_t m;
+    uint32_t p;
+    uint8_t shift;
+    if (a <= DR_HYP_A_MAX && b <= DR_HYP_B_MAX) {
+        uint16_t k = (uint16_t)((uint16_t)((uint16_t)(b - 1u) << 6) | a); /* a small c^2: exact */
+        m = dr_hyp_mant_q30[k];
+        n = (int8_t)dr_hyp_exp[k];
+    } else {
+        m = dr_sqrt_norm_q30(dr_norm_sq_up(dr_mul_u16_u16(a, a) + dr_mul_u16_u16(b, b), &n));
+    }
+    p = dr_mul_u32_u32_top32(m, cfg->rot_mant);
+    shift = (uint8_t)(30 - (int8_t)cfg->rot_shift - n); /* |dtheta| = p * 2^shift (2^-48 turn), 1..21 */
     if (shift >= 16u) {
         shift = (uint8_t)(shift - 16u);
         *lo16 = 0u;

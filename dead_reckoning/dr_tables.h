@@ -1,5 +1,5 @@
 /* SPDX-License-Identifier: MIT */
-/* dr_tables.h: constant tables of the core (generated into dr_tables.c). 6.2 KB of const data:
+/* dr_tables.h: constant tables of the core (generated into dr_tables.c). 8.4 KB of const data:
  * XC8 places `const` objects in program memory on the PIC18. */
 #ifndef DR_TABLES_H
 #define DR_TABLES_H
@@ -17,6 +17,14 @@ extern "C" {
 extern const uint32_t dr_sin_q24[DR_SIN_TABLE_SIZE];
 extern const uint32_t dr_omk_q32[DR_OMK_TABLE_SIZE];
 extern const uint32_t dr_sqrt_q30[DR_SQRT_TABLE_SIZE];
+
+/* Exact square roots of the small c^2 = a^2 + b^2 that a rigid pair's noise gives (b = |x_r - x_l| <= 7,
+ * a = |y_r - y_l| <= 63): mantissa and exponent as dr_norm_sq_up and dr_sqrt_norm_q30 produce them. */
+#define DR_HYP_TABLE_SIZE 448u /* 7 x 64 */
+#define DR_HYP_A_MAX 63u
+#define DR_HYP_B_MAX 7u
+extern const uint32_t dr_hyp_mant_q30[DR_HYP_TABLE_SIZE];
+extern const uint8_t dr_hyp_exp[DR_HYP_TABLE_SIZE];
 
 #ifdef __cplusplus
 }

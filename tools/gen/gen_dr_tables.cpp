@@ -41,6 +41,27 @@ long double omk_entry(int i) {
 
 long double sqrt_entry(int i) { return std::sqrt(1.0L + static_cast<long double>(i) / 256.0L); }
 
+// Exact square roots of small c^2 = a^2 + b^2 (1 <= a <= 63, 1 <= b <= 7, index (b - 1) * 64 + a; a = 0 unused):
+// c^2 * 4^n in [2^24, 2^26) as in dr_norm_sq_up, mantissa sqrt(c^2 * 4^n / 2^24) * 2^30 rounded, and n.
+int hyp_exp(int i) {
+    const long a = i % 64, b = i / 64 + 1;
+    if (a == 0) return 0;
+    long r = a * a + b * b;
+    int n = 0;
+    while (r < (1L << 24)) {
+        r <<= 2;
+        ++n;
+    }
+    return n;
+}
+long double hyp_mant(int i) {
+    const long a = i % 64, b = i / 64 + 1;
+    if (a == 0) return 0.0L;
+    const long double r = static_cast<long double>(a * a + b * b) * std::pow(4.0L, hyp_exp(i));
+    return std::sqrt(r / 16777216.0L);
+}
+long double hyp_exp_ld(int i) { return static_cast<long double>(hyp_exp(i)); }
+
 }  // namespace
 
 int main() {
@@ -62,5 +83,14 @@ int main() {
          "interpolation (the last entry is the third point of the last interval)",
          770, sqrt_entry,
          1073741824.0L);
+    emit("const uint32_t dr_hyp_mant_q30[DR_HYP_TABLE_SIZE]",
+         "exact sqrt of c^2 = a^2 + b^2 for 1 <= a <= 63, 1 <= b <= 7 at index (b - 1) * 64 + a (a = 0 unused):\n"
+         " * sqrt(c^2 * 4^n / 2^24) * 2^30 rounded, with n from dr_hyp_exp (c^2 * 4^n in [2^24, 2^26))",
+         448, hyp_mant, 1073741824.0L);
+    std::printf("/* n of dr_hyp_mant_q30, same index */\nconst uint8_t dr_hyp_exp[DR_HYP_TABLE_SIZE] = {\n");
+    for (int i = 0; i < 448; ++i)
+        std::printf("%s%du,%s", (i % 16 == 0) ? "    " : "", hyp_exp(i), (i % 16 == 15 || i == 447) ? "\n" : " ");
+    std::printf("};\n");
+    (void)hyp_exp_ld;
     return 0;
 }
