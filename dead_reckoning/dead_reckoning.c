@@ -92,6 +92,13 @@ static uint32_t dr_lerp_u32(const uint32_t *t, uint16_t i, uint16_t frac_q16)
     return a + dr_mul_u32_u16_shr16(t[i + 1u] - a, frac_q16);
 }
 
+/* 16 x 16 -> 32 bit product, inline (avr-gcc: __umulhisi3 without the wrapper's call, where it does not
+ * combine products into a wider multiply). */
+static DR_INLINE uint32_t dr_mulu16(uint16_t a, uint16_t b)
+{
+    return (uint32_t)a * b;
+}
+
 /* r * 4^k in [2^24, 2^26) for 1 <= r < 2^26, adding k to *n: steps of 16, 8, 4 and 2 bits (word and byte moves,
  * then two short shifts). */
 static DR_INLINE uint32_t dr_norm_sq_up(uint32_t r, int8_t *n)
@@ -268,7 +275,7 @@ static DR_INLINE uint32_t dr_sin_lerp_q24(uint16_t i, uint16_t f)
     if (f == 0u) {
         return t0;
     }
-    return t0 + ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), f) + 0x8000u) >> 16);
+    return t0 + ((dr_mulu16((uint16_t)(dr_sin_q24[i + 1u] - t0), f) + 0x8000u) >> 16);
 }
 
 void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30)
@@ -400,13 +407,13 @@ static DR_INLINE uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
     /* q = bits 11-26 of |dtheta| (< 2^27) from its top word and byte 1: short shifts, not an 11-step loop. */
     uint16_t q = (uint16_t)((uint16_t)((uint16_t)(dtheta_abs_bam32 >> 16) << 5) |
                             (uint16_t)((uint8_t)(dtheta_abs_bam32 >> 8) >> 3));
-    uint16_t q2h = (uint16_t)(dr_mul_u16_u16(q, q) >> 16);
+    uint16_t q2h = (uint16_t)(dr_mulu16(q, q) >> 16);
     uint16_t c = DR_OMK_C1;
     if (q2h == 0u) {
         return 0u; /* |dtheta| < 2^-13 turn: 1 - k < 2.5e-8, under one Q25 unit (the product below is 0 too) */
     }
     if (q2h >= DR_OMK_C4_FROM) { /* below, q2h * DR_OMK_C2 < 2^16: the phi^4 term is 0 at this precision */
-        c = (uint16_t)(c - (uint16_t)(dr_mul_u16_u16(q2h, DR_OMK_C2) >> 16));
+        c = (uint16_t)(c - (uint16_t)(dr_mulu16(q2h, DR_OMK_C2) >> 16));
     }
     return (uint16_t)((dr_mul_u16_u16(q2h, c) + 0x8000u) >> 16);
 }
@@ -416,7 +423,7 @@ static DR_INLINE uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
 static DR_INLINE uint32_t dr_gain_q23(uint32_t t_q24, uint16_t omk_q25)
 {
     uint16_t t_q16 = (t_q24 >= 0xFFFF80u) ? 0xFFFFu : (uint16_t)((t_q24 + 0x80u) >> 8);
-    uint16_t corr_q24 = (uint16_t)((uint16_t)((dr_mul_u16_u16(t_q16, omk_q25) + 0x10000u) >> 16) >> 1);
+    uint16_t corr_q24 = (uint16_t)((uint16_t)((dr_mulu16(t_q16, omk_q25) + 0x10000u) >> 16) >> 1);
     return (t_q24 - corr_q24 + 1u) >> 1; /* an intermediate: to nearest, ties up */
 }
 
@@ -494,7 +501,7 @@ static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a,
         m = dr_hyp_mant_q30[k];
         n = (int8_t)dr_hyp_exp[k];
     } else {
-        m = dr_sqrt_norm_q30(dr_norm_sq_up(dr_mul_u16_u16(a, a) + dr_mul_u16_u16(b, b), &n));
+        m = dr_sqrt_norm_q30(dr_norm_sq_up(dr_mulu16(a, a) + dr_mulu16(b, b), &n));
     }
     p = dr_mul_u32_u32_top32(m, cfg->rot_mant);
     shift = (uint8_t)(30 - (int8_t)cfg->rot_shift - n); /* |dtheta| = p * 2^shift (2^-48 turn), 1..21 */
