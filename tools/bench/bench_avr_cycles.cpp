@@ -15,6 +15,7 @@
 #include <cstring>
 #include <fstream>
 #include <map>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -159,6 +160,27 @@ int main(int argc, char** argv) {
         std::vector<std::uint64_t> fixed_cycles;
         for (std::size_t b = 0; b < n; b += 4096) fixed.steps(trace, b, std::min(n, b + 4096), states, &fixed_cycles);
 
+        // The general path, for the record: readings around 300 counts (outside the fast step's range).
+        std::vector<std::uint64_t> general_cycles;
+        {
+            std::mt19937 grng(7);
+            std::uniform_int_distribution<int> u(-40, 40);
+            std::vector<Sample> big;
+            for (int i = 0; i < 1000; ++i) {
+                Sample s;
+                s.left_dx = static_cast<std::int16_t>(u(grng) / 8);
+                s.right_dx = static_cast<std::int16_t>(s.left_dx + (i % 2));
+                s.left_dy = static_cast<std::int16_t>(300 + u(grng));
+                s.right_dy = static_cast<std::int16_t>(300 + u(grng));
+                big.push_back(s);
+            }
+            std::vector<dr_avr::StepState> gs;
+            dr_avr::AvrCore general(fixed_elf);
+            dr_config_t gcfg{};
+            if (general.configure(d, gcfg) != DR_CONFIG_OK) throw dr_avr::SimError("dr_config_init failed on the AVR");
+            general.steps(big, 0, big.size(), gs, &general_cycles);
+        }
+
         // Float.
         dr_avr::AvrSim flt(float_elf, DR_AVR_MCU_NAME);
         flt.put_u8(DR_AVR_CMD_CONFIG);
@@ -216,6 +238,11 @@ int main(int argc, char** argv) {
         std::printf("# float: min %" PRIu64 " max %" PRIu64 "; x_r == x_l: mean %.1f (min %" PRIu64 ", max %" PRIu64
                     "); x_r != x_l: mean %.1f (min %" PRIu64 ", max %" PRIu64 ")\n",
                     ga.min, ga.max, g_eq.mean, g_eq.min, g_eq.max, g_ne.mean, g_ne.min, g_ne.max);
+        {
+            const Figures gp = figures(general_cycles);
+            std::printf("# general path (1,000 samples, readings 300 +- 40 counts, outside the fast range): mean %.0f, "
+                        "min %" PRIu64 ", max %" PRIu64 " cycles\n", gp.mean, gp.min, gp.max);
+        }
         if (!nm_file.empty()) print_profile(fixed.sim().profile(), nm_file, n);
         if (!pcs_file.empty()) {
             std::FILE* out = std::fopen(pcs_file.c_str(), "w");
