@@ -129,8 +129,9 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
 /* The same rounded to whole binary-angle units (2^32 per turn). */
 int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated);
 
-/* sin and cos of a binary angle, Q30 (1.0 = 2^30), from the quarter-wave table with linear
- * interpolation: |error| <= 1.2e-6 (interpolation) + 1 LSB. */
+/* sin and cos of a binary angle, Q30 (1.0 = 2^30), from the Q24 quarter-wave table with linear
+ * interpolation (nodes set for zero-mean error): |error| <= 7.9e-7 (interpolation) + 3e-8 (the nodes'
+ * rounding) + 1 LSB; exact at multiples of a quarter turn. */
 void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30);
 
 /* Eqs. 10-15 in continuous form: the chord gain k = sin(dtheta/2) / (dtheta/2), Q30, for

@@ -244,15 +244,21 @@ TEST(Eq3to6, RotationSaturatesAtHalfATurnAndSaysSo) {
 
 TEST(Trig, SinCosWithinInterpolationBound) {
     std::mt19937_64 rng(5);
-    double worst = 0;
-    for (int i = 0; i < 300000; ++i) {
+    double worst = 0, sum_len = 0;
+    const int n = 300000;
+    for (int i = 0; i < n; ++i) {
         const auto a = static_cast<std::uint32_t>(rng());
         std::int32_t s, c;
         dr_sin_cos_q30(a, &s, &c);
         const double rad = a / kBam32PerRad;
         worst = std::max({worst, std::fabs(s / 1073741824.0 - std::sin(rad)), std::fabs(c / 1073741824.0 - std::cos(rad))});
+        sum_len += std::hypot(s / 1073741824.0, c / 1073741824.0) - 1.0;
     }
-    EXPECT_LT(worst, 1.25e-6);  // (pi/1024)^2 / 8 = 1.18e-6, plus the table's rounding
+    // Nodes raised by (pi/1024)^2 / 12: |error| <= 7.9e-7, plus the Q24 nodes' rounding (3e-8).
+    EXPECT_LT(worst, 8.3e-7);
+    // ... and the length of (cos, sin), which scales every step's displacement, is right on average (a
+    // one-sided table would be 7.9e-7 short on average and shorten every straight drive by that much).
+    EXPECT_LT(std::fabs(sum_len / n), 3e-8);
     for (std::uint32_t q = 0; q < 4; ++q) {
         std::int32_t s, c;
         dr_sin_cos_q30(q << 30, &s, &c);
