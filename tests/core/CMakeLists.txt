@@ -5,6 +5,12 @@ target_include_directories(test_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJE
 target_link_libraries(test_core PRIVATE dead_reckoning dr_oracle GTest::gtest_main)
 gtest_discover_tests(test_core PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 
+# Review tests of the fast step: dense sweeps at its bounds against the oracle, the general path and Eq. 6.
+add_executable(test_core_review test_core_review.cpp)
+target_include_directories(test_core_review PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/common)
+target_link_libraries(test_core_review PRIVATE dead_reckoning dr_oracle GTest::gtest_main)
+gtest_discover_tests(test_core_review PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+
 # The core compiled as C++20 too, and its tests run against that build (it must behave identically).
 add_library(dead_reckoning_cxx STATIC ${DR_CORE_SOURCES})
 set_source_files_properties(${DR_CORE_SOURCES} TARGET_DIRECTORY dead_reckoning_cxx PROPERTIES LANGUAGE CXX)
