@@ -125,8 +125,10 @@ static DR_INLINE uint32_t dr_norm_sq_up(uint32_t r, int8_t *n)
 }
 
 /* sqrt(R) for R in [2^24, 2^26): returns sqrt(R / 2^24) in Q30, i.e. sqrt(R) = result / 2^18.
- * Quadratic (Newton forward) interpolation in dr_sqrt_q30: P(f) = T0 + f d1 + f (1 - f) / 2 (-d2); error
- * < 1e-9 (a Q24 result would not do: a node's rounding repeats on every sample with the same readings).
+ * Quadratic (Newton forward) interpolation in dr_sqrt_q30: P(f) = T0 + f d1 + f (1 - f) / 2 (-d2), each term
+ * rounded to nearest; |error| < 4e-9 relative, mean -2e-10 (the cubic error term of a three-point interpolation
+ * has one sign). A Q24 result would not do: a node's rounding repeats on every sample with the same readings,
+ * and so would a truncation's bias.
  * R - 2^24 is the table index (top word, 0..767) and the fraction (low word): no shift. */
 static DR_INLINE uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
 {
@@ -136,18 +138,20 @@ static DR_INLINE uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
     uint32_t t0 = dr_sqrt_q30[i];
     uint32_t t1 = dr_sqrt_q30[i + 1u];
     uint32_t d1 = t1 - t0; /* < 2^21 */
-    /* d1 f / 2^16, truncated, from d1's two words (the top one < 2^5) */
-    uint32_t v = t0 + dr_mul_u16_u16((uint16_t)(d1 >> 16), f) + (dr_mul_u16_u16((uint16_t)(d1 & 0xFFFFu), f) >> 16);
+    /* d1 f / 2^16, rounded, from d1's two words (the top one < 2^5) */
+    uint32_t v = t0 + dr_mul_u16_u16((uint16_t)(d1 >> 16), f) +
+                 ((dr_mul_u16_u16((uint16_t)(d1 & 0xFFFFu), f) + 0x8000u) >> 16);
     if (f != 0u) {
         /* sqrt is concave: -d2 = d1 - (t2 - t1) > 0 and < 2^13; f (1 - f) in Q16 is <= 2^14. */
         uint16_t neg_d2 = (uint16_t)(d1 - (dr_sqrt_q30[i + 2u] - t1));
-        uint16_t g = (uint16_t)(dr_mul_u16_u16(f, (uint16_t)(0u - f)) >> 16);
-        v += (uint16_t)((uint16_t)(dr_mul_u16_u16(neg_d2, g) >> 16) >> 1);
+        uint16_t g = (uint16_t)((dr_mul_u16_u16(f, (uint16_t)(0u - f)) + 0x8000u) >> 16);
+        v += (uint16_t)((uint16_t)((dr_mul_u16_u16(neg_d2, g) + 0x10000u) >> 16) >> 1);
     }
     return v;
 }
 
-/* round(a * b / 2^32) up to one unit (the low 16 x 16 partial product is left out): three 16 x 16 products. */
+/* a * b / 2^32 to within one unit, with no bias: three 16 x 16 products. The low partial product al * bl is
+ * left out; its mean (a quarter of a unit for uniform low words) is added back with the rounding half. */
 static DR_INLINE uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
 {
     uint16_t ah = (uint16_t)(a >> 16);
@@ -156,7 +160,7 @@ static DR_INLINE uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
     uint16_t bl = (uint16_t)(b & 0xFFFFu);
     uint32_t hl = dr_mul_u16_u16(ah, bl);
     uint32_t lh = dr_mul_u16_u16(al, bh);
-    uint32_t mid = (hl & 0xFFFFu) + (lh & 0xFFFFu) + 0x8000u;
+    uint32_t mid = (hl & 0xFFFFu) + (lh & 0xFFFFu) + 0xC000u;
     return dr_mul_u16_u16(ah, bh) + (hl >> 16) + (lh >> 16) + (mid >> 16);
 }
 
@@ -492,7 +496,7 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
  * 16 fraction bits in *lo16), or DR_FAST_DTHETA_MAX_BAM32 when |dtheta| >= pi/16. */
 static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b, uint16_t *lo16)
 {
-    int8_t n = 0; /* c^2 * 4^n in [2^24, 2^26), n = 3..11 */
+    int8_t n = 0; /* c^2 * 4^n in [2^24, 2^26): n = 3..12 */
     uint32_t m;
     uint32_t p;
     uint8_t shift;
@@ -504,7 +508,7 @@ static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a,
         m = dr_sqrt_norm_q30(dr_norm_sq_up(dr_mulu16(a, a) + dr_mulu16(b, b), &n));
     }
     p = dr_mul_u32_u32_top32(m, cfg->rot_mant);
-    shift = (uint8_t)(30 - (int8_t)cfg->rot_shift - n); /* |dtheta| = p * 2^shift (2^-48 turn), 1..21 */
+    shift = (uint8_t)(30 - (int8_t)cfg->rot_shift - n); /* |dtheta| = p * 2^shift (2^-48 turn), 0..21 */
     if (shift >= 16u) {
         shift = (uint8_t)(shift - 16u);
         *lo16 = 0u;
@@ -552,8 +556,10 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     uint8_t pose_sat = 0u;
 
     /* Each reading + 255 in [0, 511] (readings -255..256): one test on the OR of the four, as 511 = 0x1FF. */
-    if (((uint16_t)(xl + DR_FAST_READING_MAX_COUNTS) | (uint16_t)(yl + DR_FAST_READING_MAX_COUNTS) |
-         (uint16_t)(xr + DR_FAST_READING_MAX_COUNTS) | (uint16_t)(yr + DR_FAST_READING_MAX_COUNTS)) > 0x1FFu) {
+    /* (unsigned 16-bit sums: with a 16-bit int, xl + 255 in int would overflow for xl > 32512) */
+    if (((uint16_t)((uint16_t)xl + DR_FAST_READING_MAX_COUNTS) | (uint16_t)((uint16_t)yl + DR_FAST_READING_MAX_COUNTS) |
+         (uint16_t)((uint16_t)xr + DR_FAST_READING_MAX_COUNTS) | (uint16_t)((uint16_t)yr + DR_FAST_READING_MAX_COUNTS)) >
+        0x1FFu) {
         return dr_step_general(cfg, pose, left, right, report);
     }
     dxd = (int16_t)(xr - xl);
@@ -580,13 +586,13 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
         } else {
             mag_hi32 = dr_eq6_sqrt_fast(cfg, a, (uint16_t)((dxd < 0) ? -dxd : dxd), &mag_lo16);
         }
-        if (mag_hi32 >= DR_FAST_DTHETA_MAX_BAM32) {
-            return dr_step_general(cfg, pose, left, right, report);
-        }
     }
     dabs = mag_hi32;
     if (mag_lo16 > 0x8000u || (mag_lo16 == 0x8000u && (mag_hi32 & 1u) != 0u)) {
         ++dabs;
+    }
+    if (dabs >= DR_FAST_DTHETA_MAX_BAM32) { /* after the rounding: 1 - k's q must stay below 2^16 */
+        return dr_step_general(cfg, pose, left, right, report);
     }
     dtheta = (dyd < 0) ? -(int32_t)dabs : (int32_t)dabs;
     /* Eqs. 16-17: the displacement turned by psi = theta + dtheta / 2. */

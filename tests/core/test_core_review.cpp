@@ -449,3 +449,30 @@ TEST(ReviewFastStep, DriveIntoTheLimitStepByStep) {
 }
 
 }  // namespace
+
+// Eq. 6 through the square-root branch, every reading difference up to 511 counts, against the exact
+// hypotenuse: the interpolated root rounds each term to nearest, so the error is small and has no sign.
+TEST(ReviewFastStep, Eq6RelativeErrorIsSmallAndUnbiased) {
+    for (const std::uint16_t d : {std::uint16_t{400}, std::uint16_t{2289}, std::uint16_t{10430}, std::uint16_t{65535}}) {
+        const dr_config_t cfg = config(d);
+        double worst = 0, sum = 0;
+        long n = 0;
+        for (int dx = 1; dx <= 511; ++dx) {
+            for (int dy = 1; dy <= 511; ++dy) {
+                std::uint8_t s = 0;
+                const double got = double(static_cast<std::int64_t>(u64_of(dr_eq6_dtheta_bam48(&cfg, dx, dy, &s))));
+                const double want = std::hypot(double(dx), double(dy)) / d / (2 * kPi) * kTwo48;
+                const double rel = (got - want) / want;
+                worst = std::max(worst, std::fabs(rel));
+                sum += rel;
+                ++n;
+            }
+        }
+        std::printf("[eq6] D=%u: max relative error %.3g, mean %.3g\n", d, worst, sum / double(n));
+        EXPECT_LT(worst, 4e-9) << "D=" << d;  // quadratic interpolation (1.4e-9) + Q30 nodes and terms
+        // The mean is -2e-10: the three-point interpolation's cubic error term has one sign (f (f-1) (f-2) >= 0
+        // on [0, 1]); the roundings and the top-32 product (was -4e-10 with its low partial product left out
+        // unmatched) no longer add to it.
+        EXPECT_LT(std::fabs(sum / double(n)), 3e-10) << "D=" << d;
+    }
+}
