@@ -2,6 +2,7 @@
 /* dead_reckoning.c: the paper's Equations 1-18 in fixed point (continuous forms: docs/equations.md). */
 #include "dead_reckoning.h"
 
+#include <limits.h>
 #include <stddef.h>
 
 #include "dr_fixed.h"
@@ -20,6 +21,20 @@
 #else
 #define DR_NOINLINE
 #define DR_INLINE
+#endif
+
+/* The fast step's roundings to nearest, ties to even, are written without data-dependent branches where int is
+ * wider than 16 bits (host CPUs, whose branch predictors miss such a branch about half the time: 64 -> 34 ns per
+ * step), and as compare-and-branch on 8- and 16-bit MCUs (a branch costs a cycle or two there, the branch-free
+ * form three more 32-bit additions: 1697 vs 1794 AVR cycles per step). Both give the same bits: the 8-bit test
+ * compares the AVR build with the host build, and the core's tests also run on a host build with
+ * DR_ROUND_BRANCHLESS=0. */
+#ifndef DR_ROUND_BRANCHLESS
+#if UINT_MAX > 0xFFFFu
+#define DR_ROUND_BRANCHLESS 1
+#else
+#define DR_ROUND_BRANCHLESS 0
+#endif
 #endif
 
 
@@ -372,26 +387,37 @@ static void dr_pos_add_q(dr_pos_t *pos, int32_t d, uint8_t q, uint8_t *saturated
     dr_pos_add_parts(pos, whole, rem << (uint8_t)(16u - q), saturated);
 }
 
-/* x / 2^2 and x / 2^7, rounded to nearest, ties to even. */
-static int32_t dr_shr_round2(int32_t x)
+/* x / 2^2, rounded to nearest, ties to even. */
+static DR_INLINE int32_t dr_shr_round2(int32_t x)
 {
+#if DR_ROUND_BRANCHLESS
+    /* adding 1 + (bit 2) carries into bit 2 exactly when the remainder is above a half, or a half and the
+     * quotient odd. |x| < 2^30. */
+    return (int32_t)((uint32_t)x + 1u + (((uint32_t)x >> 2) & 1u)) >> 2;
+#else
     int32_t q = x >> 2;
     uint8_t rem = (uint8_t)((uint32_t)x & 0x3u);
     if (rem > 2u || (rem == 2u && ((uint32_t)q & 1u) != 0u)) {
         ++q;
     }
     return q;
+#endif
 }
 
 /* x / 2^8, rounded to nearest, ties to even (a byte move). */
 static DR_INLINE int32_t dr_shr_round8(int32_t x)
 {
+#if DR_ROUND_BRANCHLESS
+    /* as dr_shr_round2: 0x7F + (bit 8) carries into bit 8 exactly for the values to round up. |x| < 2^31 - 2^8 */
+    return (int32_t)((uint32_t)x + 0x7Fu + (((uint32_t)x >> 8) & 1u)) >> 8;
+#else
     int32_t q = x >> 8;
     uint8_t rem = (uint8_t)((uint32_t)x & 0xFFu);
     if (rem > 0x80u || (rem == 0x80u && ((uint32_t)q & 1u) != 0u)) {
         ++q;
     }
     return q;
+#endif
 }
 
 /* The fast path's bounds: |dtheta| < pi/16 (chord-gain deficit < 1.6e-3) and |S_x| + |S_y| <= 255 for the
@@ -587,10 +613,15 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
             mag_hi32 = dr_eq6_sqrt_fast(cfg, a, (uint16_t)((dxd < 0) ? -dxd : dxd), &mag_lo16);
         }
     }
+    /* rounded to whole units, ties to even (as dr_shr_round8) */
+#if DR_ROUND_BRANCHLESS
+    dabs = mag_hi32 + (((uint32_t)mag_lo16 + 0x7FFFu + (mag_hi32 & 1u)) >> 16);
+#else
     dabs = mag_hi32;
     if (mag_lo16 > 0x8000u || (mag_lo16 == 0x8000u && (mag_hi32 & 1u) != 0u)) {
         ++dabs;
     }
+#endif
     if (dabs >= DR_FAST_DTHETA_MAX_BAM32) { /* after the rounding: 1 - k's q must stay below 2^16 */
         return dr_step_general(cfg, pose, left, right, report);
     }

@@ -16,6 +16,8 @@ add_library(dead_reckoning_cxx STATIC ${DR_CORE_SOURCES})
 set_source_files_properties(${DR_CORE_SOURCES} TARGET_DIRECTORY dead_reckoning_cxx PROPERTIES LANGUAGE CXX)
 target_include_directories(dead_reckoning_cxx PUBLIC ${PROJECT_SOURCE_DIR}/dead_reckoning)
 target_compile_options(dead_reckoning_cxx PRIVATE ${DR_CXX_WARNINGS} -Werror)
+# ... with the 8-bit MCUs' branching roundings (DR_ROUND_BRANCHLESS=0), so that both forms pass every core test.
+target_compile_definitions(dead_reckoning_cxx PRIVATE DR_ROUND_BRANCHLESS=0)
 add_executable(test_core_as_cxx test_core.cpp)
 target_include_directories(test_core_as_cxx PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/common)
 target_link_libraries(test_core_as_cxx PRIVATE dead_reckoning_cxx dr_oracle GTest::gtest_main)

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Fails if a file under DIR includes anything but the allowed standard headers and the core's own headers.
-set(allowed stdint.h stddef.h)
+set(allowed stdint.h stddef.h limits.h) # freestanding C99 headers only
 file(GLOB files ${DIR}/*.c ${DIR}/*.h)
 file(GLOB own RELATIVE ${DIR} ${DIR}/*.h)
 list(APPEND allowed ${own})
