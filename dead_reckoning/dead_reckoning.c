@@ -160,7 +160,7 @@ static DR_INLINE uint32_t dr_sqrt_norm_q30(uint32_t r_norm)
         /* sqrt is concave: -d2 = d1 - (t2 - t1) > 0 and < 2^13; f (1 - f) in Q16 is <= 2^14. */
         uint16_t neg_d2 = (uint16_t)(d1 - (dr_sqrt_q30[i + 2u] - t1));
         uint16_t g = (uint16_t)((dr_mul_u16_u16(f, (uint16_t)(0u - f)) + 0x8000u) >> 16);
-        v += (uint16_t)((uint16_t)((dr_mul_u16_u16(neg_d2, g) + 0x10000u) >> 16) >> 1);
+        v += (uint16_t)((uint16_t)((dr_mulu16(neg_d2, g) + 0x10000u) >> 16) >> 1);
     }
     return v;
 }
@@ -520,7 +520,7 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
 /* Eqs. 5-6's square-root branch for the fast step (1 <= a, b <= 511: c^2 < 2^19): the same arithmetic as in
  * dr_eq6_dtheta_bam48, so both paths give the same bits. Returns |dtheta| * 2^-16 (binary-angle units; the
  * 16 fraction bits in *lo16), or DR_FAST_DTHETA_MAX_BAM32 when |dtheta| >= pi/16. */
-static DR_NOINLINE uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b, uint16_t *lo16)
+static uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b, uint16_t *lo16)
 {
     int8_t n = 0; /* c^2 * 4^n in [2^24, 2^26): n = 3..12 */
     uint32_t m;
@@ -601,7 +601,7 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     if (a != 0u) {
         if (dxd == 0) {
             /* x_r = x_l: the difference is |y_r - y_l| exactly; times the 48-bit constant, three products. */
-            uint32_t p0 = dr_mul_u16_u16(a, cfg->rot48[0]);
+            uint32_t p0 = dr_mulu16(a, cfg->rot48[0]);
             uint32_t p1 = dr_mul_u16_u16(a, cfg->rot48[1]);
             uint32_t p2 = dr_mul_u16_u16(a, cfg->rot48[2]);
             if (p2 >= (DR_FAST_DTHETA_MAX_BAM32 >> 16)) {
