@@ -8,7 +8,6 @@
 #include "dr_fixed.h"
 #include "dr_tables.h"
 
-#define DR_BAM32_HALF_TURN 0x80000000u
 #define DR_BAM32_QUARTER_TURN 0x40000000u
 #define DR_Q30_ONE 0x40000000u
 

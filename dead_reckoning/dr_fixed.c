@@ -40,21 +40,6 @@ uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b)
     return (uint32_t)a * b;
 }
 
-int32_t dr_mul_s16_s16(int16_t a, int16_t b)
-{
-    return (int32_t)a * b;
-}
-
-int32_t dr_mul_u16_s16(uint16_t a, int16_t b)
-{
-    return (int32_t)a * b;
-}
-
-int32_t dr_mul_s32_s16(int32_t a, int16_t b)
-{
-    return a * (int32_t)b;
-}
-
 uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b)
 {
     int32_t wide = b;
@@ -173,17 +158,6 @@ dr_u64_t dr_u64_shr_round64(dr_u64_t v, uint8_t shift)
         q = dr_u64_add(q, one);
     }
     return q;
-}
-
-dr_u64_t dr_u64_shl(dr_u64_t v, uint8_t shift)
-{
-    dr_u64_t r;
-    if (shift == 0u) {
-        return v;
-    }
-    r.hi = (v.hi << shift) | (v.lo >> (uint8_t)(32u - shift));
-    r.lo = v.lo << shift;
-    return r;
 }
 
 uint32_t dr_u64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow)

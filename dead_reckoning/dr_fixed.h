@@ -26,11 +26,8 @@ typedef struct {
  * widened operands into a full 32 x 32 library multiply (__mulsi3), three times slower than
  * __umulhisi3; behind a call it keeps the 16-bit multiply (docs/benchmarks.md). */
 uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b);
-int32_t dr_mul_s16_s16(int16_t a, int16_t b);
-int32_t dr_mul_u16_s16(uint16_t a, int16_t b); /* |result| < 2^31 */
-/* a * b for a product that fits int32 (the caller's contract): avr-gcc's 32 x 16 __mulshisi3, not __mulsi3. */
-int32_t dr_mul_s32_s16(int32_t a, int16_t b);
-/* a * b modulo 2^32 (two's complement): for sums of products whose total fits although a term may not. */
+/* a * b modulo 2^32 (two's complement): for sums of products whose total fits although a term may not
+ * (avr-gcc's 32 x 16 __mulshisi3, not the 32 x 32 __mulsi3). */
 uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b);
 
 /* a * b, exact (unsigned 32 x 32 -> 64 from four 16 x 16 -> 32 products). */
@@ -59,8 +56,6 @@ uint32_t dr_u64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow);
 /* v / 2^shift rounded to nearest, ties to even, as a 64-bit value (v unsigned, 0 <= shift <= 63). */
 dr_u64_t dr_u64_shr_round64(dr_u64_t v, uint8_t shift);
 
-/* v * 2^shift (0 <= shift <= 31), modulo 2^64. */
-dr_u64_t dr_u64_shl(dr_u64_t v, uint8_t shift);
 
 /* -v modulo 2^64. */
 dr_u64_t dr_u64_neg(dr_u64_t v);
