@@ -268,16 +268,25 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
     return (dy_counts < 0) ? dr_u64_neg(mag) : mag;
 }
 
-/* A 48-bit binary angle (two's complement in a dr_u64_t) rounded to whole 2^-32 turn units. */
-static int32_t dr_bam48_to_bam32(dr_u64_t v)
+/* q + f / 2^16 rounded to a whole number (modulo 2^32), ties to even: branch-free or compare-and-branch as
+ * DR_ROUND_BRANCHLESS says (0x7FFF + (bit 0 of q) carries out of the fraction exactly for the values to round up). */
+static DR_INLINE uint32_t dr_round_frac16(uint32_t q, uint16_t f)
 {
-    /* |v| < 2^47: the floor is bits 16..47, the fraction bits 0..15; ties to even. */
-    uint32_t q = (v.hi << 16) | (v.lo >> 16);
-    uint16_t f = (uint16_t)(v.lo & 0xFFFFu);
+#if DR_ROUND_BRANCHLESS
+    return q + (((uint32_t)f + 0x7FFFu + (q & 1u)) >> 16);
+#else
     if (f > 0x8000u || (f == 0x8000u && (q & 1u) != 0u)) {
         ++q;
     }
-    return (int32_t)q;
+    return q;
+#endif
+}
+
+/* A 48-bit binary angle (two's complement in a dr_u64_t) rounded to whole 2^-32 turn units. */
+static int32_t dr_bam48_to_bam32(dr_u64_t v)
+{
+    /* |v| < 2^47: the floor is bits 16..47, the fraction bits 0..15. */
+    return (int32_t)dr_round_frac16((v.hi << 16) | (v.lo >> 16), (uint16_t)(v.lo & 0xFFFFu));
 }
 
 int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated)
@@ -296,6 +305,17 @@ static DR_INLINE uint32_t dr_sin_lerp_q24(uint16_t i, uint16_t f)
     return t0 + ((dr_mulu16((uint16_t)(dr_sin_q24[i + 1u] - t0), f) + 0x8000u) >> 16);
 }
 
+/* sin of a quadrant-local angle w (binary-angle units, w < 2^30), Q30: 512 intervals per quadrant, index = top
+ * 9 bits of the 30, fraction = the next 21, of which the product keeps 16 and the Q24 nodes 6 more bits:
+ * value = node * 2^6 + delta * f / 2^10. */
+static DR_INLINE int32_t dr_sin_quadrant_q30(uint32_t w)
+{
+    uint16_t i = (uint16_t)(w >> 21);
+    uint32_t t0 = dr_sin_q24[i];
+    return (int32_t)((t0 << 6) +
+                     ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), (uint16_t)((w >> 5) & 0xFFFFu)) + 0x200u) >> 10));
+}
+
 void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30)
 {
     uint8_t quadrant = (uint8_t)(angle_bam32 >> 30);
@@ -303,22 +323,8 @@ void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30)
     uint32_t wc = DR_BAM32_QUARTER_TURN - w;                /* its complement, (0, 2^30] */
     int32_t s;
     int32_t c;
-    /* 512 intervals per quadrant: index = top 9 bits of the 30, fraction = the next 21, of which the product
-     * keeps 16 and the Q24 nodes 6 more bits: value = node * 2^6 + delta * f / 2^10. */
-    {
-        uint16_t i = (uint16_t)(w >> 21);
-        uint32_t t0 = dr_sin_q24[i];
-        s = (int32_t)((t0 << 6) +
-                      ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), (uint16_t)((w >> 5) & 0xFFFFu)) + 0x200u) >> 10));
-    }
-    if (wc == DR_BAM32_QUARTER_TURN) {
-        c = (int32_t)DR_Q30_ONE;
-    } else {
-        uint16_t i = (uint16_t)(wc >> 21);
-        uint32_t t0 = dr_sin_q24[i];
-        c = (int32_t)((t0 << 6) +
-                      ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), (uint16_t)((wc >> 5) & 0xFFFFu)) + 0x200u) >> 10));
-    }
+    s = dr_sin_quadrant_q30(w);
+    c = (wc == DR_BAM32_QUARTER_TURN) ? (int32_t)DR_Q30_ONE : dr_sin_quadrant_q30(wc);
     switch (quadrant) {
     case 0u:
         *sin_q30 = s;
@@ -612,15 +618,7 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
             mag_hi32 = dr_eq6_sqrt_fast(cfg, a, (uint16_t)((dxd < 0) ? -dxd : dxd), &mag_lo16);
         }
     }
-    /* rounded to whole units, ties to even (as dr_shr_round8) */
-#if DR_ROUND_BRANCHLESS
-    dabs = mag_hi32 + (((uint32_t)mag_lo16 + 0x7FFFu + (mag_hi32 & 1u)) >> 16);
-#else
-    dabs = mag_hi32;
-    if (mag_lo16 > 0x8000u || (mag_lo16 == 0x8000u && (mag_hi32 & 1u) != 0u)) {
-        ++dabs;
-    }
-#endif
+    dabs = dr_round_frac16(mag_hi32, mag_lo16);
     if (dabs >= DR_FAST_DTHETA_MAX_BAM32) { /* after the rounding: 1 - k's q must stay below 2^16 */
         return dr_step_general(cfg, pose, left, right, report);
     }
