@@ -668,6 +668,12 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
     int32_t sum_y;
     int32_t dx_q14;
     int32_t dy_q14;
+    uint8_t ovf = 0u;
+    int32_t s_q30;
+    int32_t c_q30;
+    uint32_t k_q30;
+    int32_t ks_q30;
+    int32_t kc_q30;
     dr_step_status_t status;
 
     /* Eqs. 3-6: directions alpha, arc lengths l and the law of cosines give |dtheta| D as the length
@@ -681,27 +687,19 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
      * with m = (sum of readings) / 2; no atan, so no quadrant is lost. */
     psi = pose->heading_bam32 + (uint32_t)(dtheta >> 1) + ((pose->heading_frac_q16 >= 0x8000u) ? 1u : 0u);
 
-    {
-        /* General path (any reading up to the int16 limits, any rotation below half a turn): the same
-         * equations with 64-bit products built from 16 x 16 multiplies.
-         * Eqs. 7-15: each mouse's end point on its arc of radius r = l / dtheta is its reading turned by
-         * dtheta/2 and scaled by the chord gain k = sin(dtheta/2)/(dtheta/2); the centre's displacement
-         * is the mean of the two, i.e. k R(dtheta/2) (mean reading). Finite at dtheta = 0 (k = 1). */
-        uint8_t ovf = 0u;
-        int32_t s_q30;
-        int32_t c_q30;
-        uint32_t k_q30 = dr_chord_gain_q30(dtheta);
-        int32_t ks_q30;
-        int32_t kc_q30;
-        dr_sin_cos_q30(psi, &s_q30, &c_q30);
-        ks_q30 = dr_s64_shr_round(dr_mul_s32_u32(s_q30, k_q30), 30u, &ovf);
-        kc_q30 = dr_s64_shr_round(dr_mul_s32_u32(c_q30, k_q30), 30u, &ovf);
-        /* (Q30 * counts) = displacement * 2^31; to Q14: / 2^17. |result| <= 46341 * 2^14 < 2^30. */
-        dx_q14 = dr_s64_shr_round(dr_u64_sub(dr_mul_s32_s32(kc_q30, sum_x), dr_mul_s32_s32(ks_q30, sum_y)), 17u, &ovf);
-        dy_q14 = dr_s64_shr_round(dr_u64_add(dr_mul_s32_s32(ks_q30, sum_x), dr_mul_s32_s32(kc_q30, sum_y)), 17u, &ovf);
-        dr_pos_add_q(&pose->x, dx_q14, 14u, &pose_sat);
-        dr_pos_add_q(&pose->y, dy_q14, 14u, &pose_sat);
-    }
+    /* The same equations with 64-bit products built from 16 x 16 multiplies.
+     * Eqs. 7-15: each mouse's end point on its arc of radius r = l / dtheta is its reading turned by
+     * dtheta/2 and scaled by the chord gain k = sin(dtheta/2)/(dtheta/2); the centre's displacement
+     * is the mean of the two, i.e. k R(dtheta/2) (mean reading). Finite at dtheta = 0 (k = 1). */
+    k_q30 = dr_chord_gain_q30(dtheta);
+    dr_sin_cos_q30(psi, &s_q30, &c_q30);
+    ks_q30 = dr_s64_shr_round(dr_mul_s32_u32(s_q30, k_q30), 30u, &ovf);
+    kc_q30 = dr_s64_shr_round(dr_mul_s32_u32(c_q30, k_q30), 30u, &ovf);
+    /* (Q30 * counts) = displacement * 2^31; to Q14: / 2^17. |result| <= 46341 * 2^14 < 2^30. */
+    dx_q14 = dr_s64_shr_round(dr_u64_sub(dr_mul_s32_s32(kc_q30, sum_x), dr_mul_s32_s32(ks_q30, sum_y)), 17u, &ovf);
+    dy_q14 = dr_s64_shr_round(dr_u64_add(dr_mul_s32_s32(ks_q30, sum_x), dr_mul_s32_s32(kc_q30, sum_y)), 17u, &ovf);
+    dr_pos_add_q(&pose->x, dx_q14, 14u, &pose_sat);
+    dr_pos_add_q(&pose->y, dy_q14, 14u, &pose_sat);
     /* Eq. 18: theta += dtheta, in 48 bits; the binary angle wraps by itself (modulo one turn). */
     {
         uint32_t frac = (uint32_t)pose->heading_frac_q16 + (dtheta48.lo & 0xFFFFu);
