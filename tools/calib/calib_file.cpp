@@ -9,6 +9,7 @@
 
 #include "errors.hpp"
 #include "trace.hpp"
+#include "output_file.hpp"
 
 namespace drcal {
 
@@ -163,16 +164,9 @@ void write_calibration(std::FILE* out, const Calibration& c) {
 }
 
 void write_calibration_file(const std::string& path, const Calibration& c) {
-    if (path == "-") {
-        write_calibration(stdout, c);
-        std::fflush(stdout);
-        return;
-    }
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (f == nullptr) throw InputError(path + ": cannot open for writing");
-    write_calibration(f, c);
-    const bool bad = std::ferror(f) != 0;
-    if (std::fclose(f) != 0 || bad) throw InputError(path + ": write failed");
+    drtool::OutputFile out(path);
+    write_calibration(out.get(), c);
+    out.close();
 }
 
 dr_cal_params_t to_core_params(const Calibration& c) {
@@ -252,15 +246,9 @@ void write_header(std::FILE* out, const Calibration& c, const std::string& guard
 }
 
 void write_header_file(const std::string& path, const Calibration& c) {
-    std::FILE* f = path == "-" ? stdout : std::fopen(path.c_str(), "wb");
-    if (f == nullptr) throw InputError(path + ": cannot open for writing");
-    write_header(f, c);
-    const bool bad = std::ferror(f) != 0;
-    if (f == stdout) {
-        std::fflush(f);
-    } else if (std::fclose(f) != 0 || bad) {
-        throw InputError(path + ": write failed");
-    }
+    drtool::OutputFile out(path);
+    write_header(out.get(), c);
+    out.close();
 }
 
 }  // namespace drcal

@@ -11,6 +11,7 @@
 #include "metrics.hpp"
 #include "run.hpp"
 #include "subcommand.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -109,11 +110,7 @@ ExitCode run_eval(const EvalOptions& o) {
     } else {
         throw UsageError("--format must be text or json");
     }
-    std::FILE* f = o.output == "-" ? stdout : std::fopen(o.output.c_str(), "wb");
-    if (f == nullptr) throw InputError(o.output + ": cannot open for writing");
-    const bool ok = std::fputs(text.c_str(), f) >= 0 && std::fflush(f) == 0;
-    if (f != stdout && std::fclose(f) != 0) throw InputError(o.output + ": write failed");
-    if (!ok) throw InputError(o.output + ": write failed");
+    write_text_file(o.output, text);
     return ExitCode::kOk;
 }
 

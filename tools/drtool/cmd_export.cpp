@@ -10,6 +10,7 @@
 #include "run.hpp"
 #include "subcommand.hpp"
 #include "units.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -50,8 +51,8 @@ ExitCode run_export(const ExportOptions& o) {
         for (std::size_t i = 0; i < s->size(); ++i) t_s.push_back(static_cast<double>(i + 1) / *o.sample_hz);
     }
 
-    std::FILE* f = o.output == "-" ? stdout : std::fopen(o.output.c_str(), "wb");
-    if (f == nullptr) throw InputError(o.output + ": cannot open for writing");
+    OutputFile out(o.output);
+    std::FILE* const f = out.get();
     if (o.format == "tum") {
         if (t_s.empty())
             throw InputError(run.name + ": no time (no t_us column, no '# sample_hz=' metadata): give --sample-hz N");
@@ -76,9 +77,7 @@ ExitCode run_export(const ExportOptions& o) {
             std::fprintf(f, "%.6f,%.6f,%.7f\n", s->x_counts[i] * k, s->y_counts[i] * k, s->theta_deg[i]);
         }
     }
-    const bool ok = std::fflush(f) == 0 && std::ferror(f) == 0;
-    if (f != stdout && std::fclose(f) != 0) throw InputError(o.output + ": write failed");
-    if (!ok) throw InputError(o.output + ": write failed");
+    out.close();
     return ExitCode::kOk;
 }
 

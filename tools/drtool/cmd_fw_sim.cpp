@@ -3,7 +3,6 @@
 // LCD as it changes, writes the serial log, the trajectory and its SVG.
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -17,6 +16,7 @@
 
 extern "C" {
 #include "hal_buttons.h"
+#include "output_file.hpp"
 }
 
 namespace drtool {
@@ -50,17 +50,6 @@ Unplug parse_unplug(const std::string& s) {
         u.t0_s < 0 || u.t1_s <= u.t0_s)
         throw UsageError("--unplug wants PORT:T0:T1 (port 0 = left, 1 = right; seconds, T1 > T0): '" + s + "'");
     return u;
-}
-
-void write_file(const std::string& path, const std::string& text) {
-    if (path == "-") {
-        std::cout << text;
-        return;
-    }
-    std::ofstream f(path, std::ios::binary);
-    if (!f) throw InputError(path + ": cannot open for writing");
-    f << text;
-    if (!f) throw InputError(path + ": write failed");
 }
 
 // The on-board pose of each log line (board_x_q8, board_y_q8, heading), for the plot.
@@ -144,15 +133,15 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
                     pts.back().y_in, pts.back().theta_deg, std::hypot(ex, ey),
                     w.robot().distance_in() > 0 ? 100.0 * std::hypot(ex, ey) / w.robot().distance_in() : 0.0);
     }
-    if (!o.log_path.empty()) write_file(o.log_path, w.serial_log());
-    if (!o.trace_path.empty()) write_file(o.trace_path, w.serial_log_with_truth());
+    if (!o.log_path.empty()) write_text_file(o.log_path, w.serial_log());
+    if (!o.trace_path.empty()) write_text_file(o.trace_path, w.serial_log_with_truth());
     if (!o.traj_path.empty()) {
         std::ostringstream t;
         t << "t_us,true_x_in,true_y_in,true_theta_deg,distance_in\n";
         for (const auto& s : w.truth())
             t << s.t_us << ',' << s.pose.x_in << ',' << s.pose.y_in << ',' << s.pose.theta_rad * 180.0 / drsim::kPi << ','
               << s.distance_in << '\n';
-        write_file(o.traj_path, t.str());
+        write_text_file(o.traj_path, t.str());
     }
     if (!o.svg_path.empty()) {
         drreport::PlotLine tl, bl;
@@ -178,7 +167,7 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
         spec.y_label = "y (in)";
         spec.unit = "in";
         spec.heading_every = 100;
-        write_file(o.svg_path, drreport::render_svg({tl, bl}, spec));
+        write_text_file(o.svg_path, drreport::render_svg({tl, bl}, spec));
         std::printf("SVG: %s\n", o.svg_path.c_str());
     }
     return ExitCode::kOk;

@@ -11,6 +11,7 @@
 #include "run.hpp"
 #include "subcommand.hpp"
 #include "svg.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -116,11 +117,7 @@ ExitCode run_plot(const PlotOptions& o) {
         }
     }
     const std::string svg = drreport::render_svg(lines, spec);
-    std::FILE* f = o.output == "-" ? stdout : std::fopen(o.output.c_str(), "wb");
-    if (f == nullptr) throw InputError(o.output + ": cannot open for writing");
-    const bool ok = std::fwrite(svg.data(), 1, svg.size(), f) == svg.size() && std::fflush(f) == 0;
-    if (f != stdout && std::fclose(f) != 0) throw InputError(o.output + ": write failed");
-    if (!ok) throw InputError(o.output + ": write failed");
+    write_text_file(o.output, svg);
     return ExitCode::kOk;
 }
 

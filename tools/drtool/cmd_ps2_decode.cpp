@@ -10,6 +10,7 @@
 
 #include "ps2_capture.hpp"
 #include "subcommand.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -25,37 +26,6 @@ struct Ps2DecodeOptions {
     bool quiet = false;
 };
 
-class OutFile {
-  public:
-    explicit OutFile(const std::string& path) : path_(path) {
-        if (path == "-") {
-            f_ = stdout;
-        } else {
-            f_ = std::fopen(path.c_str(), "wb");
-            if (f_ == nullptr) throw InputError(path + ": cannot open for writing");
-            owned_ = true;
-        }
-    }
-    ~OutFile() {
-        if (owned_) std::fclose(f_);
-    }
-    OutFile(const OutFile&) = delete;
-    OutFile& operator=(const OutFile&) = delete;
-    std::FILE* get() { return f_; }
-    void close() {
-        if (std::fflush(f_) != 0) throw InputError(path_ + ": write failed");
-        if (owned_) {
-            owned_ = false;
-            if (std::fclose(f_) != 0) throw InputError(path_ + ": write failed");
-        }
-    }
-
-  private:
-    std::string path_;
-    std::FILE* f_ = nullptr;
-    bool owned_ = false;
-};
-
 ExitCode run_ps2_decode(const Ps2DecodeOptions& o) {
     ps2sim::CaptureOptions co;
     co.clock_name = o.clock;
@@ -64,7 +34,7 @@ ExitCode run_ps2_decode(const Ps2DecodeOptions& o) {
     ps2sim::CaptureResult r = ps2sim::decode_capture_file(o.capture, co);
 
     {
-        OutFile out(o.output);
+        OutputFile out(o.output);
         std::fprintf(out.get(), "time_us,dir,byte,parity_ok,ack,error\n");
         for (const auto& f : r.frames) {
             bool has_byte = f.error == PS2_SNIFF_OK || f.error == PS2_SNIFF_E_STOP || f.error == PS2_SNIFF_E_HOST_STOP;
@@ -76,7 +46,7 @@ ExitCode run_ps2_decode(const Ps2DecodeOptions& o) {
         out.close();
     }
     if (!o.packets.empty()) {
-        OutFile out(o.packets);
+        OutputFile out(o.packets);
         std::fprintf(out.get(), "t_us,b0,b1,b2,b3,left,right,middle,dx,dy,dz,x_ovf,y_ovf,cum_x,cum_y\n");
         for (const auto& p : r.packets) {
             char b3[4] = "";

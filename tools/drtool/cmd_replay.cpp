@@ -15,6 +15,7 @@
 #include "trace.hpp"
 #include "trace_prefetch.hpp"
 #include "units.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -29,38 +30,6 @@ struct ReplayOptions {
     bool check_board = false;
     bool quiet = false;
     std::string calib;
-};
-
-// Writes CSV to a file or stdout with a large buffer (the output can be as long as the input).
-class CsvOut {
-  public:
-    explicit CsvOut(const std::string& path) {
-        if (path == "-") {
-            f_ = stdout;
-        } else {
-            f_ = std::fopen(path.c_str(), "wb");
-            if (f_ == nullptr) throw InputError(path + ": cannot open for writing");
-            owned_ = true;
-        }
-        std::setvbuf(f_, nullptr, _IOFBF, 1 << 16);
-    }
-    ~CsvOut() {
-        if (owned_) std::fclose(f_);
-    }
-    CsvOut(const CsvOut&) = delete;
-    CsvOut& operator=(const CsvOut&) = delete;
-    std::FILE* get() { return f_; }
-    void close_checked(const std::string& path) {
-        if (std::fflush(f_) != 0) throw InputError(path + ": write failed");
-        if (owned_) {
-            owned_ = false;
-            if (std::fclose(f_) != 0) throw InputError(path + ": write failed");
-        }
-    }
-
-  private:
-    std::FILE* f_ = nullptr;
-    bool owned_ = false;
 };
 
 ExitCode run_replay(const ReplayOptions& o) {
@@ -93,8 +62,8 @@ ExitCode run_replay(const ReplayOptions& o) {
         settings.calib = identity_calibration(settings.baseline_counts, *settings.cpi);
     }
 
-    std::unique_ptr<CsvOut> out;
-    if (!o.output.empty()) out = std::make_unique<CsvOut>(o.output);
+    std::unique_ptr<OutputFile> out;  // a large buffer: the output can be as long as the input
+    if (!o.output.empty()) out = std::make_unique<OutputFile>(o.output, std::size_t{1} << 16);
     Replayer replayer(settings, reader.extra_columns());
     if (out) replayer.write_header(out->get());
 
@@ -116,13 +85,13 @@ ExitCode run_replay(const ReplayOptions& o) {
     } catch (const InputError&) {
         // Nothing measured is lost: the rows before the bad one are written, and the summary printed.
         replayer.finish(&reader, out ? out->get() : nullptr);
-        if (out) out->close_checked(o.output);
+        if (out) out->close();
         if (!o.quiet) std::cout << replayer.summary(reader) << " (stopped at a bad row)\n";
         throw;
     }
     progress.finish();
     replayer.finish(&reader, out ? out->get() : nullptr);
-    if (out) out->close_checked(o.output);
+    if (out) out->close();
     if (!o.quiet) std::cout << replayer.summary(reader) << '\n';
     if (o.check_board && replayer.board_mismatches() > 0) {
         std::cerr << "drtool: error: " << replayer.board_mismatch_text() << '\n';

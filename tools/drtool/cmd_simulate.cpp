@@ -13,6 +13,7 @@
 #include "drsim.hpp"
 #include "subcommand.hpp"
 #include "trace.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -131,18 +132,13 @@ ExitCode run_simulate(const SimulateOptions& o) {
     ts.tail_s = o.tail_s;
     ts.source_comment = "drtool simulate, " + what;
 
-    std::FILE* f = stdout;
     const bool to_stdout = o.output == "-";
-    if (!to_stdout) {
-        f = std::fopen(o.output.c_str(), "wb");
-        if (f == nullptr) throw InputError(o.output + ": cannot open for writing");
-    }
+    OutputFile out(o.output);
+    std::FILE* const f = out.get();
     Progress progress("simulate");
     const drsim::TraceSummary s = drsim::write_trace(*source, *robot, ts, f, progress_cb, &progress);
     progress.finish();
-    const bool write_failed = std::fflush(f) != 0 || std::ferror(f) != 0;
-    if (!to_stdout && std::fclose(f) != 0) throw InputError(o.output + ": write failed");
-    if (write_failed) throw InputError(o.output + ": write failed");
+    out.close();
     if (!o.quiet) {
         std::FILE* msg = to_stdout ? stderr : stdout;
         std::fprintf(msg,

@@ -13,6 +13,7 @@
 #include "subcommand.hpp"
 #include "table.hpp"
 #include "trace.hpp"
+#include "output_file.hpp"
 
 namespace drtool {
 
@@ -137,11 +138,7 @@ ExitCode run_stats(const StatsOptions& o) {
         }
     }
     const std::string out = o.format == "json" ? j.text() : text;
-    std::FILE* f = o.output == "-" ? stdout : std::fopen(o.output.c_str(), "wb");
-    if (f == nullptr) throw InputError(o.output + ": cannot open for writing");
-    const bool ok = std::fputs(out.c_str(), f) >= 0 && std::fflush(f) == 0;
-    if (f != stdout && std::fclose(f) != 0) throw InputError(o.output + ": write failed");
-    if (!ok) throw InputError(o.output + ": write failed");
+    write_text_file(o.output, out);
     return ExitCode::kOk;
 }
 
