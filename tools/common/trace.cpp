@@ -130,31 +130,35 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes) : src
                      "the columns left_dx,left_dy,right_dx,right_dy");
 }
 
-void TraceReader::parse_comment(std::string_view line) {
-    std::string_view body = trim(line.substr(1));
+bool split_metadata(std::string_view comment, std::string_view& key, std::string_view& value) {
+    std::string_view body = trim(comment.substr(1));
     std::size_t eq = body.find('=');
-    if (eq == std::string_view::npos || eq == 0) return;  // a plain comment
-    std::string_view key = trim(body.substr(0, eq));
-    if (key.find(' ') != std::string_view::npos) return;  // prose containing '=' is a comment too
-    std::string_view value = trim(body.substr(eq + 1));
-    meta_.values[std::string(key)] = std::string(value);
-    const unsigned long ln = src_.line_number();
+    if (eq == std::string_view::npos || eq == 0) return false;  // a plain comment
+    key = trim(body.substr(0, eq));
+    if (key.find(' ') != std::string_view::npos) return false;  // prose containing '=' is a comment too
+    value = trim(body.substr(eq + 1));
+    return true;
+}
+
+void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
+                    unsigned long line, std::string_view text) {
+    meta.values[std::string(key)] = std::string(value);
     if (key == "baseline_counts") {
         long long d = 0;
         if (!parse_i64(value, d) || d < 1 || d > 65535)
-            throw InputError(where(src_.name(), ln, "baseline_counts must be an integer in 1..65535", std::string(line)));
-        meta_.baseline_counts = static_cast<std::uint16_t>(d);
-    } else if (key == "cpi") {
+            throw InputError(where(file, line, "baseline_counts must be an integer in 1..65535", std::string(text)));
+        meta.baseline_counts = static_cast<std::uint16_t>(d);
+    } else if (key == "cpi" || key == "sample_hz") {
         double c = 0;
         if (!parse_double(value, c) || c <= 0)
-            throw InputError(where(src_.name(), ln, "cpi must be a positive number", std::string(line)));
-        meta_.cpi = c;
-    } else if (key == "sample_hz") {
-        double h = 0;
-        if (!parse_double(value, h) || h <= 0)
-            throw InputError(where(src_.name(), ln, "sample_hz must be a positive number", std::string(line)));
-        meta_.sample_hz = h;
+            throw InputError(where(file, line, std::string(key) + " must be a positive number", std::string(text)));
+        (key == "cpi" ? meta.cpi : meta.sample_hz) = c;
     }
+}
+
+void TraceReader::parse_comment(std::string_view line) {
+    std::string_view key, value;
+    if (split_metadata(line, key, value)) apply_metadata(meta_, key, value, src_.name(), src_.line_number(), line);
 }
 
 void TraceReader::parse_header(std::string_view line) {

@@ -82,6 +82,15 @@ inline std::string_view trim(std::string_view s) {
     return s;
 }
 
+// A '# key=value' metadata line (trimmed, starting with '#'): its key and value, trimmed. False for a plain
+// comment: no '=', an empty key, or a key with a blank in it (prose that contains '=').
+bool split_metadata(std::string_view comment, std::string_view& key, std::string_view& value);
+
+// Records one metadata entry in meta (meta.values, and the typed field of a known key after checking it).
+// Throws InputError "file:line: reason: 'text'" for a bad baseline_counts, cpi or sample_hz.
+void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
+                    unsigned long line, std::string_view text);
+
 // Parses an integer / a number; false if s is not entirely one.
 inline bool parse_i64(std::string_view s, long long& out) {
     if (!s.empty() && s.front() == '+') s.remove_prefix(1);

@@ -151,23 +151,8 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         if (v.empty()) continue;
         if (v.front() == '#') {
             // Metadata, with the trace reader's validation of the known keys.
-            std::string_view body = drtool::trim(v.substr(1));
-            std::size_t eq = body.find('=');
-            if (eq == std::string_view::npos || eq == 0) continue;
-            std::string_view key = drtool::trim(body.substr(0, eq));
-            if (key.find(' ') != std::string_view::npos) continue;
-            std::string_view value = drtool::trim(body.substr(eq + 1));
-            double d = 0.0;
-            if (key == "baseline_counts") {
-                long long n = 0;
-                if (!drtool::parse_i64(value, n) || n < 1 || n > 65535)
-                    throw InputError(where(run.name, src.line_number(), "baseline_counts must be an integer in 1..65535", std::string(v)));
-                meta.baseline_counts = static_cast<std::uint16_t>(n);
-            } else if (key == "cpi" || key == "sample_hz") {
-                if (!drtool::parse_double(value, d) || d <= 0.0)
-                    throw InputError(where(run.name, src.line_number(), std::string(key) + " must be a positive number", std::string(v)));
-                (key == "cpi" ? meta.cpi : meta.sample_hz) = d;
-            }
+            std::string_view key, value;
+            if (drtool::split_metadata(v, key, value)) drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
             continue;
         }
         drtool::split_csv(v, f);

@@ -81,14 +81,10 @@ inline CsvTable read_csv_table(const std::string& path, const std::string& what,
         std::string_view v = drtool::trim(line);
         if (v.empty()) continue;
         if (v.front() == '#') {
-            std::string_view body = drtool::trim(v.substr(1));
-            std::size_t eq = body.find('=');
-            if (eq != std::string_view::npos && eq > 0) {
-                std::string_view key = drtool::trim(body.substr(0, eq));
-                if (key.find(' ') == std::string_view::npos) {
-                    t.meta[std::string(key)] = std::string(drtool::trim(body.substr(eq + 1)));
-                    t.meta_line[std::string(key)] = src.line_number();
-                }
+            std::string_view key, value;
+            if (drtool::split_metadata(v, key, value)) {
+                t.meta[std::string(key)] = std::string(value);
+                t.meta_line[std::string(key)] = src.line_number();
             }
             continue;
         }
