@@ -294,17 +294,6 @@ int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t d
     return dr_bam48_to_bam32(dr_eq6_dtheta_bam48(cfg, dx_counts, dy_counts, saturated));
 }
 
-/* sin of quadrant-local angle (i + f / 2^16) * (pi/2) / 512, Q24, by linear interpolation in dr_sin_q24
- * (i <= 512, f = 0 when i = 512). Consecutive entries differ by < 2^16: one 16 x 16 product. */
-static DR_INLINE uint32_t dr_sin_lerp_q24(uint16_t i, uint16_t f)
-{
-    uint32_t t0 = dr_sin_q24[i];
-    if (f == 0u) {
-        return t0;
-    }
-    return t0 + ((dr_mulu16((uint16_t)(dr_sin_q24[i + 1u] - t0), f) + 0x8000u) >> 16);
-}
-
 /* sin of a quadrant-local angle w (binary-angle units, w < 2^30), Q30: 512 intervals per quadrant, index = top
  * 9 bits of the 30, fraction = the next 21, of which the product keeps 16 and the Q24 nodes 6 more bits:
  * value = node * 2^6 + delta * f / 2^10. */
@@ -454,11 +443,14 @@ static DR_INLINE uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
 }
 
 /* k * t for a quadrant-local sin or cos t (Q24, 0 <= t <= 2^24) and 1 - k in Q25: t - t (1 - k), rounded to
- * Q23. The correction (< 1.6e-3 t) needs only t's top 16 bits (t = 2^24 is taken as 0xFFFF / 2^16, 2e-8 off). */
+ * Q23. The correction (< 1.6e-3 t) needs only t's top 16 bits: t truncated to them (a byte move; t = 2^24 is
+ * taken as 0xFFFF / 2^16), half a unit of them added back through + (1 - k) / 2, so that the correction is off
+ * by < (1 - k) 2^-17 (< 1.3e-8) either way, not always low. */
 static DR_INLINE uint32_t dr_gain_q23(uint32_t t_q24, uint16_t omk_q25)
 {
-    uint16_t t_q16 = (t_q24 >= 0xFFFF80u) ? 0xFFFFu : (uint16_t)((t_q24 + 0x80u) >> 8);
-    uint16_t corr_q24 = (uint16_t)((uint16_t)((dr_mulu16(t_q16, omk_q25) + 0x10000u) >> 16) >> 1);
+    uint16_t t_q16 = ((uint8_t)(t_q24 >> 24) != 0u) ? 0xFFFFu : (uint16_t)(t_q24 >> 8);
+    uint16_t corr_q24 =
+        (uint16_t)((uint16_t)((dr_mulu16(t_q16, omk_q25) + (uint32_t)(omk_q25 >> 1) + 0x10000u) >> 16) >> 1);
     return (t_q24 - corr_q24 + 1u) >> 1; /* an intermediate: to nearest, ties up */
 }
 
@@ -481,15 +473,20 @@ static DR_INLINE void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *satu
 static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam32, int16_t sum_x, int16_t sum_y,
                                      int32_t *dx_q16, int32_t *dy_q16)
 {
-    /* psi rounded to 2^-27 turn: bits 31-30 the quadrant, then 9 index bits and 16 fraction bits (one shift). */
+    /* psi rounded to 2^-27 turn: bits 31-30 the quadrant, then 9 index bits and 16 fraction bits (from its
+     * words and bytes by short shifts: no 32-bit shift loop). */
     uint32_t v = psi_bam32 + 16u;
-    uint32_t w = v >> 5;
     uint8_t top = (uint8_t)(v >> 24);
-    uint16_t i = (uint16_t)((uint16_t)(w >> 16) & 0x1FFu);
-    uint16_t f = (uint16_t)(w & 0xFFFFu);
-    /* Eqs. 16-17 (the rotation by the heading): sin and cos within the quadrant, cos = sin of the complement. */
-    uint32_t s_q24 = dr_sin_lerp_q24(i, f);
-    uint32_t c_q24 = (f == 0u) ? dr_sin_lerp_q24((uint16_t)(512u - i), 0u) : dr_sin_lerp_q24((uint16_t)(511u - i), (uint16_t)(0u - f));
+    uint16_t i = (uint16_t)((uint16_t)((uint16_t)(v >> 16) >> 5) & 0x1FFu);
+    uint16_t f = (uint16_t)((uint16_t)((uint16_t)(v >> 8) << 3) | (uint8_t)((uint8_t)v >> 5));
+    /* Eqs. 16-17 (the rotation by the heading): sin and cos within the quadrant, Q24, by linear interpolation in
+     * dr_sin_q24 (513 nodes per quadrant: i + 1 <= 512); cos is the sine of the complement, interpolated in the
+     * same interval from its other end (no special case for f = 0). Consecutive nodes differ by < 2^16: one
+     * 16 x 16 product each. */
+    const uint32_t *ps = &dr_sin_q24[i];
+    const uint32_t *pc = &dr_sin_q24[511u - i];
+    uint32_t s_q24 = ps[0] + ((dr_mulu16((uint16_t)(ps[1] - ps[0]), f) + 0x8000u) >> 16);
+    uint32_t c_q24 = pc[1] - ((dr_mulu16((uint16_t)(pc[1] - pc[0]), f) + 0x8000u) >> 16);
     /* Eqs. 7-15: the chord gain k folded into sin and cos. */
     uint16_t omk_q25 = dr_chord_deficit_q25(dtheta_abs_bam32);
     uint32_t ks = dr_gain_q23(s_q24, omk_q25);
@@ -625,9 +622,6 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     dtheta = (dyd < 0) ? -(int32_t)dabs : (int32_t)dabs;
     /* Eqs. 16-17: the displacement turned by psi = theta + dtheta / 2. */
     psi = pose->heading_bam32 + (uint32_t)(dtheta >> 1) + ((pose->heading_frac_q16 >= 0x8000u) ? 1u : 0u);
-    dr_displacement_fast_q16(psi, dabs, sum_x, sum_y, &dx_q16, &dy_q16);
-    dr_pos_add_q16(&pose->x, dx_q16, &pose_sat);
-    dr_pos_add_q16(&pose->y, dy_q16, &pose_sat);
     /* Eq. 18: theta += dtheta in 48 bits (wraps by itself). */
     if (dyd < 0) {
         uint16_t f = pose->heading_frac_q16;
@@ -638,10 +632,15 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
         pose->heading_frac_q16 = f;
         pose->heading_bam32 += mag_hi32 + ((f < mag_lo16) ? 1u : 0u);
     }
-    pose_sat = (uint8_t)(pose_sat ? (unsigned)DR_STEP_POSE_SATURATED : 0u);
     if (report != NULL) {
         report->dtheta_bam32 = dtheta;
         report->residual_x_counts = dxd;
+    }
+    dr_displacement_fast_q16(psi, dabs, sum_x, sum_y, &dx_q16, &dy_q16);
+    dr_pos_add_q16(&pose->x, dx_q16, &pose_sat);
+    dr_pos_add_q16(&pose->y, dy_q16, &pose_sat);
+    pose_sat = (uint8_t)(pose_sat ? (unsigned)DR_STEP_POSE_SATURATED : 0u);
+    if (report != NULL) {
         report->dx_world_q14 = dr_shr_round2(dx_q16);
         report->dy_world_q14 = dr_shr_round2(dy_q16);
         report->status = pose_sat;
