@@ -299,17 +299,10 @@ void fw_app_step(fw_app_t *app, uint32_t now_us)
 
 uint8_t fw_app_busy(const fw_app_t *app)
 {
-    uint8_t p;
-    if (app->header_pending != 0u || app->process_pending != 0u || fw_log_pending(&app->log) != 0u || fw_lcd_status(&app->lcd) != FW_LCD_IDLE ||
-        ps2_driver_sample_ready(&app->ps2) == 0u) {
-        return 1u;
-    }
-    for (p = 0u; p < PS2_PORTS; ++p) {
-        if (ps2_driver_port_status(&app->ps2, p) == PS2_PORT_INITIALISING || app->ps2.port[p].head != app->ps2.port[p].tail) {
-            return 1u;
-        }
-    }
-    return 0u;
+    return (uint8_t)((app->header_pending != 0u || app->process_pending != 0u || fw_log_pending(&app->log) != 0u ||
+                      fw_lcd_status(&app->lcd) != FW_LCD_IDLE || ps2_driver_idle(&app->ps2) == 0u)
+                         ? 1u
+                         : 0u);
 }
 
 uint32_t fw_app_next_deadline_us(const fw_app_t *app, uint32_t now_us)

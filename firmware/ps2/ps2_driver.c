@@ -219,6 +219,20 @@ uint8_t ps2_driver_sample_ready(const ps2_driver_t *d)
     return 1u;
 }
 
+uint8_t ps2_driver_idle(const ps2_driver_t *d)
+{
+    uint8_t i;
+    if (ps2_driver_sample_ready(d) == 0u) {
+        return 0u;
+    }
+    for (i = 0u; i < PS2_PORTS; i++) {
+        if (ps2_driver_port_status(d, i) == PS2_PORT_INITIALISING || d->port[i].head != d->port[i].tail) {
+            return 0u;
+        }
+    }
+    return 1u;
+}
+
 ps2_port_status_t ps2_driver_port_status(const ps2_driver_t *d, uint8_t port)
 {
     const ps2_mouse_t *m = &d->port[port < PS2_PORTS ? port : 0u].mouse;

@@ -97,6 +97,9 @@ void ps2_driver_poll(ps2_driver_t *d, uint32_t now_us);
 ps2_sample_start_t ps2_driver_start_sample(ps2_driver_t *d, uint32_t now_us);
 /* Nonzero when no poll is in flight on either port. */
 uint8_t ps2_driver_sample_ready(const ps2_driver_t *d);
+/* Nonzero when the driver has nothing to do right away: no poll in flight, no port initialising and no
+ * frame from the ISR waiting in a ring for ps2_driver_poll(). Its work then waits only for a timer. */
+uint8_t ps2_driver_idle(const ps2_driver_t *d);
 /* Both ports' counts since the previous take, cleared. A port is flagged PS2_LOST_NOT_READY when its
  * poll is still in flight (the reply lands in the next interval, which is flagged too) or when no poll
  * was started since the previous take (its counts are still in the mouse). */

@@ -370,3 +370,32 @@ TEST(Ps2Driver, EightMillisecondMainLoopPassesStillInitAndSample) {
     b.run_for(3000000);
     EXPECT_EQ(b.samples.back().s.port[1].status, PS2_PORT_OK);
 }
+
+// ps2_driver_idle(): what fw_app_busy() asks before the host world jumps to the next deadline.
+TEST(Ps2Driver, IdleOnlyWhenNoPollNoInitAndNoFrameIsWaiting) {
+    Bench b;
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 0u) << "initialising";
+    ASSERT_TRUE(b.run_until_ready());
+    b.run_for(5000);
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 1u) << "ready, no poll";
+
+    ASSERT_EQ(ps2_driver_start_sample(&b.drv, static_cast<std::uint32_t>(b.t)), PS2_SAMPLE_STARTED);
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 0u) << "a poll in flight";
+    b.run_for(10000);
+    ASSERT_EQ(ps2_driver_sample_ready(&b.drv), 1u);
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 1u) << "the poll's reply taken";
+
+    // The mouse resets itself while the main loop does not run: AA 00 wait in the ISR's ring.
+    b.next_poll = ps2sim::Ps2MouseEmulator::kNever;
+    b.emu[0]->spontaneous_reset(2000);
+    b.run_for(10000);
+    ASSERT_EQ(ps2_driver_sample_ready(&b.drv), 1u);
+    EXPECT_NE(b.drv.port[0].head, b.drv.port[0].tail);
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 0u) << "frames waiting for ps2_driver_poll()";
+    b.next_poll = b.t;
+    b.run_for(1000);
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 0u) << "the reset seen: re-initialising";
+    ASSERT_TRUE(b.run_until_ready());
+    b.run_for(5000);
+    EXPECT_EQ(ps2_driver_idle(&b.drv), 1u);
+}
