@@ -113,6 +113,15 @@ static DR_INLINE uint32_t dr_mulu16(uint16_t a, uint16_t b)
     return (uint32_t)a * b;
 }
 
+/* a * b modulo 2^32 (two's complement), inline: for sums of products whose total fits although a term may not
+ * (avr-gcc calls its 32 x 16 __mulshisi3 directly, not the 32 x 32 __mulsi3). */
+static DR_INLINE uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b)
+{
+    int32_t wide = b;
+    uint32_t bits = (uint32_t)wide; /* b modulo 2^32 */
+    return a * bits;
+}
+
 /* r * 4^k in [2^24, 2^26) for 1 <= r < 2^26, adding k to *n: steps of 16, 8, 4 and 2 bits (word and byte moves,
  * then two short shifts). */
 static DR_INLINE uint32_t dr_norm_sq_up(uint32_t r, int8_t *n)
@@ -428,9 +437,10 @@ static DR_INLINE int32_t dr_shr_round8(int32_t x)
 #define DR_OMK_C4_FROM 2521u /* smallest q2h with q2h * DR_OMK_C2 >= 2^16 */
 static DR_INLINE uint16_t dr_chord_deficit_q25(uint32_t dtheta_abs_bam32)
 {
-    /* q = bits 11-26 of |dtheta| (< 2^27) from its top word and byte 1: short shifts, not an 11-step loop. */
-    uint16_t q = (uint16_t)((uint16_t)((uint16_t)(dtheta_abs_bam32 >> 16) << 5) |
-                            (uint16_t)((uint8_t)(dtheta_abs_bam32 >> 8) >> 3));
+    /* q = bits 11-26 of |dtheta| (< 2^27): bits 11-23 from bytes 1-2, bits 24-26 from byte 3 (short shifts of
+     * a word and of a byte, not an 11-step loop). */
+    uint16_t q = (uint16_t)((uint16_t)((uint16_t)(dtheta_abs_bam32 >> 8) >> 3) |
+                            (uint16_t)((uint16_t)(uint8_t)((uint8_t)(dtheta_abs_bam32 >> 24) << 5) << 8));
     uint16_t q2h = (uint16_t)(dr_mulu16(q, q) >> 16);
     uint16_t c = DR_OMK_C1;
     if (q2h == 0u) {
@@ -477,42 +487,51 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
      * words and bytes by short shifts: no 32-bit shift loop). */
     uint32_t v = psi_bam32 + 16u;
     uint8_t top = (uint8_t)(v >> 24);
-    uint16_t i = (uint16_t)((uint16_t)((uint16_t)(v >> 16) >> 5) & 0x1FFu);
-    uint16_t f = (uint16_t)((uint16_t)((uint16_t)(v >> 8) << 3) | (uint8_t)((uint8_t)v >> 5));
+    uint32_t v2 = v << 2; /* the quadrant out: index bits 31-23, fraction bits 22-7 */
+    uint16_t i = (uint16_t)((uint16_t)((uint16_t)(v2 >> 24) << 1) | (uint8_t)((uint8_t)(v2 >> 16) >> 7));
+    uint16_t f = (uint16_t)((uint16_t)((uint16_t)(v2 >> 8) << 1) | (uint8_t)((uint8_t)v2 >> 7));
+    const uint32_t *ps;
+    const uint32_t *pc;
+    uint32_t s_q24;
+    uint32_t c_q24;
+    uint16_t omk_q25;
+    uint32_t ks;
+    uint32_t kc;
+    uint32_t k1;
+    int32_t ax;
+    int32_t ay;
+    /* Quadrants 0-3 of psi: R(psi) = R(quadrant * pi/2) R(psi within it), and the two commute, so the quadrant's
+     * turn is applied to S, exactly, before the products: bit 30 turns S by pi/2, (x, y) -> (-y, x); bit 31 by
+     * pi. (|S_x| + |S_y| <= 255: no int16 overflow.) */
+    if ((top & 0x40u) != 0u) {
+        int16_t t = sum_x;
+        sum_x = (int16_t)-sum_y;
+        sum_y = t;
+    }
+    if ((top & 0x80u) != 0u) {
+        sum_x = (int16_t)-sum_x;
+        sum_y = (int16_t)-sum_y;
+    }
     /* Eqs. 16-17 (the rotation by the heading): sin and cos within the quadrant, Q24, by linear interpolation in
      * dr_sin_q24 (513 nodes per quadrant: i + 1 <= 512); cos is the sine of the complement, interpolated in the
      * same interval from its other end (no special case for f = 0). Consecutive nodes differ by < 2^16: one
      * 16 x 16 product each. */
-    const uint32_t *ps = &dr_sin_q24[i];
-    const uint32_t *pc = &dr_sin_q24[511u - i];
-    uint32_t s_q24 = ps[0] + ((dr_mulu16((uint16_t)(ps[1] - ps[0]), f) + 0x8000u) >> 16);
-    uint32_t c_q24 = pc[1] - ((dr_mulu16((uint16_t)(pc[1] - pc[0]), f) + 0x8000u) >> 16);
+    ps = &dr_sin_q24[i];
+    pc = &dr_sin_q24[511u - i];
+    s_q24 = ps[0] + ((dr_mulu16((uint16_t)(ps[1] - ps[0]), f) + 0x8000u) >> 16);
+    c_q24 = pc[1] - ((dr_mulu16((uint16_t)(pc[1] - pc[0]), f) + 0x8000u) >> 16);
     /* Eqs. 7-15: the chord gain k folded into sin and cos. */
-    uint16_t omk_q25 = dr_chord_deficit_q25(dtheta_abs_bam32);
-    uint32_t ks = dr_gain_q23(s_q24, omk_q25);
-    uint32_t kc = dr_gain_q23(c_q24, omk_q25);
-    /* Quadrant 0: dx = kc Sx - ks Sy, dy = ks Sx + kc Sy (Q23 * counts of S = 2 m: the displacement in Q24), as
-     * three products (k1 = (kc + ks) Sx, dx = k1 - ks (Sx + Sy), dy = k1 + kc (Sy - Sx)) modulo 2^32: k1 may
-     * wrap, dx and dy fit int32 (|.| <= 255 * 2^23). */
-    uint32_t k1 = dr_mul_u32_s16_wrap(kc + ks, sum_x);
-    int32_t ax = (int32_t)(k1 - dr_mul_u32_s16_wrap(ks, (int16_t)(sum_x + sum_y)));
-    int32_t ay = (int32_t)(k1 + dr_mul_u32_s16_wrap(kc, (int16_t)(sum_y - sum_x)));
-    int32_t dx_q24;
-    int32_t dy_q24;
-    /* Quadrants 0-3: (cos, sin) of psi = (c, s), (-s, c), (-c, -s), (s, -c); bit 30 swaps, bit 31 negates. */
-    if ((top & 0x40u) != 0u) {
-        dx_q24 = -ay;
-        dy_q24 = ax;
-    } else {
-        dx_q24 = ax;
-        dy_q24 = ay;
-    }
-    if ((top & 0x80u) != 0u) {
-        dx_q24 = -dx_q24;
-        dy_q24 = -dy_q24;
-    }
-    *dx_q16 = dr_shr_round8(dx_q24);
-    *dy_q16 = dr_shr_round8(dy_q24);
+    omk_q25 = dr_chord_deficit_q25(dtheta_abs_bam32);
+    ks = dr_gain_q23(s_q24, omk_q25);
+    kc = dr_gain_q23(c_q24, omk_q25);
+    /* Within the quadrant: dx = kc Sx - ks Sy, dy = ks Sx + kc Sy (Q23 * counts of S = 2 m: the displacement in
+     * Q24), as three products (k1 = (kc + ks) Sx, dx = k1 - ks (Sx + Sy), dy = k1 + kc (Sy - Sx)) modulo 2^32:
+     * k1 may wrap, dx and dy fit int32 (|.| <= 255 * 2^23). */
+    k1 = dr_mul_u32_s16_wrap(kc + ks, sum_x);
+    ax = (int32_t)(k1 - dr_mul_u32_s16_wrap(ks, (int16_t)(sum_x + sum_y)));
+    ay = (int32_t)(k1 + dr_mul_u32_s16_wrap(kc, (int16_t)(sum_y - sum_x)));
+    *dx_q16 = dr_shr_round8(ax);
+    *dy_q16 = dr_shr_round8(ay);
 }
 
 /* Readings the fast step takes: -255..256 counts (a PS/2 mouse reports -256..255 per packet), so that sums and
@@ -619,18 +638,21 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
     if (dabs >= DR_FAST_DTHETA_MAX_BAM32) { /* after the rounding: 1 - k's q must stay below 2^16 */
         return dr_step_general(cfg, pose, left, right, report);
     }
-    dtheta = (dyd < 0) ? -(int32_t)dabs : (int32_t)dabs;
-    /* Eqs. 16-17: the displacement turned by psi = theta + dtheta / 2. */
-    psi = pose->heading_bam32 + (uint32_t)(dtheta >> 1) + ((pose->heading_frac_q16 >= 0x8000u) ? 1u : 0u);
-    /* Eq. 18: theta += dtheta in 48 bits (wraps by itself). */
-    if (dyd < 0) {
+    /* Eq. 18: theta += dtheta in 48 bits (wraps by itself); psi = theta + dtheta / 2 for Eqs. 16-17. */
+    {
         uint16_t f = pose->heading_frac_q16;
-        pose->heading_frac_q16 = (uint16_t)(f - mag_lo16);
-        pose->heading_bam32 -= mag_hi32 + ((f < mag_lo16) ? 1u : 0u);
-    } else {
-        uint16_t f = (uint16_t)(pose->heading_frac_q16 + mag_lo16);
-        pose->heading_frac_q16 = f;
-        pose->heading_bam32 += mag_hi32 + ((f < mag_lo16) ? 1u : 0u);
+        uint32_t h = pose->heading_bam32;
+        if (dyd < 0) {
+            dtheta = -(int32_t)dabs;
+            pose->heading_frac_q16 = (uint16_t)(f - mag_lo16);
+            pose->heading_bam32 = h - (mag_hi32 + ((f < mag_lo16) ? 1u : 0u));
+        } else {
+            uint16_t g = (uint16_t)(f + mag_lo16);
+            dtheta = (int32_t)dabs;
+            pose->heading_frac_q16 = g;
+            pose->heading_bam32 = h + mag_hi32 + ((g < mag_lo16) ? 1u : 0u);
+        }
+        psi = h + (uint32_t)(dtheta >> 1) + ((f >= 0x8000u) ? 1u : 0u);
     }
     if (report != NULL) {
         report->dtheta_bam32 = dtheta;

@@ -40,13 +40,6 @@ uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b)
     return (uint32_t)a * b;
 }
 
-uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b)
-{
-    int32_t wide = b;
-    uint32_t bits = (uint32_t)wide; /* b modulo 2^32 */
-    return a * bits;
-}
-
 dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b)
 {
     dr_u64_t r;

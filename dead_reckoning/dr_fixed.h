@@ -26,9 +26,6 @@ typedef struct {
  * widened operands into a full 32 x 32 library multiply (__mulsi3), three times slower than
  * __umulhisi3; behind a call it keeps the 16-bit multiply (docs/benchmarks.md). */
 uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b);
-/* a * b modulo 2^32 (two's complement): for sums of products whose total fits although a term may not
- * (avr-gcc's 32 x 16 __mulshisi3, not the 32 x 32 __mulsi3). */
-uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b);
 
 /* a * b, exact (unsigned 32 x 32 -> 64 from four 16 x 16 -> 32 products). */
 dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b);
