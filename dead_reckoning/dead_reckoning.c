@@ -548,7 +548,9 @@ static uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b,
     uint32_t p;
     uint8_t shift;
     if (a <= DR_HYP_A_MAX && b <= DR_HYP_B_MAX) {
-        uint16_t k = (uint16_t)((uint16_t)((uint16_t)(b - 1u) << 6) | a); /* a small c^2: exact */
+        /* a small c^2: exact. k = (b - 1) * 64 + a, the product as a byte move and a 2-bit shift (avr-gcc -Os
+         * makes a 6-step loop of "<< 6"). */
+        uint16_t k = (uint16_t)((uint16_t)((uint16_t)((uint16_t)(b - 1u) << 8) >> 2) | a);
         m = dr_hyp_mant_q30[k];
         n = (int8_t)dr_hyp_exp[k];
     } else {
