@@ -244,23 +244,18 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
         } else {
             uint32_t a2 = dr_mul_u16_u16((uint16_t)a, (uint16_t)a); /* a, b <= 65535: 16 x 16 products */
             uint32_t r = a2 + dr_mul_u16_u16((uint16_t)b, (uint16_t)b);
+            n = 0;
             if (r < a2) {
-                /* c^2 >= 2^32: the 33-bit value / 4, then rounded down to [2^24, 2^26) (relative error < 2^-24:
-                 * only for |reading differences| > 8192 counts, far beyond a mouse's range per sample). */
-                r = (r >> 2) | DR_Q30_ONE;
+                r = (r >> 2) | DR_Q30_ONE; /* c^2 >= 2^32: the 33-bit value / 4 */
                 n = -1;
-                while (r >= 0x4000000u) {
-                    r = (r + 2u) >> 2;
-                    --n;
-                }
-            } else {
-                n = 0;
-                while (r >= 0x4000000u) {
-                    r = (r + 2u) >> 2;
-                    --n;
-                }
-                r = dr_norm_sq_up(r, &n);
             }
+            /* c^2 >= 2^26 reduced, rounded, to [2^24, 2^26) (relative error < 2^-24: only for |reading differences| >
+             * 8192 counts, far beyond a mouse's range per sample); a smaller one moved up (no-op from 2^24). */
+            while (r >= 0x4000000u) {
+                r = (r + 2u) >> 2;
+                --n;
+            }
+            r = dr_norm_sq_up(r, &n);
             m = dr_sqrt_norm_q30(r);
         }
         /* c = m * 2^-(18 + n), m in [2^30, 2^31). Eq. 6: |dtheta| = c * 2^48 / (2 pi D) in 2^-48 turn units,
