@@ -202,36 +202,14 @@ int TraceReader::column_index(std::string_view name) const {
 
 std::vector<std::string> TraceReader::extra_columns() const {
     std::vector<std::string> out;
-    for (std::size_t i = 0; i < columns_.size(); ++i) {
-        bool counts = false;
-        for (int k = 0; k < 4; ++k) counts = counts || (idx_[k] == static_cast<int>(i));
-        if (!counts) out.push_back(columns_[i]);
-    }
+    for (std::size_t i = 0; i < columns_.size(); ++i)
+        if (kind_[i] < 0) out.push_back(columns_[i]);
     return out;
 }
 
 namespace {
 
 inline bool is_blank(char c) { return c == ' ' || c == '\t'; }
-
-// A count field of the common form: an optional sign and 1..5 digits (so no overflow). Anything else
-// (more digits, other characters, empty) returns false and goes to the general path with its message.
-inline bool parse_short_count(std::string_view f, std::int32_t& out) {
-    const char* p = f.data();
-    const char* end = p + f.size();
-    bool neg = false;
-    if (p != end && (*p == '-' || *p == '+')) neg = *p++ == '-';
-    const std::size_t digits = static_cast<std::size_t>(end - p);
-    if (digits == 0 || digits > 5) return false;
-    std::int32_t v = 0;
-    for (; p != end; ++p) {
-        const unsigned d = static_cast<unsigned char>(*p) - static_cast<unsigned>('0');
-        if (d > 9) return false;
-        v = v * 10 + static_cast<std::int32_t>(d);
-    }
-    out = neg ? -v : v;
-    return true;
-}
 
 }  // namespace
 
@@ -304,52 +282,32 @@ bool TraceReader::next(TraceSample& s) {
             parse_comment(v);
             continue;
         }
-        if (parse_row_fast(v, s)) {
-            s.line = src_.line_number();
-            s.segment_start = pending_segment_;
-            pending_segment_ = false;
-            ++rows_;
-            return true;
-        }
-        // The general path: split on commas (as split_csv), trimming only the fields that start or end with a blank.
-        s.fields.clear();
-        bool is_header = false;
-        const char* p = v.data();
-        const char* const end = p + v.size();
-        for (;;) {
-            const char* c = p;
-            while (c != end && *c != ',') ++c;
-            std::string_view f(p, static_cast<std::size_t>(c - p));
-            if (!f.empty() && (is_blank(f.front()) || is_blank(f.back()))) f = trim(f);
-            // A repeated header row (after a firmware reset) starts a new segment.
-            if (f.size() == 7 && std::memcmp(f.data(), kCountColumns[0], 7) == 0) is_header = true;
-            s.fields.push_back(f);
-            if (c == end) break;
-            p = c + 1;
-        }
-        if (is_header) {
-            std::vector<std::string> old = columns_;
-            parse_header(v);
-            if (columns_ != old)
-                throw InputError(where(src_.name(), src_.line_number(),
-                                       "a repeated header row must name the same columns as the first", std::string(v)));
-            pending_segment_ = true;
-            continue;
-        }
-        if (s.fields.size() != columns_.size())
-            throw InputError(where(src_.name(), src_.line_number(),
-                                   "expected " + std::to_string(columns_.size()) + " fields, found " +
-                                       std::to_string(s.fields.size()),
-                                   std::string(v)));
-        std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
-        for (int k = 0; k < 4; ++k) {
-            const std::string_view fld = s.fields[static_cast<std::size_t>(idx_[k])];
-            std::int32_t n = 0;
-            if (parse_short_count(fld, n) && n >= -32768 && n <= 32767) {
-                *dst[k] = static_cast<std::int16_t>(n);
-            } else {
-                *dst[k] = parse_count_slow(k, fld, v);  // the general parse, or the error with its reason
+        if (!parse_row_fast(v, s)) {
+            // The general path: any row the fast parse declined (blanks to trim, long or signed-plus numbers, a
+            // repeated header, a bad row), with the reason of a bad one.
+            split_csv(v, s.fields);
+            bool is_header = false;
+            for (const std::string_view f : s.fields)
+                if (f == kCountColumns[0]) is_header = true;
+            if (is_header) {
+                // A repeated header row (after a firmware reset) starts a new segment.
+                std::vector<std::string> old = columns_;
+                parse_header(v);
+                if (columns_ != old)
+                    throw InputError(where(src_.name(), src_.line_number(),
+                                           "a repeated header row must name the same columns as the first",
+                                           std::string(v)));
+                pending_segment_ = true;
+                continue;
             }
+            if (s.fields.size() != columns_.size())
+                throw InputError(where(src_.name(), src_.line_number(),
+                                       "expected " + std::to_string(columns_.size()) + " fields, found " +
+                                           std::to_string(s.fields.size()),
+                                       std::string(v)));
+            std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
+            for (int k = 0; k < 4; ++k)
+                *dst[k] = parse_count_slow(k, s.fields[static_cast<std::size_t>(idx_[k])], v);
         }
         s.line = src_.line_number();
         s.segment_start = pending_segment_;
