@@ -125,7 +125,7 @@ class TraceReader {
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
-    // Count column k of a row that the fast parse did not take (e.g. "000012", " 7"): parse_i64, or throw
+    // Count column k of a row that the fast parse did not take (e.g. "000012", "40000", "x"): parse_i64, or throw
     // the error with its reason.
     std::int16_t parse_count_slow(int k, std::string_view fld, std::string_view v) const;
 
