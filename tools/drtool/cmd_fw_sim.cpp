@@ -11,12 +11,12 @@
 #include <vector>
 
 #include "firmware_world.hpp"
+#include "output_file.hpp"
 #include "subcommand.hpp"
 #include "svg.hpp"
 
 extern "C" {
 #include "hal_buttons.h"
-#include "output_file.hpp"
 }
 
 namespace drtool {
