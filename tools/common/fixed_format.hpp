@@ -2,7 +2,8 @@
 // Writes a double in fixed notation with a given number of decimals, exactly as printf's "%.<N>f" in the
 // C locale (the correctly rounded decimal of the binary value, ties to even, a '-' for any negative value
 // or -0), but several times faster: the replay output's doubles went through printf at ~250 ns each and
-// std::to_chars at ~50 ns; this is ~10 ns. tests/tools/test_fixed_format.cpp compares it with printf.
+// std::to_chars at ~50 ns; this takes 20-30 ns (5 and 9 decimals, g++ -O2, measured 13 Dec 2026).
+// tests/tools/test_trace_io.cpp (FixedFormat.*) compares it with printf.
 #pragma once
 
 #include <bit>
