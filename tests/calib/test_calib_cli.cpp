@@ -1,15 +1,14 @@
 // SPDX-License-Identifier: MIT
 // drtool calibrate and drtool replay --calib as a user runs them, on traces from drtool simulate.
 #include <gtest/gtest.h>
-
-#include "run_command.hpp"
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
+
+#include "run_command.hpp"
 #include <vector>
 
 namespace {

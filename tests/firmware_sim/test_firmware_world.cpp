@@ -3,8 +3,6 @@
 // bit-level PS/2 mouse emulators and the LCD model (tools/sim/world), in virtual time.
 #include <gtest/gtest.h>
 
-#include "run_command.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -13,6 +11,7 @@
 #include <vector>
 
 #include "firmware_world.hpp"
+#include "run_command.hpp"
 
 extern "C" {
 #include "fw_app.h"

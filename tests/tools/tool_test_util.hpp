@@ -3,11 +3,7 @@
 // a-priori error bound of a replay from integer quantization alone (derivation: docs/tools.md).
 #pragma once
 
-#include "run_command.hpp"
-#include "temp_dir_test.hpp"
-
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -18,6 +14,9 @@
 #include <sstream>
 #include <string>
 #include <vector>
+
+#include "run_command.hpp"
+#include "temp_dir_test.hpp"
 
 namespace tooltest {
 
