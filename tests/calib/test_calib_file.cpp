@@ -37,7 +37,7 @@ class CalibFile : public drtest::TempDirTest {
 
 TEST_F(CalibFile, RoundTrip) {
     const drcal::Calibration c = sample();
-    const std::string p = (dir_ / "cal.txt").string();
+    const std::string p = path("cal.txt");
     drcal::write_calibration_file(p, c);
     const drcal::Calibration r = drcal::read_calibration(p);
     for (int i = 0; i < 2; ++i) {
@@ -85,14 +85,14 @@ TEST_F(CalibFile, BadInputSaysWhereAndWhy) {
             EXPECT_NE(std::string(e.what()).find(c.expect), std::string::npos) << e.what();
         }
     }
-    EXPECT_THROW(drcal::read_calibration((dir_ / "missing.txt").string()), drtool::InputError);
+    EXPECT_THROW(drcal::read_calibration(path("missing.txt")), drtool::InputError);
 }
 
 // The header, compiled by the C compiler of the build as C99 with the core and the project's warnings, must
 // give the same matrix and slip settings as the host computes.
 TEST_F(CalibFile, GeneratedHeaderCompilesAsC99AndMatchesTheHost) {
     const drcal::Calibration c = sample();
-    drcal::write_header_file((dir_ / "dr_calib_generated.h").string(), c);
+    drcal::write_header_file(path("dr_calib_generated.h"), c);
     const std::string prog = write("main.c",
                                    "#include <stdio.h>\n#include \"dr_calib_generated.h\"\n"
                                    "int main(void) {\n"
@@ -106,7 +106,7 @@ TEST_F(CalibFile, GeneratedHeaderCompilesAsC99AndMatchesTheHost) {
                                    "    printf(\"%u %ld %ld\\n\", (unsigned)DR_CALIB_BASELINE_COUNTS, (long)s.lateral_gain_q16,"
                                    " (long)DR_CALIB_TURN_OFFSET_Y_COUNTS);\n"
                                    "    return 0;\n}\n");
-    const std::string exe = (dir_ / "hdr").string();
+    const std::string exe = path("hdr");
     const std::string cmd = std::string(DR_C_COMPILER) + " -std=c99 -pedantic -Wall -Wextra -Wconversion -Wsign-conversion -Werror -I" +
                             DR_CORE_DIR + " -I" + dir_.string() + " " + prog + " " + DR_CORE_SOURCES_STR + " -o " + exe + " 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;

@@ -44,7 +44,7 @@ std::vector<std::string> split(const std::string& s) {
 
 TEST_F(ReplayCli, SpinConventionTurnsCounterClockwiseToAbout180Degrees) {
     const auto t = write("spin.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n" + rows("0,-16,0,16", 157));
-    const auto out = (dir_ / "out.csv").string();
+    const auto out = path("out.csv");
     Result r = run("replay " + t + " -o " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     const auto l = lines(out);
@@ -61,7 +61,7 @@ TEST_F(ReplayCli, SpinConventionTurnsCounterClockwiseToAbout180Degrees) {
 
 TEST_F(ReplayCli, ForwardConventionEndsAtY1000) {
     const auto t = write("fwd.csv", "left_dx,left_dy,right_dx,right_dy\n" + rows("0,10,0,10", 100));
-    const auto out = (dir_ / "out.csv").string();
+    const auto out = path("out.csv");
     Result r = run("replay --baseline-counts 1600 " + t + " -o " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     const auto last = split(lines(out).back());
@@ -92,7 +92,7 @@ TEST_F(ReplayCli, ReferenceRunsTheFloatEquations) {
 
 TEST_F(ReplayCli, MalformedRowStopsWithFileLineTextAndReasonAndKeepsEarlierRows) {
     const auto t = write("bad.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,1,0,1\n0,1,0,1\n0,1,zz,1\n0,1,0,1\n");
-    const auto out = (dir_ / "out.csv").string();
+    const auto out = path("out.csv");
     Result r = run("replay " + t + " -o " + out);
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.out.find("bad.csv:5: right_dx is not an integer"), std::string::npos) << r.out;
@@ -122,7 +122,7 @@ TEST_F(ReplayCli, EveryKindOfBadInputGivesACleanErrorAndExitCode1) {
         EXPECT_EQ(r.code, 1) << c.text << "\n" << r.out;
         EXPECT_NE(r.out.find(c.expect), std::string::npos) << c.text << "\n" << r.out;
     }
-    Result missing = run("replay " + (dir_ / "does-not-exist.csv").string());
+    Result missing = run("replay " + path("does-not-exist.csv"));
     EXPECT_EQ(missing.code, 1);
     EXPECT_NE(missing.out.find("cannot open file"), std::string::npos) << missing.out;
     Result nobaseline = run("replay " + write("nb.csv", "left_dx,left_dy,right_dx,right_dy\n0,1,0,1\n"));
@@ -135,7 +135,7 @@ TEST_F(ReplayCli, EveryKindOfBadInputGivesACleanErrorAndExitCode1) {
 TEST_F(ReplayCli, RepeatedHeaderAfterAResetStartsANewSegment) {
     const std::string hdr = "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n";
     const auto t = write("seg.csv", hdr + rows("0,10,0,10", 5) + hdr + rows("0,10,0,10", 3));
-    const auto out = (dir_ / "out.csv").string();
+    const auto out = path("out.csv");
     Result r = run("replay " + t + " -o " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     const auto l = lines(out);
@@ -186,7 +186,7 @@ TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {
     crlf_text.insert(crlf_text.find("\r\n1000,") + 2, "\r\n   \r\n\n");  // blank lines mid-file
     crlf_text.resize(crlf_text.size() - 2);                               // no line end after the last row
     const auto crlf = write("crlf.csv", crlf_text);
-    const auto a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string();
+    const auto a = path("a.csv"), b = path("b.csv");
     Result ra = run("replay " + lf + " -o " + a), rb = run("replay " + crlf + " -o " + b);
     ASSERT_EQ(ra.code, 0) << ra.out;
     ASSERT_EQ(rb.code, 0) << rb.out;
@@ -197,7 +197,7 @@ TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {
 
 TEST_F(ReplayCli, StandardInputThroughAPipeGivesTheSameRowsAsTheFile) {
     const auto t = write("t.csv", big_trace(120000));  // about 2.3 MB: several blocks
-    const auto a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string();
+    const auto a = path("a.csv"), b = path("b.csv");
     Result ra = run("replay " + t + " -o " + a);
     Result rb = drtest::run_command("cat " + t + " | " + std::string(DRTOOL_PATH) + " replay - -o - > " + b + " 2>&1");
     ASSERT_EQ(ra.code, 0) << ra.out;
@@ -214,7 +214,7 @@ TEST_F(ReplayCli, AMalformedRowPastTheFirstBlockStopsAtItsLineAfterWritingTheRow
     const auto at = text.find("\n90000,") + 1;
     text.replace(at, text.find('\n', at) - at, bad_row);
     const auto t = write("bad.csv", text);
-    const auto out = (dir_ / "out.csv").string();
+    const auto out = path("out.csv");
     Result r = run("replay " + t + " -o " + out);
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("bad.csv:90004: right_dx is not an integer ('x9'): '" + bad_row + "'"), std::string::npos) << r.out;
@@ -228,7 +228,7 @@ TEST_F(ReplayCli, ALineLongerThanABlockIsCarriedThroughWhole) {
     const std::string note(3 << 20, 'n');  // 3 MiB in one field
     const auto t = write("long.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,note\n0,10,0,10,a\n0,10,0,10," +
                                          note + "\n0,10,0,10,c\n");
-    const auto out = (dir_ / "out.csv").string();
+    const auto out = path("out.csv");
     Result r = run("replay " + t + " -o " + out);
     ASSERT_EQ(r.code, 0) << r.out;
     const auto l = lines(out);
@@ -244,7 +244,7 @@ TEST_F(ReplayCli, TheReaderThreadGivesTheRowsOfTheSingleThreadedPath) {
     std::istringstream in(with_seq);
     for (std::string l; std::getline(in, l);) counts_only += (l[0] == '#' ? l : l.substr(l.find(',') + 1)) + "\n";
     const auto t1 = write("seq.csv", with_seq), t2 = write("counts.csv", counts_only);
-    const auto a = (dir_ / "a.csv").string(), b = (dir_ / "b.csv").string(), c = (dir_ / "c.csv").string();
+    const auto a = path("a.csv"), b = path("b.csv"), c = path("c.csv");
     Result ra = run("replay " + t1 + " -o " + a), rb = run("replay " + t2 + " -o " + b);
     Result rc = drtest::run_command("cat " + t2 + " | " + std::string(DRTOOL_PATH) + " replay - -o " + c + " 2>&1");
     ASSERT_EQ(ra.code, 0) << ra.out;
