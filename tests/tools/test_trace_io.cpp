@@ -99,8 +99,88 @@ TEST_F(TraceIo, AMissingFileOrAFolderCannotBeOpened) {
     try {
         LineSource s(path("missing.csv"));
     } catch (const InputError& e) {
-        EXPECT_EQ(std::string(e.what()), path("missing.csv") + ": cannot open file for reading");
+        EXPECT_EQ(std::string(e.what()), path("missing.csv") + ": cannot open file for reading (No such file or directory)");
     }
+    try {
+        LineSource s(dir_.string());
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), dir_.string() + ": cannot open file for reading (Is a directory)");
+    }
+}
+
+TEST_F(TraceIo, ALineLongerThanTheLimitIsAnErrorAtItsLineWhateverTheBlockSize) {
+    const std::size_t max = LineSource::kMaxLineBytes;
+    for (const std::size_t len : {max, max + 1, 3 * max}) {
+        const std::string path = write("long.txt", "first\n" + std::string(len, 'n') + "\nlast\n");
+        for (const std::size_t b : {std::size_t{16}, std::size_t{4099}, LineSource::kDefaultBlockBytes}) {
+            SCOPED_TRACE("line of " + std::to_string(len) + " bytes, block " + std::to_string(b));
+            LineSource src(path, b);
+            std::string_view l;
+            ASSERT_TRUE(src.next(l));
+            EXPECT_EQ(l, "first");
+            if (len <= max) {
+                ASSERT_TRUE(src.next(l));
+                EXPECT_EQ(l.size(), len);
+                ASSERT_TRUE(src.next(l));
+                EXPECT_EQ(l, "last");
+            } else {
+                try {
+                    src.next(l);
+                    ADD_FAILURE() << "no error";
+                } catch (const InputError& e) {
+                    EXPECT_EQ(std::string(e.what()), path + ":2: line longer than " + std::to_string(max) +
+                                                         " bytes (not a text file of this project's formats?)");
+                }
+            }
+        }
+    }
+    // the same for a last line without '\n'
+    const std::string tail = write("tail.txt", "first\n" + std::string(max + 1, 'n'));
+    LineSource src(tail);
+    std::string_view l;
+    ASSERT_TRUE(src.next(l));
+    EXPECT_THROW(src.next(l), InputError);
+}
+
+TEST_F(TraceIo, AByteOrderMarkBeforeTheFirstLineIsSkipped) {
+    const std::string path = write("bom.csv", "\xEF\xBB\xBF# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
+    TraceReader r(path);
+    EXPECT_EQ(r.metadata().baseline_counts, std::optional<std::uint16_t>(1600));
+    TraceSample s;
+    ASSERT_TRUE(r.next(s));
+    EXPECT_EQ(s.left_dy, 10);
+    // only there: one later in the file is part of its line
+    const std::string mid = write("bom2.csv", "left_dx,left_dy,right_dx,right_dy\n\xEF\xBB\xBF" "0,10,0,10\n");
+    TraceReader r2(mid);
+    EXPECT_THROW(r2.next(s), InputError);
+}
+
+TEST_F(TraceIo, ErrorMessagesShowControlBytesEscapedAndLongTextCut) {
+    std::string row = "0,1";
+    row += '\0';
+    row += "2,0,10";
+    const std::string path = write("nul.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n" + row + "\n");
+    TraceReader r(path);
+    TraceSample s;
+    try {
+        r.next(s);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), path + ":3: left_dy is not an integer ('1\\x002'): '0,1\\x002,0,10'");
+    }
+    const std::string huge(100000, 'x');
+    const std::string p2 = write("huge.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0," + huge + ",0,10\n");
+    TraceReader r2(p2);
+    try {
+        r2.next(s);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        const std::string m = e.what();
+        EXPECT_LT(m.size(), p2.size() + 300) << m.substr(0, 300);
+        EXPECT_NE(m.find("left_dy is not an integer ('" + std::string(40, 'x') + "...')"), std::string::npos) << m.substr(0, 300);
+    }
+    EXPECT_EQ(drtool::shown("a\tb\r\x1b[0m"), "a\\x09b\\x0D\\x1B[0m");
+    EXPECT_EQ(drtool::shown("abcdef", 3), "abc...");
 }
 
 struct Row {
@@ -127,7 +207,8 @@ std::pair<std::vector<Row>, std::string> read_all(const std::string& path, std::
 }
 
 TEST_F(TraceIo, RowsWithBlanksCrlfSignsAndLongCountsParseAsBefore) {
-    // Rows the fast parse hands to the general path (blanks, "+-5", more than 5 digits) and rows it takes.
+    // Rows the fast parse hands to the general path (blanks, "+5", more than 5 digits) and rows it takes; a plain
+    // comment and an unknown key between data rows, and the same baseline_counts again before a repeated header.
     const std::string text =
         "# baseline_counts=1600\r\n"
         "  seq , left_dx,left_dy ,right_dx,right_dy,note\r\n"
@@ -135,9 +216,9 @@ TEST_F(TraceIo, RowsWithBlanksCrlfSignsAndLongCountsParseAsBefore) {
         "\r\n"
         "   \t\n"
         "1,\t-3,10,-32768,32767,\r\n"
-        "# cpi=300\n"
+        "# operator=mid-trace note\n"
         "2,0,0000010,-0,+0,c\n"
-        "3,+-5,10,0,10,d\n"
+        "3,+5,10,0,10,d\n"
         "4,1,2,3,4,\n"
         "# baseline_counts=1600\n"
         "seq,left_dx,left_dy,right_dx,right_dy,note\n"
@@ -147,7 +228,7 @@ TEST_F(TraceIo, RowsWithBlanksCrlfSignsAndLongCountsParseAsBefore) {
         {1, 10, 0, 10, 3, false, {"0", "1", "+10", "0", "10", "a b"}},
         {-3, 10, -32768, 32767, 6, false, {"1", "-3", "10", "-32768", "32767", ""}},
         {0, 10, 0, 0, 8, false, {"2", "0", "0000010", "-0", "+0", "c"}},
-        {-5, 10, 0, 10, 9, false, {"3", "+-5", "10", "0", "10", "d"}},
+        {5, 10, 0, 10, 9, false, {"3", "+5", "10", "0", "10", "d"}},
         {1, 2, 3, 4, 10, false, {"4", "1", "2", "3", "4", ""}},
         {0, 10, 0, 10, 13, true, {"5", "0", "10", "0", "10", "e"}},
     };
@@ -173,7 +254,10 @@ TEST_F(TraceIo, AMalformedRowAfterABlockBoundaryStopsAtItsOwnLine) {
         {"3000,0,1,0,1,2", "expected 5 fields, found 6"},
         {"3000,0,40000,0,1", "left_dy = 40000 is outside the int16 range of a sample's counts"},
         {"3000,0,-32769,0,1", "left_dy = -32769 is outside the int16 range of a sample's counts"},
-        {"3000,0,123456789012345678901,0,1", "left_dy is not an integer ('123456789012345678901')"},
+        {"3000,0,123456789012345678901,0,1", "left_dy = 123456789012345678901 is outside the int16 range of a sample's counts"},
+        {"3000,0,-123456789012345678901,0,1", "left_dy = -123456789012345678901 is outside the int16 range of a sample's counts"},
+        {"3000,0,+-5,0,1", "left_dy is not an integer ('+-5')"},
+        {"3000,0,+,0,1", "left_dy is not an integer ('+')"},
         {"3000,0,,0,1", "left_dy is not an integer ('')"},
         {"3000,0,1 2,0,1", "left_dy is not an integer ('1 2')"},
         {"seq,left_dx,left_dy,right_dx", "header row lacks the required column 'right_dy'"},
@@ -189,6 +273,35 @@ TEST_F(TraceIo, AMalformedRowAfterABlockBoundaryStopsAtItsOwnLine) {
             EXPECT_EQ(err, path + ":3003: " + c.reason + ": '" + c.row + "'");
         }
     }
+}
+
+TEST_F(TraceIo, MetadataTheReplaySetsOnceMustNotChangeAfterTheFirstHeader) {
+    const std::string head = "# baseline_counts=1600\n# cpi=400\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n";
+    const struct {
+        std::string later;
+        std::string error;  // "" = accepted
+    } cases[] = {
+        {"# baseline_counts=1600\n# cpi=400.0\n", ""},  // a firmware reset prints the same values again
+        {"# sample_hz=50\n# firmware=0.2\n", ""},       // keys the replay does not fix
+        {"# baseline_counts=3200\n",
+         ":5: baseline_counts = 3200 differs from the 1600 the trace started with; the replay sets it once: replay each "
+         "part as a trace of its own: '# baseline_counts=3200'"},
+        {"# cpi=800\n", ":5: cpi = 800 differs from the 400 the trace started with; the replay sets it once: replay each "
+                        "part as a trace of its own: '# cpi=800'"},
+        {"# baseline_counts=15\n", ":5: baseline_counts must be an integer in 16..65535 (the core's range): '# baseline_counts=15'"},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(c.later);
+        const std::string path = write("m.csv", head + c.later + "left_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
+        const auto [rows, err] = read_all(path, LineSource::kDefaultBlockBytes);
+        EXPECT_EQ(err, c.error.empty() ? "" : path + c.error);
+        EXPECT_EQ(rows.size(), c.error.empty() ? 2u : 1u);
+    }
+    const std::string late = write("late.csv", "left_dx,left_dy,right_dx,right_dy\n0,10,0,10\n# baseline_counts=1600\n0,10,0,10\n");
+    const auto [rows, err] = read_all(late, LineSource::kDefaultBlockBytes);
+    EXPECT_EQ(err, late + ":3: baseline_counts = 1600 first appears after the first header row; it must come before it: "
+                          "'# baseline_counts=1600'");
+    EXPECT_EQ(rows.size(), 1u);
 }
 
 // ---- TracePrefetcher: the same rows and the same error, from a second thread ------------------------------

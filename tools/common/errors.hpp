@@ -2,8 +2,10 @@
 // Error types of the host tools and their exit codes (0 ok, 1 bad input, 2 usage).
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 
 namespace drtool {
 
@@ -22,7 +24,11 @@ class UsageError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// "file:line: reason: 'text'" with the offending text shortened to a readable length.
+// Text from an input file as an error message shows it: at most max_bytes of it (then "..."), control bytes
+// (NUL, CR, ESC, ...) written as \xNN, so that a message stays one readable line whatever the input holds.
+std::string shown(std::string_view text, std::size_t max_bytes = 120);
+
+// "file:line: reason: 'text'" with the offending text as shown() shows it.
 std::string where(const std::string& file, unsigned long line, const std::string& reason,
                   const std::string& text = std::string());
 

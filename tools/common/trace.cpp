@@ -5,12 +5,15 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 
+#include "dead_reckoning.h"
 #include "errors.hpp"
 
 namespace drtool {
@@ -23,12 +26,17 @@ LineSource::LineSource(const std::string& path, std::size_t block_bytes)
         do {
             fd_ = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
         } while (fd_ < 0 && errno == EINTR);
+        int fd_open_errno = errno;
         struct stat st {};
         if (fd_ >= 0 && (::fstat(fd_, &st) != 0 || S_ISDIR(st.st_mode))) {  // ifstream refused a folder too
+            fd_open_errno = S_ISDIR(st.st_mode) ? EISDIR : errno;
             ::close(fd_);
             fd_ = -1;
         }
-        if (fd_ < 0) throw InputError(path + ": cannot open file for reading");
+        if (fd_ < 0) {
+            const int err = fd_open_errno;
+            throw InputError(path + ": cannot open file for reading (" + std::strerror(err) + ")");
+        }
         owned_ = true;
     }
     struct stat st {};
@@ -46,7 +54,12 @@ bool LineSource::refill() {
         end_ -= begin_;
         begin_ = 0;
     }
-    if (end_ == buf_.size()) buf_.resize(buf_.size() * 2);  // one line longer than the buffer
+    if (end_ == buf_.size()) {  // one line longer than the buffer
+        if (end_ > kMaxLineBytes)
+            throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": line longer than " +
+                             std::to_string(kMaxLineBytes) + " bytes (not a text file of this project's formats?)");
+        buf_.resize(std::min(buf_.size() * 2, kMaxLineBytes + 1));
+    }
     for (;;) {
         const ssize_t n = ::read(fd_, buf_.data() + end_, buf_.size() - end_);
         if (n > 0) {
@@ -81,6 +94,10 @@ bool LineSource::next(std::string_view& line) {
             break;
         }
     }
+    if (line.size() > kMaxLineBytes)  // a last line without '\n' that a block held whole
+        throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": line longer than " +
+                         std::to_string(kMaxLineBytes) + " bytes (not a text file of this project's formats?)");
+    if (line_ == 0 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a UTF-8 byte-order mark
     ++line_;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
     return true;
@@ -108,7 +125,10 @@ void split_csv(std::string_view line, std::vector<std::string_view>& out) {
 }
 
 bool parse_double(std::string_view s, double& out) {
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    if (!s.empty() && s.front() == '+') {
+        s.remove_prefix(1);
+        if (!s.empty() && s.front() == '-') return false;  // "+-1.5"
+    }
     if (s.empty()) return false;
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
     return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
@@ -145,8 +165,11 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
     meta.values[std::string(key)] = std::string(value);
     if (key == "baseline_counts") {
         long long d = 0;
-        if (!parse_i64(value, d) || d < 1 || d > 65535)
-            throw InputError(where(file, line, "baseline_counts must be an integer in 1..65535", std::string(text)));
+        if (!parse_i64(value, d) || d < DR_BASELINE_MIN_COUNTS || d > DR_BASELINE_MAX_COUNTS)
+            throw InputError(where(file, line,
+                                   "baseline_counts must be an integer in " + std::to_string(DR_BASELINE_MIN_COUNTS) + ".." +
+                                       std::to_string(DR_BASELINE_MAX_COUNTS) + " (the core's range)",
+                                   std::string(text)));
         meta.baseline_counts = static_cast<std::uint16_t>(d);
     } else if (key == "cpi" || key == "sample_hz") {
         double c = 0;
@@ -156,9 +179,36 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
     }
 }
 
+namespace {
+
+std::string number_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
+}  // namespace
+
 void TraceReader::parse_comment(std::string_view line) {
     std::string_view key, value;
-    if (split_metadata(line, key, value)) apply_metadata(meta_, key, value, src_.name(), src_.line_number(), line);
+    if (!split_metadata(line, key, value)) return;
+    const std::optional<std::uint16_t> d0 = meta_.baseline_counts;
+    const std::optional<double> cpi0 = meta_.cpi;
+    apply_metadata(meta_, key, value, src_.name(), src_.line_number(), line);
+    if (columns_.empty()) return;  // still before the first header row
+    // After it (a block the firmware prints again after a reset): the values the replay was set up with must not change.
+    auto changed = [&](const char* name, const std::string& was, const std::string& now) {
+        throw InputError(where(src_.name(), src_.line_number(),
+                               was.empty() ? std::string(name) + " = " + now +
+                                                 " first appears after the first header row; it must come before it"
+                                           : std::string(name) + " = " + now + " differs from the " + was +
+                                                 " the trace started with; the replay sets it once: replay each part "
+                                                 "as a trace of its own",
+                               std::string(line)));
+    };
+    if (meta_.baseline_counts != d0)
+        changed("baseline_counts", d0 ? std::to_string(*d0) : std::string(), std::to_string(*meta_.baseline_counts));
+    if (meta_.cpi != cpi0) changed("cpi", cpi0 ? number_text(*cpi0) : std::string(), std::string(value));
 }
 
 void TraceReader::parse_header(std::string_view line) {
@@ -258,18 +308,28 @@ bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
     return true;
 }
 
-std::int16_t TraceReader::parse_count_slow(int k, std::string_view fld, std::string_view v) const {
+std::int16_t parse_count_field(int k, std::string_view fld, const std::string& file, unsigned long line, std::string_view text) {
     long long n = 0;
-    if (!parse_i64(fld, n))
-        throw InputError(where(src_.name(), src_.line_number(),
-                               std::string(kCountColumns[k]) + " is not an integer ('" + std::string(fld) + "')",
-                               std::string(v)));
+    if (!parse_i64(fld, n)) {
+        std::string_view digits = fld;
+        if (!digits.empty() && (digits.front() == '-' || digits.front() == '+')) digits.remove_prefix(1);
+        const bool integer = !digits.empty() && digits.find_first_not_of("0123456789") == std::string_view::npos;
+        throw InputError(where(file, line,
+                               std::string(kCountColumns[k]) +
+                                   (integer ? " = " + shown(fld, 40) + " is outside the int16 range of a sample's counts"
+                                            : " is not an integer ('" + shown(fld, 40) + "')"),
+                               std::string(text)));
+    }
     if (n < std::numeric_limits<std::int16_t>::min() || n > std::numeric_limits<std::int16_t>::max())
-        throw InputError(where(src_.name(), src_.line_number(),
+        throw InputError(where(file, line,
                                std::string(kCountColumns[k]) + " = " + std::to_string(n) +
                                    " is outside the int16 range of a sample's counts",
-                               std::string(v)));
+                               std::string(text)));
     return static_cast<std::int16_t>(n);
+}
+
+std::int16_t TraceReader::parse_count_slow(int k, std::string_view fld, std::string_view v) const {
+    return parse_count_field(k, fld, src_.name(), src_.line_number(), v);
 }
 
 bool TraceReader::next(TraceSample& s) {

@@ -9,7 +9,9 @@
 //   0,0,10,0,10                               in any order; other columns are carried through
 //
 // A metadata block and header row may appear again later (the firmware prints them after a reset):
-// the reader then starts a new segment, and replay restarts from the start pose.
+// the reader then starts a new segment, and replay restarts from the start pose. baseline_counts and cpi
+// there must repeat the values the trace started with (the replay sets them once): a new or different
+// value is an InputError at its line.
 #pragma once
 
 #include <charconv>
@@ -42,11 +44,13 @@ struct TraceSample {
 
 // Reads a line-oriented text file or standard input ("-"), one line at a time, in constant memory: it
 // reads blocks of block_bytes with read() and finds the line ends with memchr. A line longer than a
-// block grows the buffer to hold that line (memory is bounded by the longest line, not the file).
+// block grows the buffer to hold that line, up to kMaxLineBytes: a longer line is an InputError (file:line),
+// so memory stays bounded whatever the input. A UTF-8 byte-order mark before the first line is skipped.
 class LineSource {
   public:
     static constexpr std::size_t kDefaultBlockBytes = std::size_t{1} << 20;
-    // Throws InputError if the file cannot be opened.
+    static constexpr std::size_t kMaxLineBytes = std::size_t{1} << 20;
+    // Throws InputError if the file cannot be opened (with the system's reason).
     explicit LineSource(const std::string& path, std::size_t block_bytes = kDefaultBlockBytes);
     ~LineSource();
     LineSource(const LineSource&) = delete;
@@ -91,14 +95,24 @@ bool split_metadata(std::string_view comment, std::string_view& key, std::string
 void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
                     unsigned long line, std::string_view text);
 
-// Parses an integer / a number; false if s is not entirely one.
+// Parses an integer / a number (an optional '+' or '-' first); false if s is not entirely one ("+-5" is not).
 inline bool parse_i64(std::string_view s, long long& out) {
-    if (!s.empty() && s.front() == '+') s.remove_prefix(1);
+    if (!s.empty() && s.front() == '+') {
+        s.remove_prefix(1);
+        if (!s.empty() && s.front() == '-') return false;  // from_chars would take the '-'
+    }
     if (s.empty()) return false;
     auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
     return ec == std::errc() && p == s.data() + s.size();
 }
 bool parse_double(std::string_view s, double& out);
+
+inline constexpr const char* kCountColumns[4] = {"left_dx", "left_dy", "right_dx", "right_dy"};
+
+// Count column k (0..3: left_dx, left_dy, right_dx, right_dy) of a row: parse_i64 within int16, or an InputError
+// "file:line: <column> is not an integer ('fld'): 'text'" / "... = N is outside the int16 range of a sample's counts"
+// (for an integer of any length).
+std::int16_t parse_count_field(int k, std::string_view fld, const std::string& file, unsigned long line, std::string_view text);
 
 class TraceReader {
   public:
@@ -126,7 +140,7 @@ class TraceReader {
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
     // Count column k of a row that the fast parse did not take (e.g. "000012", "40000", "x"): parse_i64, or throw
-    // the error with its reason.
+    // the error with its reason ("not an integer", or "outside the int16 range" for an integer of any length).
     std::int16_t parse_count_slow(int k, std::string_view fld, std::string_view v) const;
 
     LineSource src_;
@@ -137,7 +151,5 @@ class TraceReader {
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
 };
-
-inline constexpr const char* kCountColumns[4] = {"left_dx", "left_dy", "right_dx", "right_dy"};
 
 }  // namespace drtool

@@ -169,13 +169,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         if (run.from_trace) {
             std::int16_t c[4];
             for (int k = 0; k < 4; ++k) {
-                long long n = 0;
-                std::string_view fld = f[static_cast<std::size_t>(ci[k])];
-                if (!drtool::parse_i64(fld, n))
-                    throw InputError(where(run.name, ln, std::string(drtool::kCountColumns[k]) + " is not an integer ('" + std::string(fld) + "')", std::string(v)));
-                if (n < -32768 || n > 32767)
-                    throw InputError(where(run.name, ln, std::string(drtool::kCountColumns[k]) + " is outside the int16 range", std::string(v)));
-                c[k] = static_cast<std::int16_t>(n);
+                c[k] = drtool::parse_count_field(k, f[static_cast<std::size_t>(ci[k])], run.name, ln, v);
             }
             core->step_counts(c[0], c[1], c[2], c[3]);
             run.estimate.push(core->pose().x_counts, core->pose().y_counts, core->pose().theta_deg);
