@@ -5,6 +5,7 @@
 #include "run_command.hpp"
 #include "temp_dir_test.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -113,7 +114,9 @@ TEST_F(ReplayCli, EveryKindOfBadInputGivesACleanErrorAndExitCode1) {
         {"left_dx,left_dy,right_dx,right_dy\n1,2,3,40000\n", "outside the int16 range"},
         {"left_dx,left_dy,right_dx,left_dx\n", "appears twice"},
         {"# baseline_counts=abc\nleft_dx,left_dy,right_dx,right_dy\n", ":1: baseline_counts must be an integer"},
-        {"# baseline_counts=8\nleft_dx,left_dy,right_dx,right_dy\n0,1,0,1\n", "outside the core's range"},
+        {"# baseline_counts=8\nleft_dx,left_dy,right_dx,right_dy\n0,1,0,1\n", ":1: baseline_counts must be an integer in 16..65535 (the core's range)"},
+        {"left_dx,left_dy,right_dx,right_dy\n0,+-1,0,10\n", ":2: left_dy is not an integer ('+-1')"},
+        {"left_dx,left_dy,right_dx,right_dy\n0,99999999999999999999,0,10\n", ":2: left_dy = 99999999999999999999 is outside the int16 range"},
     };
     int i = 0;
     for (const auto& c : cases) {
@@ -224,8 +227,8 @@ TEST_F(ReplayCli, AMalformedRowPastTheFirstBlockStopsAtItsLineAfterWritingTheRow
     EXPECT_EQ(l.back().rfind("89999,", 0), 0u) << l.back();
 }
 
-TEST_F(ReplayCli, ALineLongerThanABlockIsCarriedThroughWhole) {
-    const std::string note(3 << 20, 'n');  // 3 MiB in one field
+TEST_F(ReplayCli, ALineAcrossABlockIsCarriedThroughWholeAndOneOverTheLimitStopsAtItsLine) {
+    const std::string note((1 << 20) - 20, 'n');  // under 1 MiB with its counts, across the first block's end
     const auto t = write("long.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,note\n0,10,0,10,a\n0,10,0,10," +
                                          note + "\n0,10,0,10,c\n");
     const auto out = path("out.csv");
@@ -236,6 +239,89 @@ TEST_F(ReplayCli, ALineLongerThanABlockIsCarriedThroughWhole) {
     EXPECT_EQ(l[1], "0,0.00000,10.00000,0.0000000,0.000000000,0,0,a");
     EXPECT_TRUE(l[2] == "1,0.00000,20.00000,0.0000000,0.000000000,0,0," + note) << l[2].substr(0, 80);
     EXPECT_EQ(l[3], "2,0.00000,30.00000,0.0000000,0.000000000,0,0,c");
+    // 3 MiB in one line: an error at that line (memory stays bounded), the row before it written
+    const auto t3 = write("long3.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,note\n0,10,0,10,a\n0,10,0,10," +
+                                           std::string(3 << 20, 'n') + "\n0,10,0,10,c\n");
+    r = run("replay " + t3 + " -o " + out);
+    EXPECT_EQ(r.code, 1) << r.out.substr(0, 300);
+    EXPECT_LT(r.out.size(), 1000u);
+    EXPECT_NE(r.out.find("long3.csv:4: line longer than 1048576 bytes"), std::string::npos) << r.out.substr(0, 300);
+    EXPECT_EQ(lines(out).size(), 2u);  // the header and row 0
+}
+
+TEST_F(ReplayCli, WithOutputToStdoutTheSummaryGoesToStderrAndTheCsvStaysACsv) {
+    const auto t = write("s.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n" + rows("0,10,0,10", 3) + "0,x,0,10\n");
+    const Result csv = drtest::run_command(std::string(DRTOOL_PATH) + " replay " + t + " -o - 2>/dev/null");
+    EXPECT_EQ(csv.code, 1);
+    EXPECT_EQ(csv.out.rfind("sample,x_counts", 0), 0u) << csv.out;
+    EXPECT_EQ(std::count(csv.out.begin(), csv.out.end(), '\n'), 4) << csv.out;  // the header and 3 rows, nothing else
+    const Result err = drtest::run_command(std::string(DRTOOL_PATH) + " replay " + t + " -o - 2>&1 >/dev/null");
+    EXPECT_NE(err.out.find("3 samples"), std::string::npos) << err.out;
+    EXPECT_NE(err.out.find("s.csv:6: left_dy is not an integer"), std::string::npos) << err.out;
+}
+
+TEST_F(ReplayCli, AnOutputThatIsTheInputFileIsRefusedBeforeAnythingIsWritten) {
+    const std::string text = "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n" + rows("0,10,0,10", 100);
+    const auto t = write("in.csv", text);
+    fs::create_symlink(t, path("link.csv"));
+    for (const std::string& o : {t, path("link.csv"), path(".") + "/in.csv"}) {
+        SCOPED_TRACE(o);
+        Result r = run("replay " + t + " -o " + o);
+        EXPECT_EQ(r.code, 2) << r.out;
+        EXPECT_NE(r.out.find("is the input file"), std::string::npos) << r.out;
+        std::ifstream in(t);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        EXPECT_EQ(ss.str(), text);
+    }
+}
+
+TEST_F(ReplayCli, CheckBoardNeedsItsColumnsBeforeAnyRowAndTheFixedPointCore) {
+    const auto t = write("plain.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n" + rows("0,10,0,10", 3));
+    const auto out = path("cb.csv");
+    Result r = run("replay --check-board " + t + " -o " + out);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("--check-board needs the column 'board_x_q8'"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("samples"), std::string::npos) << r.out;  // nothing replayed, no summary
+    EXPECT_FALSE(fs::exists(out));
+    r = run("replay --check-board --reference " + t);
+    EXPECT_EQ(r.code, 2) << r.out;
+    EXPECT_NE(r.out.find("--check-board compares the fixed-point core's pose"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("--calib"), std::string::npos) << r.out;
+}
+
+TEST_F(ReplayCli, TheSummaryShowsThetaInTheHalfOpenRangeAfterRounding) {
+    // 32767 against 10: rotation saturated just under half a turn, theta -179.99999... deg
+    const auto t = write("sat.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,32767,0,10\n");
+    Result r = run("replay " + t);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("theta=180.0000 deg"), std::string::npos) << r.out;
+}
+
+TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
+    const auto t = write("o.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
+    const struct {
+        std::string args, message;
+    } cases[] = {
+        {"--cpi nan", "--cpi: must be a positive number, not 'nan'"},
+        {"--cpi inf", "--cpi: must be a positive number, not 'inf'"},
+        {"--cpi 0", "--cpi: must be a positive number, not '0'"},
+        {"--baseline-counts abc", "--baseline-counts: must be an integer in 16..65535 (the core's range of D, counts), not 'abc'"},
+        {"--baseline-counts 15", "--baseline-counts: must be an integer in 16..65535 (the core's range of D, counts), not '15'"},
+        {"--baseline-counts 1e3", "not '1e3'"},
+    };
+    for (const auto& c : cases) {
+        Result r = run("replay " + t + " " + c.args);
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.out;
+        EXPECT_NE(r.out.find(c.message), std::string::npos) << c.args << "\n" << r.out;
+    }
+    Result ok = run("replay " + t + " --cpi 400.5 --baseline-counts +1600");
+    EXPECT_EQ(ok.code, 0) << ok.out;
+    for (const std::string& w : {"frob", "--bogus"}) {
+        Result r = run(w);
+        EXPECT_EQ(r.code, 2) << r.out;
+        EXPECT_NE(r.out.find("'" + w + "' is not a subcommand or option of drtool"), std::string::npos) << r.out;
+    }
 }
 
 TEST_F(ReplayCli, TheReaderThreadGivesTheRowsOfTheSingleThreadedPath) {

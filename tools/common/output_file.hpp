@@ -3,6 +3,8 @@
 // names the path: "PATH: cannot open for writing" when opening, "PATH: write failed" when flushing or closing.
 #pragma once
 
+#include <sys/stat.h>
+
 #include <cstddef>
 #include <cstdio>
 #include <string>
@@ -48,6 +50,17 @@ class OutputFile {
     std::FILE* f_ = nullptr;
     bool owned_ = false;
 };
+
+// Throws UsageError when output ("-o") is the same file as input (another path or a link to it included): a tool
+// that writes while it reads would overwrite its input before reading it. "-" (a stream) is never a file here.
+inline void refuse_output_onto_input(const std::string& output, const std::string& input) {
+    if (output.empty() || output == "-" || input == "-") return;
+    struct stat so {}, si {};
+    if (::stat(output.c_str(), &so) != 0 || ::stat(input.c_str(), &si) != 0) return;  // a new file: not the input
+    if (so.st_dev == si.st_dev && so.st_ino == si.st_ino)
+        throw UsageError("the output " + output + " is the input file " + input +
+                         ": writing it would destroy the input while it is read; choose another output");
+}
 
 // Writes text to path ("-": standard output) and closes it, with OutputFile's errors.
 inline void write_text_file(const std::string& path, std::string_view text) {

@@ -39,6 +39,7 @@ ReplayCalibration identity_calibration(std::uint16_t baseline_counts, double cpi
     c.params.pair_yaw_bam32 = 0;
     c.baseline_counts = baseline_counts;
     dr_slip_config_default(&c.slip);
+    c.label = "the board's pipeline: identity calibration and slip detector";
     return c;
 }
 
@@ -180,7 +181,8 @@ void Replayer::find_carried(const TraceReader& reader) {
 void Replayer::prepare(const TraceReader& reader, bool with_output) {
     find_carried(reader);
     fw_flags_idx_ = reader.column_index("flags");
-    const bool board = settings_.check_board && !settings_.reference;  // its columns: at the first row, as before
+    const bool board = settings_.check_board && !settings_.reference;
+    if (board) find_board_columns(reader);  // before any row: a trace without them fails at once
     needs_fields_ = board || (with_output && !carried_.empty()) ||
                     (settings_.calib && settings_.firmware_flags && fw_flags_idx_ >= 0);
 }
@@ -332,8 +334,10 @@ std::string Replayer::board_mismatch_text() const {
 
 std::string Replayer::summary(const TraceReader& reader) const {
     char buf[512];
-    std::snprintf(buf, sizeof buf, "replay (%s, D=%u counts): %llu samples%s; final x=%.3f y=%.3f counts",
-                  settings_.reference ? "float64 reference" : (settings_.calib ? "fixed-point core, calibrated" : "fixed-point core"),
+    const std::string core = settings_.reference ? std::string("float64 reference")
+                             : settings_.calib    ? std::string("fixed-point core, ") + settings_.calib->label
+                                                  : std::string("fixed-point core");
+    std::snprintf(buf, sizeof buf, "replay (%s, D=%u counts): %llu samples%s; final x=%.3f y=%.3f counts", core.c_str(),
                   settings_.baseline_counts, samples_,
                   segments_ > 1 ? (", " + std::to_string(segments_) + " segments (last shown)").c_str() : "",
                   pose_.x_counts, pose_.y_counts);
@@ -345,7 +349,10 @@ std::string Replayer::summary(const TraceReader& reader) const {
         std::snprintf(buf, sizeof buf, " (%.3f, %.3f in)", pose_.x_counts / *settings_.cpi, pose_.y_counts / *settings_.cpi);
         s += buf;
     }
-    std::snprintf(buf, sizeof buf, ", theta=%.4f deg; saturated steps %llu; max |x_r-x_l| %d counts", pose_.theta_deg,
+    // theta in (-180, 180] as printed: -179.99996 rounds to -180.0000, shown as 180.0000
+    double theta_shown = std::round(pose_.theta_deg * 1e4) / 1e4;
+    if (theta_shown <= -180.0) theta_shown += 360.0;
+    std::snprintf(buf, sizeof buf, ", theta=%.4f deg; saturated steps %llu; max |x_r-x_l| %d counts", theta_shown,
                   saturated_, static_cast<int>(max_abs_residual_));
     s += buf;
     if (settings_.calib) {

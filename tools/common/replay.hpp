@@ -29,6 +29,9 @@ struct ReplayCalibration {
     double offset_x_in = 0.0;           // mice midpoint minus the turning point, robot axes, inches
     double offset_y_in = 0.0;
     dr_slip_config_t slip{};
+    // What the summary calls it: "calibrated" (a calibration file), or the board's own pipeline when the
+    // firmware has no calibration (identity_calibration()).
+    const char* label = "calibrated";
 };
 
 struct ReplaySettings {

@@ -176,11 +176,11 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
 void setup(CLI::App& sub, Runner& run) {
     auto o = std::make_shared<FwSimOptions>();
     sub.add_option("--duration", o->duration_s, "Seconds of robot time to run (default: until the path table has run, plus --settle)")
-        ->check(CLI::Range(0.0, 3600.0));
-    sub.add_option("--settle", o->settle_s, "Seconds to keep running after the path table ends")->check(CLI::Range(0.0, 60.0));
+        ->check(checks::range(0.0, 3600.0));
+    sub.add_option("--settle", o->settle_s, "Seconds to keep running after the path table ends")->check(checks::range(0.0, 60.0));
     sub.add_option("--start-at", o->start_at_s,
                    "When the start button (RB0) is pressed, seconds after power-on (default: once both mice are initialised)")
-        ->check(CLI::Range(0.0, 3600.0));
+        ->check(checks::range(0.0, 3600.0));
     sub.add_option("--log", o->log_path, "Write the serial log exactly as the firmware sent it (trace format v1), or -");
     sub.add_option("-o,--output", o->trace_path,
                    "Write the serial log with the ground truth appended (true_x_counts, true_y_counts, true_theta_deg)");
@@ -188,10 +188,10 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--svg", o->svg_path, "Write an SVG of the true and the on-board trajectories");
     sub.add_flag("--lcd", o->print_lcd, "Print the LCD every time its text changes");
     sub.add_option("--unplug", o->unplug, "Unplug mouse PORT (0 left, 1 right) at T0 and plug it back at T1: PORT:T0:T1 (repeatable)");
-    sub.add_option("--left-clock-hz", o->clock_hz[0], "PS/2 clock of the left mouse")->check(CLI::Range(10000u, 16700u));
-    sub.add_option("--right-clock-hz", o->clock_hz[1], "PS/2 clock of the right mouse")->check(CLI::Range(10000u, 16700u));
+    sub.add_option("--left-clock-hz", o->clock_hz[0], "PS/2 clock of the left mouse")->check(checks::integer(10000, 16700));
+    sub.add_option("--right-clock-hz", o->clock_hz[1], "PS/2 clock of the right mouse")->check(checks::integer(10000, 16700));
     sub.add_option("--noise-counts", o->noise_counts, "White noise per mouse read, counts (standard deviation)")
-        ->check(CLI::Range(0.0, 100.0));
+        ->check(checks::range(0.0, 100.0));
     sub.add_option("--seed", o->seed, "Random seed of the simulated sensors");
     run = [o] { return run_fw_sim(*o); };
 }

@@ -95,7 +95,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--clock", o->clock, "Name of the clock column")->capture_default_str();
     sub.add_option("--data", o->data, "Name of the data column")->capture_default_str();
     sub.add_option("--samplerate", o->samplerate, "Sample rate in Hz, for exports without a time column (row i at i/rate)")
-        ->check(CLI::PositiveNumber);
+        ->check(checks::positive());
     sub.add_flag("-q,--quiet", o->quiet, "Do not print the summary line");
     run = [o] { return run_ps2_decode(*o); };
 }

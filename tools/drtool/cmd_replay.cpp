@@ -33,6 +33,9 @@ struct ReplayOptions {
 };
 
 ExitCode run_replay(const ReplayOptions& o) {
+    if (o.check_board && o.reference)
+        throw UsageError("--check-board compares the fixed-point core's pose with the board's: it does not combine with --reference");
+    refuse_output_onto_input(o.output, o.trace);
     TraceReader reader(o.trace);
     ReplaySettings settings;
     settings.reference = o.reference;
@@ -62,15 +65,16 @@ ExitCode run_replay(const ReplayOptions& o) {
         settings.calib = identity_calibration(settings.baseline_counts, *settings.cpi);
     }
 
-    std::unique_ptr<OutputFile> out;  // a large buffer: the output can be as long as the input
-    if (!o.output.empty()) out = std::make_unique<OutputFile>(o.output, std::size_t{1} << 16);
     Replayer replayer(settings, reader.extra_columns());
-    if (out) replayer.write_header(out->get());
-
     // When step() needs only the counts and the input is a file, a second thread reads and parses the rows
     // while this one steps the core (in order). A pipe is read here, so a live capture replays as it arrives.
-    replayer.prepare(reader, out != nullptr);
+    replayer.prepare(reader, !o.output.empty());
     const bool read_ahead = !replayer.needs_fields() && reader.is_regular_file();
+    std::unique_ptr<OutputFile> out;  // a large buffer: the output can be as long as the input
+    if (!o.output.empty()) out = std::make_unique<OutputFile>(o.output, std::size_t{1} << 16);
+    if (out) replayer.write_header(out->get());
+    // The summary line goes to stdout, or to stderr when the trajectory does (-o -), so the CSV stays a CSV.
+    std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
 
     Progress progress("replay");
     TraceSample s;
@@ -86,13 +90,13 @@ ExitCode run_replay(const ReplayOptions& o) {
         // Nothing measured is lost: the rows before the bad one are written, and the summary printed.
         replayer.finish(&reader, out ? out->get() : nullptr);
         if (out) out->close();
-        if (!o.quiet) std::cout << replayer.summary(reader) << " (stopped at a bad row)\n";
+        if (!o.quiet) summary_out << replayer.summary(reader) << " (stopped at a bad row)\n";
         throw;
     }
     progress.finish();
     replayer.finish(&reader, out ? out->get() : nullptr);
     if (out) out->close();
-    if (!o.quiet) std::cout << replayer.summary(reader) << '\n';
+    if (!o.quiet) summary_out << replayer.summary(reader) << '\n';
     if (o.check_board && replayer.board_mismatches() > 0) {
         std::cerr << "drtool: error: " << replayer.board_mismatch_text() << '\n';
         return ExitCode::kBadInput;
@@ -105,9 +109,9 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("trace", o->trace, "Trace file (format v1, docs/trace-format.md), or - for standard input")->required();
     sub.add_option("-o,--output", o->output, "Write the trajectory as CSV (one row per sample) to FILE, or - for stdout");
     sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts (overrides the trace's metadata)")
-        ->check(CLI::Range(static_cast<int>(DR_BASELINE_MIN_COUNTS), 65535));
+        ->check(checks::baseline_counts());
     sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the trace's metadata); adds x_in,y_in columns")
-        ->check(CLI::PositiveNumber);
+        ->check(checks::positive());
     sub.add_flag("--reference", o->reference, "Run the float64 Equations 1-18 instead of the fixed-point core");
     sub.add_flag("--check-board", o->check_board,
                  "Compare with the on-board pose columns (board_x_q8, board_y_q8, board_heading_bam32) bit for bit; "

@@ -162,19 +162,19 @@ void setup(CLI::App& sub, Runner& run) {
     (void)sg;
     (void)wp;
     sub.add_option("-o,--output", o->output, "Trace file to write, or - for stdout (default)");
-    sub.add_option("--sample-hz", o->sample_hz, "Mouse sample rate, Hz")->check(CLI::PositiveNumber)->capture_default_str();
+    sub.add_option("--sample-hz", o->sample_hz, "Mouse sample rate, Hz")->check(checks::positive())->capture_default_str();
     sub.add_option("--cpi", o->cpi, "Nominal counts per inch (metadata; the true pose is written in these counts)")
-        ->check(CLI::PositiveNumber)->capture_default_str();
+        ->check(checks::positive())->capture_default_str();
     sub.add_option("--baseline-counts", o->baseline_counts, "Nominal distance D between the mice, counts (metadata; mice at -+D/2)")
-        ->check(CLI::Range(static_cast<int>(DR_BASELINE_MIN_COUNTS), 65535))->capture_default_str();
-    sub.add_option("--tail-s", o->tail_s, "Keep sampling this long after the motion ends, s")->check(CLI::NonNegativeNumber)->capture_default_str();
-    sub.add_option("--track-width-in", o->robot.track_width_in, "Distance between the wheels, in")->check(CLI::PositiveNumber)->capture_default_str();
-    sub.add_option("--max-speed-in-s", o->max_speed_in_s, "Wheel speed at 100 % duty, in/s")->check(CLI::PositiveNumber)->capture_default_str();
-    sub.add_option("--dead-band-pct", o->dead_band_pct, "Duty at or below which a motor does not turn, %")->check(CLI::Range(0.0, 99.9))->capture_default_str();
-    sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (0 = none)")->check(CLI::NonNegativeNumber)->capture_default_str();
-    sub.add_option("--substep-us", o->robot.substep_us, "True-pose integration step, us")->check(CLI::Range(1, 1000000))->capture_default_str();
-    sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")->check(CLI::PositiveNumber);
-    sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")->check(CLI::PositiveNumber);
+        ->check(checks::baseline_counts())->capture_default_str();
+    sub.add_option("--tail-s", o->tail_s, "Keep sampling this long after the motion ends, s")->check(checks::non_negative())->capture_default_str();
+    sub.add_option("--track-width-in", o->robot.track_width_in, "Distance between the wheels, in")->check(checks::positive())->capture_default_str();
+    sub.add_option("--max-speed-in-s", o->max_speed_in_s, "Wheel speed at 100 % duty, in/s")->check(checks::positive())->capture_default_str();
+    sub.add_option("--dead-band-pct", o->dead_band_pct, "Duty at or below which a motor does not turn, %")->check(checks::range(0.0, 99.9))->capture_default_str();
+    sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (0 = none)")->check(checks::non_negative())->capture_default_str();
+    sub.add_option("--substep-us", o->robot.substep_us, "True-pose integration step, us")->check(checks::integer(1, 1000000))->capture_default_str();
+    sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")->check(checks::positive());
+    sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")->check(checks::positive());
     sub.add_option("--left-cpi", o->left_cpi, "Left mouse's true counts per inch, X or X,Y (default --cpi)");
     sub.add_option("--right-cpi", o->right_cpi, "Right mouse's true counts per inch, X or X,Y (default --cpi)");
     sub.add_option("--left-yaw-deg", o->left_yaw_deg, "Left mouse's mounting yaw, deg counter-clockwise");
@@ -182,7 +182,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--left-offset-in", o->left_offset, "Left mouse's true position minus its nominal (-D/2, 0): X,Y in");
     sub.add_option("--right-offset-in", o->right_offset, "Right mouse's true position minus its nominal (+D/2, 0): X,Y in");
     sub.add_option("--noise-counts", o->noise_counts, "White noise on each sample's counts, standard deviation per axis")
-        ->check(CLI::NonNegativeNumber);
+        ->check(checks::non_negative());
     sub.add_option("--seed", o->seed, "Noise seed")->capture_default_str();
     sub.add_option("--slip", o->slips, "Slip episode MOUSE,T0_S,T1_S,FACTOR: the mouse reads FACTOR x its motion (repeatable)");
     sub.add_option("--lift", o->lifts, "Lift-off episode MOUSE,T0_S,T1_S: the mouse reads nothing (repeatable)");

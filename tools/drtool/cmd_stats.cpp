@@ -149,7 +149,7 @@ void setup(CLI::App& sub, Runner& run) {
                    "optional 'trial' column; - for standard input")
         ->required();
     sub.add_option("--cpi", o->cpi, "Counts per inch: adds the statistics in inches (Table I) or counts (Table III)")
-        ->check(CLI::PositiveNumber);
+        ->check(checks::positive());
     sub.add_option("--target", o->target, "Known target: X,Y inches (Table III), or one distance in inches (Table I, with --cpi)");
     sub.add_option("-o,--output", o->output, "Write the result to FILE, or - for stdout (default)");
     sub.add_option("--format", o->format, "text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();

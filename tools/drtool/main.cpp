@@ -45,6 +45,12 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
+        // "A subcommand is required" would hide the cause when the first word is a misspelt subcommand or option.
+        const std::vector<std::string> rest = app.remaining();
+        if (app.get_subcommands().empty() && !rest.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+            std::cerr << "drtool: '" << rest.front() << "' is not a subcommand or option of drtool (drtool --help lists them)\n";
+            return static_cast<int>(drtool::ExitCode::kUsage);
+        }
         int rc = app.exit(e);
         return rc == 0 ? 0 : static_cast<int>(drtool::ExitCode::kUsage);
     }

@@ -14,6 +14,10 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <functional>
 #include <string>
 #include <vector>
@@ -32,6 +36,51 @@ struct Subcommand {
 };
 
 std::vector<Subcommand>& subcommand_registry();
+
+// Option checks with plain messages. CLI11's PositiveNumber, NonNegativeNumber and Range<double> let "nan"
+// through, print DBL_MAX as a 309-digit bound, and call a non-number "not in range".
+namespace checks {
+
+// A finite number in [lo, hi] (lo_open: lo itself excluded); what = how the message names the range.
+inline CLI::Validator number(double lo, double hi, bool lo_open, std::string what) {
+    return CLI::Validator(
+        [lo, hi, lo_open, what](std::string& text) -> std::string {
+            const char* b = text.c_str();
+            char* e = nullptr;
+            const double v = std::strtod(b, &e);
+            if (text.empty() || e != b + text.size() || !std::isfinite(v) || v > hi || v < lo || (lo_open && v == lo))
+                return "must be " + what + ", not '" + text + "'";
+            return std::string();
+        },
+        "NUMBER");
+}
+inline CLI::Validator positive() { return number(0.0, HUGE_VAL, true, "a positive number"); }
+inline CLI::Validator non_negative() { return number(0.0, HUGE_VAL, false, "a number >= 0"); }
+inline CLI::Validator range(double lo, double hi) {
+    char what[64];
+    std::snprintf(what, sizeof what, "a number in %g..%g", lo, hi);
+    return number(lo, hi, false, what);
+}
+// An integer in [lo, hi] (decimal digits, an optional sign).
+inline CLI::Validator integer(long long lo, long long hi, std::string what = std::string()) {
+    if (what.empty()) what = "an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
+    return CLI::Validator(
+        [lo, hi, what](std::string& text) -> std::string {
+            long long v = 0;
+            const char* b = text.c_str() + ((!text.empty() && text[0] == '+') ? 1 : 0);
+            const auto [p, ec] = std::from_chars(b, text.c_str() + text.size(), v);
+            if (b == text.c_str() + text.size() || ec != std::errc() || p != text.c_str() + text.size() || v < lo || v > hi)
+                return "must be " + what + ", not '" + text + "'";
+            return std::string();
+        },
+        "INT");
+}
+// D, the distance between the mice in counts: the core's range.
+inline CLI::Validator baseline_counts() {
+    return integer(16, 65535, "an integer in 16..65535 (the core's range of D, counts)");
+}
+
+}  // namespace checks
 
 struct SubcommandRegistrar {
     explicit SubcommandRegistrar(const Subcommand& s) { subcommand_registry().push_back(s); }
