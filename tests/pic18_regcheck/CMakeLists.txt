@@ -45,8 +45,12 @@ add_test(NAME pic18_regcheck_negative_bad_bit
          COMMAND ${CMAKE_COMMAND} ${_args} -DFILES=${_neg} -DDEFS=REGCHECK_BAD_BIT -DEXPECT_FAIL=PCFG5 -P ${_script})
 add_test(NAME pic18_regcheck_negative_bad_reg
          COMMAND ${CMAKE_COMMAND} ${_args} -DFILES=${_neg} -DDEFS=REGCHECK_BAD_REG -DEXPECT_FAIL=TXSTA3 -P ${_script})
+# The firmware's calibrated build (FW_CALIBRATION_HEADER), with a header drtool writes from the docs' example.
+add_test(NAME pic18_regcheck_calibrated_app
+         COMMAND ${CMAKE_COMMAND} ${_args} -DDRTOOL=$<TARGET_FILE:drtool> -DOUT=${CMAKE_CURRENT_BINARY_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/calibrated_app.cmake)
 set_tests_properties(pic18_regcheck pic18_regcheck_negative_good pic18_regcheck_negative_bad_bit
-                     pic18_regcheck_negative_bad_reg PROPERTIES LABELS "pic18")
+                     pic18_regcheck_negative_bad_reg pic18_regcheck_calibrated_app PROPERTIES LABELS "pic18")
 
 
 # The PIC18 HAL run on the host at register level: its SFRs are one byte array (the linker script

@@ -1,6 +1,6 @@
 # SPDX-License-Identifier: MIT
 # Compiles every PIC18 source with the host C compiler against the generated register map.
-#   cmake -DCC=... -DSHIM=... -DGEN=... -DSRC=<project dir> [-DFILES=a.c;b.c] [-DDEFS=X;Y]
+#   cmake -DCC=... -DSHIM=... -DGEN=... -DSRC=<project dir> [-DFILES=a.c;b.c] [-DDEFS=X;Y] [-DEXTRA_INCS=dir;dir]
 #         [-DEXPECT_FAIL=regex] -P regcheck.cmake
 # Without FILES it globs (at test time, so new files are checked without re-running CMake):
 #   hal/pic18/*.c, hal/ps2_pic18/*.c, firmware/*/*.c (not *host*): the PIC18 HAL and the firmware.
@@ -23,6 +23,9 @@ endforeach()
 if(EXISTS ${SRC}/hal/ps2_pic18)
   list(APPEND incs -I${SRC}/hal/ps2_pic18)
 endif()
+foreach(d IN LISTS EXTRA_INCS)
+  list(APPEND incs -I${d})
+endforeach()
 set(defs)
 foreach(d IN LISTS DEFS)
   list(APPEND defs -D${d})
