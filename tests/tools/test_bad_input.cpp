@@ -35,7 +35,7 @@ TEST_F(BadInput, Simulate) {
     const std::string seg_fields = write("seg_fields.csv", "duration_s,speed_in_s,turn_rate_deg_s\n1,5\n");
     expect_bad("simulate --segments " + seg_fields, "seg_fields.csv:2: expected 3 fields, found 2");
     const std::string seg_dur = write("seg_dur.csv", "duration_s,speed_in_s,turn_rate_deg_s\n0,5,0\n");
-    expect_bad("simulate --segments " + seg_dur, "seg_dur.csv:2: duration_s must be > 0");
+    expect_bad("simulate --segments " + seg_dur, "seg_dur.csv:2: duration_s must be at least 1e-06 s");
     const std::string no_rows = write("no_rows.csv", "duration_s,speed_in_s,turn_rate_deg_s\n");
     expect_bad("simulate --segments " + no_rows, "no_rows.csv:1: no data rows");
     const std::string pt_bad = write("pt_bad.csv", "# tick_ms=10\ncounter,duty1_pct,duty2_pct\n400,60,60\n-3,60,20\n");
@@ -48,6 +48,30 @@ TEST_F(BadInput, Simulate) {
     expect_bad("simulate --path-table " + pt_tick, "pt_tick.csv:1: tick_ms must be a positive number");
     const std::string wp_bad = write("wp_bad.csv", "x_in,y_in\n0,12\n12,north\n");
     expect_bad("simulate --waypoints " + wp_bad, "wp_bad.csv:3: y_in is not a number");
+    // Values far outside any robot's (found by fuzzing): an error at their line, not an overflow, an inf in the
+    // trace, an empty trace or a run without end.
+    const struct {
+        const char* kind;
+        const char* text;
+        const char* message;
+    } absurd[] = {
+        {"--path-table", "# tick_ms=1e300\ncounter,duty1_pct,duty2_pct\n2,0,0\n", ":1: tick_ms must be a positive number up to 1000 ms"},
+        {"--path-table", "# tick_ms=1e-300\ncounter,duty1_pct,duty2_pct\n2,0,0\n", ":1: tick_ms must be at least 0.001 ms"},
+        {"--path-table", "# tick_ms=1000\ncounter,duty1_pct,duty2_pct\n65535,50,50\n65535,50,50\n", ":4: the path table runs longer than 86400 s by this row"},
+        {"--segments", "duration_s,speed_in_s,turn_rate_deg_s\n0.01,1e308,0\n", ":2: speed_in_s must be in -1000..1000 in/s"},
+        {"--segments", "duration_s,speed_in_s,turn_rate_deg_s\n1,5,-1e300\n", ":2: turn_rate_deg_s must be in -36000..36000 deg/s"},
+        {"--segments", "duration_s,speed_in_s,turn_rate_deg_s\n1e9,5,0\n", ":2: the segments run longer than 86400 s by this row"},
+        {"--segments", "duration_s,speed_in_s,turn_rate_deg_s\n1e-300,5,0\n", ":2: duration_s must be at least 1e-06 s"},
+        {"--waypoints", "x_in,y_in\n1e300,0\n", ":2: x_in must be in -100000..100000 in"},
+        {"--waypoints", "# speed_in_s=1e300\nx_in,y_in\n1,0\n", ":1: speed_in_s must be a positive number up to 1000 in/s"},
+        {"--waypoints", "# turn_rate_deg_s=1e300\nx_in,y_in\n1,0\n", ":1: turn_rate_deg_s must be a positive number up to 36000 deg/s"},
+        {"--waypoints", "# speed_in_s=1e-300\nx_in,y_in\n1,0\n", ": the path takes more than 86400 s of robot time"},
+    };
+    int k = 0;
+    for (const auto& a : absurd) {
+        const std::string f = write("absurd" + std::to_string(k++) + ".csv", a.text);
+        expect_bad(std::string("simulate ") + a.kind + " " + f + " -o /dev/null", f + a.message);
+    }
     const std::string wp_noheader = write("wp_noheader.csv", "0,12\n12,12\n");
     expect_bad("simulate --waypoints " + wp_noheader, "wp_noheader.csv:1: expected the header row of a waypoint list");
 }

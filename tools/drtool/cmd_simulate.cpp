@@ -115,7 +115,11 @@ ExitCode run_simulate(const SimulateOptions& o) {
         const double v = o.speed_in_s.value_or(w.speed_in_s.value_or(5.0));
         const double r = o.turn_rate_deg_s.value_or(w.turn_rate_deg_s.value_or(90.0));
         if (!(v > 0.0) || !(r > 0.0)) throw UsageError("--speed-in-s and --turn-rate-deg-s must be > 0");
-        source = std::make_unique<drsim::SegmentSource>(drsim::waypoints_to_segments(w.waypoints, v, r, o.sample_hz));
+        try {
+            source = std::make_unique<drsim::SegmentSource>(drsim::waypoints_to_segments(w.waypoints, v, r, o.sample_hz));
+        } catch (const InputError& e) {
+            throw InputError(o.waypoints + ": " + e.what());
+        }
         what = "waypoints " + o.waypoints;
     }
 
@@ -167,14 +171,16 @@ void setup(CLI::App& sub, Runner& run) {
         ->check(checks::positive())->capture_default_str();
     sub.add_option("--baseline-counts", o->baseline_counts, "Nominal distance D between the mice, counts (metadata; mice at -+D/2)")
         ->check(checks::baseline_counts())->capture_default_str();
-    sub.add_option("--tail-s", o->tail_s, "Keep sampling this long after the motion ends, s")->check(checks::non_negative())->capture_default_str();
+    sub.add_option("--tail-s", o->tail_s, "Keep sampling this long after the motion ends, s")->check(checks::range(0.0, drsim::kMaxRunS))->capture_default_str();
     sub.add_option("--track-width-in", o->robot.track_width_in, "Distance between the wheels, in")->check(checks::positive())->capture_default_str();
     sub.add_option("--max-speed-in-s", o->max_speed_in_s, "Wheel speed at 100 % duty, in/s")->check(checks::positive())->capture_default_str();
     sub.add_option("--dead-band-pct", o->dead_band_pct, "Duty at or below which a motor does not turn, %")->check(checks::range(0.0, 99.9))->capture_default_str();
     sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (0 = none)")->check(checks::non_negative())->capture_default_str();
     sub.add_option("--substep-us", o->robot.substep_us, "True-pose integration step, us")->check(checks::integer(1, 1000000))->capture_default_str();
-    sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")->check(checks::positive());
-    sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")->check(checks::positive());
+    sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")
+        ->check(checks::number(0.0, drsim::kMaxSpeedInS, true, "a positive number up to 1000"));
+    sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")
+        ->check(checks::number(0.0, drsim::kMaxTurnRateDegS, true, "a positive number up to 36000"));
     sub.add_option("--left-cpi", o->left_cpi, "Left mouse's true counts per inch, X or X,Y (default --cpi)");
     sub.add_option("--right-cpi", o->right_cpi, "Right mouse's true counts per inch, X or X,Y (default --cpi)");
     sub.add_option("--left-yaw-deg", o->left_yaw_deg, "Left mouse's mounting yaw, deg counter-clockwise");

@@ -4,6 +4,7 @@
 // shared by drtool's subcommands and by drsim (tools/sim/robot), which carries this include directory.
 #pragma once
 
+#include <cstdio>
 #include <map>
 #include <set>
 #include <string>
@@ -41,6 +42,32 @@ struct CsvTable {
             throw drtool::InputError(drtool::where(name, r.line,
                                                    columns[static_cast<std::size_t>(c)] + " is not a number ('" + f + "')",
                                                    join(r.fields)));
+        return v;
+    }
+    // The same within [lo, hi] (a finite number): throws "file:line: <column> must be in lo..hi <unit>".
+    double number_in(const CsvRow& r, int c, double lo, double hi, const std::string& unit) const {
+        const double v = number(r, c);
+        if (!(v >= lo && v <= hi))
+            throw drtool::InputError(drtool::where(name, r.line,
+                                                   columns[static_cast<std::size_t>(c)] + " must be in " + range_text(lo, hi, unit),
+                                                   join(r.fields)));
+        return v;
+    }
+    static std::string range_text(double lo, double hi, const std::string& unit) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "%g..%g%s%s", lo, hi, unit.empty() ? "" : " ", unit.c_str());
+        return buf;
+    }
+    // A metadata number in (0, hi] (or def when the key is absent); throws on a malformed value, with its line.
+    double meta_number_upto(const std::string& key, double def, double hi, const std::string& unit) const {
+        const double v = meta_number(key, def);
+        if (meta.count(key) != 0 && !(v <= hi)) {
+            char bound[64];
+            std::snprintf(bound, sizeof bound, "%g", hi);
+            throw drtool::InputError(drtool::where(name, meta_line.at(key),
+                                                   key + " must be a positive number up to " + bound + " " + unit,
+                                                   "# " + key + "=" + meta.at(key)));
+        }
         return v;
     }
     // A metadata number (or def when the key is absent); throws on a malformed value.

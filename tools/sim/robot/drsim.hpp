@@ -206,8 +206,17 @@ struct Waypoint {
 // Turn on the spot towards each waypoint (shorter way), then drive straight to it. Each leg lasts a whole
 // number of sample periods (its speed lowered to fit), so the robot arrives exactly and each sample sees one
 // constant motion. speed_in_s, turn_rate_deg_s > 0.
+// Throws drtool::InputError when speed or turn rate is outside (0, kMax...] or the path takes longer than kMaxRunS.
 std::vector<Segment> waypoints_to_segments(const std::vector<Waypoint>& wps, double speed_in_s,
                                            double turn_rate_deg_s, double sample_hz);
+
+// Limits of the simulated motion (docs/tools.md): far beyond any robot of this kind, and small enough that
+// times in microseconds and the trace's counts stay finite and exact. A longer or faster input is an error.
+inline constexpr double kMaxRunS = 86400.0;            // one day of robot time in all
+inline constexpr double kMaxSpeedInS = 1000.0;         // |speed|, in/s
+inline constexpr double kMaxTurnRateDegS = 36000.0;    // |turn rate|, deg/s (100 turns a second)
+inline constexpr double kMaxWaypointIn = 100000.0;     // |x|, |y| of a waypoint, in
+inline constexpr double kMinTickMs = 0.001, kMaxTickMs = 1000.0;  // a path table's tick
 
 // File readers (formats: docs/path-table.md, docs/tools.md). Throw drtool::InputError with file:line.
 PathTable read_path_table(const std::string& path);

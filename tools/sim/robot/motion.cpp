@@ -67,7 +67,19 @@ std::int64_t SegmentSource::apply(std::int64_t t_us, Robot& robot) {
 std::vector<Segment> waypoints_to_segments(const std::vector<Waypoint>& wps, double speed_in_s, double turn_rate_deg_s,
                                            double sample_hz) {
     std::vector<Segment> out;
+    if (!(speed_in_s > 0.0 && speed_in_s <= kMaxSpeedInS))
+        throw drtool::InputError("the driving speed must be in (0, " + std::to_string(static_cast<int>(kMaxSpeedInS)) + "] in/s");
+    if (!(turn_rate_deg_s > 0.0 && turn_rate_deg_s <= kMaxTurnRateDegS))
+        throw drtool::InputError("the turn rate must be in (0, " + std::to_string(static_cast<int>(kMaxTurnRateDegS)) + "] deg/s");
     const double period_s = 1.0 / sample_hz;
+    double total_s = 0.0;
+    auto add = [&](const Segment& s) {
+        total_s += s.duration_s;
+        if (!(total_s <= kMaxRunS))
+            throw drtool::InputError("the path takes more than " + std::to_string(static_cast<int>(kMaxRunS)) +
+                                     " s of robot time at this speed and turn rate");
+        out.push_back(s);
+    };
     double x = 0.0, y = 0.0, theta = 0.0;
     for (const auto& w : wps) {
         const double dx = w.x_in - x, dy = w.y_in - y;
@@ -78,11 +90,11 @@ std::vector<Segment> waypoints_to_segments(const std::vector<Waypoint>& wps, dou
         if (std::fabs(turn) > 1e-12) {
             const double n = std::ceil(std::fabs(turn) / (turn_rate_deg_s * kPi / 180.0 * period_s) - 1e-9);
             const double dur = n * period_s;
-            out.push_back({dur, 0.0, turn / dur * 180.0 / kPi});
+            add({dur, 0.0, turn / dur * 180.0 / kPi});
         }
         const double n = std::ceil(dist / (speed_in_s * period_s) - 1e-9);
         const double dur = n * period_s;
-        out.push_back({dur, dist / dur, 0.0});
+        add({dur, dist / dur, 0.0});
         x = w.x_in;
         y = w.y_in;
         theta = want;
@@ -93,7 +105,11 @@ std::vector<Segment> waypoints_to_segments(const std::vector<Waypoint>& wps, dou
 PathTable read_path_table(const std::string& path) {
     const auto t = drreport::read_csv_table(path, "path table", {"counter", "duty1_pct", "duty2_pct"});
     PathTable p;
-    p.tick_ms = t.meta_number("tick_ms", 10.0);
+    p.tick_ms = t.meta_number_upto("tick_ms", 10.0, kMaxTickMs, "ms");
+    if (p.tick_ms < kMinTickMs)
+        throw drtool::InputError(drtool::where(t.name, t.meta_line.at("tick_ms"), "tick_ms must be at least 0.001 ms",
+                                               "# tick_ms=" + t.meta.at("tick_ms")));
+    double total_ms = 0.0;
     const int c = t.col("counter"), d1 = t.col("duty1_pct"), d2 = t.col("duty2_pct");
     for (const auto& r : t.rows) {
         long long n = 0;
@@ -103,6 +119,11 @@ PathTable read_path_table(const std::string& path) {
         row.counter = static_cast<std::uint32_t>(n);
         row.duty1_pct = t.number(r, d1);
         row.duty2_pct = t.number(r, d2);
+        total_ms += static_cast<double>(n) * p.tick_ms;
+        if (total_ms > kMaxRunS * 1e3)
+            throw drtool::InputError(drtool::where(t.name, r.line, "the path table runs longer than " +
+                                                                       std::to_string(static_cast<int>(kMaxRunS)) + " s by this row",
+                                                   drreport::CsvTable::join(r.fields)));
         for (double d : {row.duty1_pct, row.duty2_pct})
             if (d < 0.0 || d > 100.0)
                 throw drtool::InputError(drtool::where(t.name, r.line, "a duty must be in 0..100 %", drreport::CsvTable::join(r.fields)));
@@ -115,10 +136,17 @@ std::vector<Segment> read_segments(const std::string& path) {
     const auto t = drreport::read_csv_table(path, "segment list", {"duration_s", "speed_in_s", "turn_rate_deg_s"});
     const int c0 = t.col("duration_s"), c1 = t.col("speed_in_s"), c2 = t.col("turn_rate_deg_s");
     std::vector<Segment> out;
+    double total_s = 0.0;
     for (const auto& r : t.rows) {
-        Segment s{t.number(r, c0), t.number(r, c1), t.number(r, c2)};
-        if (!(s.duration_s > 0.0))
-            throw drtool::InputError(drtool::where(t.name, r.line, "duration_s must be > 0", drreport::CsvTable::join(r.fields)));
+        Segment s{t.number(r, c0), t.number_in(r, c1, -kMaxSpeedInS, kMaxSpeedInS, "in/s"),
+                  t.number_in(r, c2, -kMaxTurnRateDegS, kMaxTurnRateDegS, "deg/s")};
+        if (!(s.duration_s >= 1e-6))  // at least a microsecond, the simulation's time step
+            throw drtool::InputError(drtool::where(t.name, r.line, "duration_s must be at least 1e-06 s", drreport::CsvTable::join(r.fields)));
+        total_s += s.duration_s;
+        if (!(total_s <= kMaxRunS))
+            throw drtool::InputError(drtool::where(t.name, r.line, "the segments run longer than " +
+                                                                       std::to_string(static_cast<int>(kMaxRunS)) + " s by this row",
+                                                   drreport::CsvTable::join(r.fields)));
         out.push_back(s);
     }
     return out;
@@ -127,10 +155,12 @@ std::vector<Segment> read_segments(const std::string& path) {
 WaypointFile read_waypoints(const std::string& path) {
     const auto t = drreport::read_csv_table(path, "waypoint list", {"x_in", "y_in"});
     WaypointFile w;
-    if (t.meta.count("speed_in_s")) w.speed_in_s = t.meta_number("speed_in_s", 0.0);
-    if (t.meta.count("turn_rate_deg_s")) w.turn_rate_deg_s = t.meta_number("turn_rate_deg_s", 0.0);
+    if (t.meta.count("speed_in_s")) w.speed_in_s = t.meta_number_upto("speed_in_s", 0.0, kMaxSpeedInS, "in/s");
+    if (t.meta.count("turn_rate_deg_s")) w.turn_rate_deg_s = t.meta_number_upto("turn_rate_deg_s", 0.0, kMaxTurnRateDegS, "deg/s");
     const int cx = t.col("x_in"), cy = t.col("y_in");
-    for (const auto& r : t.rows) w.waypoints.push_back({t.number(r, cx), t.number(r, cy)});
+    for (const auto& r : t.rows)
+        w.waypoints.push_back({t.number_in(r, cx, -kMaxWaypointIn, kMaxWaypointIn, "in"),
+                               t.number_in(r, cy, -kMaxWaypointIn, kMaxWaypointIn, "in")});
     return w;
 }
 
