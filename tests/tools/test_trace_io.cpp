@@ -297,6 +297,13 @@ TEST_F(TraceIo, MetadataTheReplaySetsOnceMustNotChangeAfterTheFirstHeader) {
         EXPECT_EQ(err, c.error.empty() ? "" : path + c.error);
         EXPECT_EQ(rows.size(), c.error.empty() ? 2u : 1u);
     }
+    const std::string twice = write("twice.csv", "# baseline_counts=1600\n# baseline_counts=800\nleft_dx,left_dy,right_dx,right_dy\n");
+    try {
+        TraceReader r(twice);
+        ADD_FAILURE() << "no error";
+    } catch (const InputError& e) {
+        EXPECT_EQ(std::string(e.what()), twice + ":2: baseline_counts = 800 differs from the 1600 given above: '# baseline_counts=800'");
+    }
     const std::string late = write("late.csv", "left_dx,left_dy,right_dx,right_dy\n0,10,0,10\n# baseline_counts=1600\n0,10,0,10\n");
     const auto [rows, err] = read_all(late, LineSource::kDefaultBlockBytes);
     EXPECT_EQ(err, late + ":3: baseline_counts = 1600 first appears after the first header row; it must come before it: "

@@ -195,20 +195,23 @@ void TraceReader::parse_comment(std::string_view line) {
     const std::optional<std::uint16_t> d0 = meta_.baseline_counts;
     const std::optional<double> cpi0 = meta_.cpi;
     apply_metadata(meta_, key, value, src_.name(), src_.line_number(), line);
-    if (columns_.empty()) return;  // still before the first header row
-    // After it (a block the firmware prints again after a reset): the values the replay was set up with must not change.
+    // The values the replay is set up with are set once: given again, they must be the same (the firmware prints its
+    // block again after a reset), and after the first header row they may not appear for the first time.
     auto changed = [&](const char* name, const std::string& was, const std::string& now) {
         throw InputError(where(src_.name(), src_.line_number(),
                                was.empty() ? std::string(name) + " = " + now +
                                                  " first appears after the first header row; it must come before it"
-                                           : std::string(name) + " = " + now + " differs from the " + was +
-                                                 " the trace started with; the replay sets it once: replay each part "
-                                                 "as a trace of its own",
+                               : columns_.empty()
+                                   ? std::string(name) + " = " + now + " differs from the " + was + " given above"
+                                   : std::string(name) + " = " + now + " differs from the " + was +
+                                         " the trace started with; the replay sets it once: replay each part "
+                                         "as a trace of its own",
                                std::string(line)));
     };
-    if (meta_.baseline_counts != d0)
+    if (meta_.baseline_counts != d0 && (d0 || !columns_.empty()))
         changed("baseline_counts", d0 ? std::to_string(*d0) : std::string(), std::to_string(*meta_.baseline_counts));
-    if (meta_.cpi != cpi0) changed("cpi", cpi0 ? number_text(*cpi0) : std::string(), std::string(value));
+    if (meta_.cpi != cpi0 && (cpi0 || !columns_.empty()))
+        changed("cpi", cpi0 ? number_text(*cpi0) : std::string(), std::string(value));
 }
 
 void TraceReader::parse_header(std::string_view line) {
