@@ -70,7 +70,18 @@ TEST_F(CalibFile, BadInputSaysWhereAndWhy) {
         {good + "left.cpi_x=401\n", "bad.txt:10: left.cpi_x is given twice"},
         {good + "pair_yaw_deg=abc\n", "bad.txt:10: the value of pair_yaw_deg is not a number"},
         {good + "slip.window_log2=9\n", "bad.txt:10: slip.window_log2 must be an integer in 0..4"},
-        {"# format=dr_calib_v1\nunit_cpi=400\nleft.cpi_x=-4\n", "bad.txt:3: cpi_x must be > 0"},
+        {"# format=dr_calib_v1\nunit_cpi=400\nleft.cpi_x=-4\n", "bad.txt:3: cpi_x must be in 1/256..8388607 counts per inch"},
+        {"# format=dr_calib_v1\nunit_cpi=400\nleft.cpi_x=1e-300\n", "bad.txt:3: cpi_x must be in 1/256..8388607 counts per inch"},
+        {good + "left.yaw_deg.sigma=0\npair_yaw_deg=-99999999999999999999\n", "bad.txt:11: pair_yaw_deg must be within +-180"},
+        {"# format=dr_calib_v1\nunit_cpi=400\nbaseline_in=4\nleft.cpi_x=400\nleft.cpi_y=400\nleft.yaw_deg=1e300\n",
+         "bad.txt:6: yaw_deg must be within +-180"},
+        {good + "turn_offset_x_in=1e300\n", "bad.txt:10: turn_offset_x_in must be within +-1000"},
+        {"# format=dr_calib_v1\nunit_cpi=400\nbaseline_in=0.01\nleft.cpi_x=400\nleft.cpi_y=400\nleft.yaw_deg=0\n"
+         "right.cpi_x=400\nright.cpi_y=400\nright.yaw_deg=0\n",
+         "bad.txt:3: calibration: baseline 0.010000 in at 400 counts per inch is outside the core's range"},
+        {"# format=dr_calib_v1\nunit_cpi=60000\nbaseline_in=1\nleft.cpi_x=1\nleft.cpi_y=400\nleft.yaw_deg=0\n"
+         "right.cpi_x=400\nright.cpi_y=400\nright.yaw_deg=0\n",
+         "bad.txt:2: calibration: unit_cpi / cpi outside 2^-16..127"},
         {"# format=dr_calib_v1\nunit_cpi=400\n", "the required key baseline_in is missing"},
         {"# format=dr_calib_v1\nunit_cpi=400\nbaseline_in=400\nleft.cpi_x=400\nleft.cpi_y=400\nleft.yaw_deg=0\n"
          "right.cpi_x=400\nright.cpi_y=400\nright.yaw_deg=0\n",

@@ -52,7 +52,26 @@ Calibration read_calibration(const std::string& path) {
             dst = v;
         };
     };
-    auto any = [](double& dst) { return [&dst](double v, const std::string&, unsigned long) { dst = v; }; };
+    // A finite number within +-limit (an angle of a mounting, an offset on the robot), unit for the message.
+    auto within = [&src](double& dst, double limit, const char* what) {
+        return [&dst, limit, what, &src](double v, const std::string& text, unsigned long ln) {
+            if (!(std::fabs(v) <= limit)) {
+                char bound[48];
+                std::snprintf(bound, sizeof bound, " must be within +-%g", limit);
+                throw InputError(where(src.name(), ln, std::string(what) + bound, text));
+            }
+            dst = v;
+        };
+    };
+    // A mouse's counts per inch: what the core's Q8 format holds (DR_CAL_CPI_Q8_MIN..MAX / 256).
+    auto cpi = [&src](double& dst, const char* what) {
+        return [&dst, what, &src](double v, const std::string& text, unsigned long ln) {
+            const double q8 = std::round(v * 256.0);
+            if (!(q8 >= DR_CAL_CPI_Q8_MIN && q8 <= DR_CAL_CPI_Q8_MAX))
+                throw InputError(where(src.name(), ln, std::string(what) + " must be in 1/256..8388607 counts per inch (the core's range)", text));
+            dst = v;
+        };
+    };
     auto small_int = [&src](auto& dst, int lo, int hi, const char* what) {
         return [&dst, lo, hi, what, &src](double v, const std::string& text, unsigned long ln) {
             if (v != std::floor(v) || v < lo || v > hi)
@@ -63,15 +82,16 @@ Calibration read_calibration(const std::string& path) {
     };
     keys["unit_cpi"] = small_int(c.unit_cpi, 1, 65535, "unit_cpi");
     keys["baseline_in"] = positive(c.baseline_in, "baseline_in");
-    keys["pair_yaw_deg"] = any(c.pair_yaw_deg);
-    keys["turn_offset_x_in"] = any(c.turn_offset_x_in);
-    keys["turn_offset_y_in"] = any(c.turn_offset_y_in);
+    keys["pair_yaw_deg"] = within(c.pair_yaw_deg, 180.0, "pair_yaw_deg");
+    keys["turn_offset_x_in"] = within(c.turn_offset_x_in, 1000.0, "turn_offset_x_in");
+    keys["turn_offset_y_in"] = within(c.turn_offset_y_in, 1000.0, "turn_offset_y_in");
     for (int i = 0; i < 2; ++i) {
         const std::string m = kMouse[i];
-        keys[m + ".cpi_x"] = positive(c.mouse[i].cpi_x, "cpi_x");
-        keys[m + ".cpi_y"] = positive(c.mouse[i].cpi_y, "cpi_y");
-        keys[m + ".yaw_deg"] = any(c.mouse[i].yaw_deg);
+        keys[m + ".cpi_x"] = cpi(c.mouse[i].cpi_x, "cpi_x");
+        keys[m + ".cpi_y"] = cpi(c.mouse[i].cpi_y, "cpi_y");
+        keys[m + ".yaw_deg"] = within(c.mouse[i].yaw_deg, 180.0, "yaw_deg");
     }
+    std::map<std::string, unsigned long> key_line;  // where each key was given, for the checks at the end
     keys["slip.window_log2"] = small_int(c.slip.window_log2, 0, DR_SLIP_WINDOW_LOG2_MAX, "slip.window_log2");
     keys["slip.residual_floor_counts"] = small_int(c.slip.residual_floor_counts, 0, 65535, "slip.residual_floor_counts");
     keys["slip.residual_rel_shift"] = small_int(c.slip.residual_rel_shift, 0, 15, "slip.residual_rel_shift");
@@ -124,13 +144,24 @@ Calibration read_calibration(const std::string& path) {
         if (it == keys.end())
             throw InputError(where(src.name(), src.line_number(), "unknown key " + key + " (docs/calibration.md lists them)", std::string(v)));
         it->second(d, std::string(v), src.line_number());
+        key_line[key] = src.line_number();
     }
     if (!format_seen) throw InputError(src.name() + ":" + std::to_string(src.line_number()) + ": no '# format=dr_calib_v1' line: not a calibration file");
     for (const auto& k : required)
         if (seen.find(k) == seen.end())
             throw InputError(src.name() + ":" + std::to_string(src.line_number()) + ": the required key " + k + " is missing");
     c.one_mouse_rotation = one_mouse != 0;
-    (void)c.baseline_counts();  // range check, with the file's name in front
+    // Checks of keys together, reported at the line of the key they are about.
+    try {
+        (void)c.baseline_counts();
+    } catch (const InputError& e) {
+        throw InputError(where(src.name(), key_line.at("baseline_in"), e.what()));
+    }
+    try {
+        (void)to_core_params(c);
+    } catch (const InputError& e) {
+        throw InputError(where(src.name(), key_line.at("unit_cpi"), e.what()));
+    }
     return c;
 }
 
