@@ -146,5 +146,30 @@ TEST_F(BadInput, NoProgressLineWhenStderrIsNotATerminal) {
     EXPECT_EQ(json_num(p.out, "samples"), 2484.0);
 }
 
+// drtool ps2-decode on a file and on standard input ("-"), and its bad input.
+TEST_F(BadInput, Ps2Decode) {
+    // One device frame 0x5A at 10 kHz, sampled at 1 MHz: start, 5A LSB first, parity 1, stop.
+    std::string cap = "; Samplerate: 1 MHz\nD0,D1\n";
+    for (int i = 0; i < 200; ++i) cap += "1,1\n";
+    for (int b : {0, 0, 1, 0, 1, 1, 0, 1, 0, 1, 1}) {
+        for (int i = 0; i < 25; ++i) cap += "1," + std::to_string(b) + "\n";
+        for (int i = 0; i < 50; ++i) cap += "0," + std::to_string(b) + "\n";
+        for (int i = 0; i < 25; ++i) cap += "1," + std::to_string(b) + "\n";
+    }
+    for (int i = 0; i < 200; ++i) cap += "1,1\n";
+    const std::string f = write("cap.csv", cap);
+    for (const std::string& in : {f, std::string("- < ") + f}) {
+        SCOPED_TRACE(in);
+        const Result r = run("ps2-decode " + in + " --clock D0 --data D1");
+        ASSERT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.out.find(",D,5A,1,,"), std::string::npos) << r.out;
+    }
+    expect_bad("ps2-decode " + path("missing.csv"), "missing.csv: cannot open file for reading (No such file or directory)");
+    expect_bad("ps2-decode " + write("empty.csv", ""), "empty.csv: no header row (an empty file, or only comments)");
+    expect_bad("ps2-decode " + write("dup.csv", "sample,time_us,clock,clock\n0,0,1,1\n"), "dup.csv:1: column 'clock' appears twice");
+    expect_bad("ps2-decode " + write("wide.csv", "sample,time_us,clock,data\n0,0,1,1\n1,5,1,1,7,8,9\n"),
+               "wide.csv:3: expected 4 fields, found 7: '1,5,1,1,7,8,9'");
+}
+
 }  // namespace
 }  // namespace tooltest

@@ -6,10 +6,10 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
 #include "errors.hpp"
+#include "trace.hpp"
 
 namespace ps2sim {
 
@@ -79,9 +79,9 @@ const char* sniff_error_name(ps2_sniff_error_t e) {
     return "unknown";
 }
 
-CaptureResult decode_capture_file(const std::string& path, const CaptureOptions& opts) {
-    std::ifstream in(path, std::ios::binary);
-    if (!in) throw drtool::InputError(path + ": cannot open the capture");
+CaptureResult decode_capture_file(const std::string& file, const CaptureOptions& opts) {
+    drtool::LineSource src(file);  // a file or "-" (standard input); InputError with the reason if it cannot be opened
+    const std::string& path = src.name();
     CaptureResult res;
     std::string line;
     unsigned long lineno = 0;
@@ -90,9 +90,8 @@ CaptureResult decode_capture_file(const std::string& path, const CaptureOptions&
     double t_scale = 0;
     std::optional<double> rate = opts.samplerate_hz;
     // Header: the first non-comment line. '# samplerate_hz=N' comments give the rate.
-    while (std::getline(in, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
+    while (src.next(line)) {
+        lineno = src.line_number();
         if (line.empty()) continue;
         if (line[0] == '#' || line[0] == ';') {
             // sigrok-cli's CSV comment: "; Samplerate: 500 kHz".
@@ -119,9 +118,14 @@ CaptureResult decode_capture_file(const std::string& path, const CaptureOptions&
         header = split(line);
         break;
     }
-    if (header.empty()) throw drtool::InputError(drtool::where(path, lineno, "no header row (time and channel columns)"));
+    if (header.empty())
+        throw drtool::InputError(path + ": no header row (an empty file, or only comments): a capture needs a row naming "
+                                        "its time and channel columns");
     for (std::size_t i = 0; i < header.size(); ++i) {
         std::string n = lower(header[i]);
+        for (std::size_t j = 0; j < i; ++j)
+            if (lower(header[j]) == n)
+                throw drtool::InputError(drtool::where(path, lineno, "column '" + header[i] + "' appears twice", line));
         if (t_col < 0 && time_scale(header[i]) > 0) {
             t_col = static_cast<int>(i);
             t_scale = time_scale(header[i]);
@@ -148,13 +152,15 @@ CaptureResult decode_capture_file(const std::string& path, const CaptureOptions&
                                           static_cast<ps2_sniff_error_t>(f.error)});
     };
     double t0 = 0;  // the sniffer runs on uint32 µs relative to the first row
-    while (std::getline(in, line)) {
-        ++lineno;
-        if (!line.empty() && line.back() == '\r') line.pop_back();
+    while (src.next(line)) {
+        lineno = src.line_number();
         if (line.empty() || line[0] == '#' || line[0] == ';') continue;
         auto f = split(line);
-        int need = std::max({t_col, s_col, c_col, d_col});
-        if (static_cast<int>(f.size()) <= need) throw drtool::InputError(drtool::where(path, lineno, "too few columns", line));
+        if (f.size() != header.size())
+            throw drtool::InputError(drtool::where(path, lineno,
+                                                   "expected " + std::to_string(header.size()) + " fields, found " +
+                                                       std::to_string(f.size()),
+                                                   line));
         double t_us = 0;
         if (t_col >= 0) {
             double v = 0;

@@ -56,8 +56,9 @@ struct CaptureResult {
     double duration_us = 0;
 };
 
-// Reads and decodes. Throws drtool::InputError ("file:line: why") on a missing file, a header
-// without the needed columns, or a malformed row.
+// Reads and decodes a file, or standard input for "-". Throws drtool::InputError ("file:line: why") on a
+// file that cannot be opened (with the reason), a header without the needed columns or with one twice, a row
+// with another number of fields than the header, or a malformed value.
 CaptureResult decode_capture_file(const std::string& path, const CaptureOptions& opts);
 
 // The packets found in a frame sequence: replies to commands are skipped by command (FF: FA AA ID,
