@@ -87,6 +87,11 @@ TEST_F(BadInput, EvalPlotExport) {
     const std::string replay_bad = write("replay_bad.csv", "sample,x_counts,y_counts,theta_deg,true_x_counts,true_y_counts,true_theta_deg\n"
                                                           "0,0,10,0,0,10,0\n1,0,2o,0,0,20,0\n");
     const std::string no_baseline = write("no_baseline.csv", "left_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
+    // found by fuzzing: a heading of 1e308 deg made NaN of the SVG
+    const std::string theta_huge = write("theta_huge.csv", "sample,x_counts,y_counts,theta_deg,true_x_counts,true_y_counts,true_theta_deg\n"
+                                                          "0,0,0,0,0,0,0\n1,0,0,1e308,0,0,0\n");
+    const std::string x_inf = write("x_inf.csv", "sample,x_counts,y_counts,theta_deg,true_x_counts,true_y_counts,true_theta_deg\n"
+                                                "0,0,0,0,1e300,0,0\n");
     for (const char* cmd : {"eval", "plot", "export"}) {
         SCOPED_TRACE(cmd);
         const std::string c = std::string(cmd) + " ";
@@ -98,6 +103,8 @@ TEST_F(BadInput, EvalPlotExport) {
         expect_bad(c + fields + out, "fields.csv:5: expected 4 fields, found 3");
         expect_bad(c + replay_bad + out, "replay_bad.csv:3: y_counts is not a number ('2o')");
         expect_bad(c + no_baseline + out, "no '# baseline_counts=' metadata");
+        expect_bad(c + theta_huge + out, "theta_huge.csv:3: theta_deg = 1e308 is outside -360..360 deg");
+        expect_bad(c + x_inf + out, "x_inf.csv:2: true_x_counts = 1e300 is outside +-2^32 counts");
     }
     // eval needs ground truth.
     const std::string no_truth = write("no_truth.csv", std::string(kTraceHeader) + "left_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");

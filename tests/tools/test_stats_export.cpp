@@ -65,6 +65,19 @@ TEST_F(Stats, ReadsStandardInput) {
     EXPECT_NEAR(json_num(r.out, "counts_variance"), 5.0 / 3.0, 1e-12);  // (2.25 + 0.25 + 0.25 + 2.25) / 3
 }
 
+TEST_F(Stats, OneTrialHasNoSampleVariance) {
+    const std::string f = write("one.csv", "counts\n5\n");
+    const Result j = run("stats " + f + " --format json");
+    ASSERT_EQ(j.code, 0) << j.err;
+    EXPECT_NE(j.out.find("\"counts_variance\": null"), std::string::npos) << j.out;
+    EXPECT_NE(j.out.find("\"counts_std\": null"), std::string::npos) << j.out;
+    EXPECT_NEAR(json_num(j.out, "counts_mean"), 5.0, 1e-12);
+    const Result t = run("stats " + f + " --cpi 400");
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_NE(t.out.find("sample variance n/a (one trial)"), std::string::npos) << t.out;
+    EXPECT_EQ(t.out.find("nan"), std::string::npos) << t.out;
+}
+
 class Export : public TempDirTest {};
 
 TEST_F(Export, TumIsReadableLineByLine) {

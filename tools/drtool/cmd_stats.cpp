@@ -45,6 +45,11 @@ void put_summary(drreport::JsonObject& j, const std::string& p, const drreport::
 
 std::string line(const char* name, const drreport::Summary& s, const char* unit) {
     char b[256];
+    if (s.n < 2) {  // one trial: no sample variance (JSON: null)
+        std::snprintf(b, sizeof b, "  %-10s mean %.6g %s, sample variance n/a (one trial) (min %.6g, max %.6g)\n", name, s.mean,
+                      unit, s.min, s.max);
+        return b;
+    }
     std::snprintf(b, sizeof b, "  %-10s mean %.6g %s, sample variance %.6g %s^2, std %.6g %s (min %.6g, max %.6g)\n", name, s.mean,
                   unit, s.variance, unit, s.stddev, unit, s.min, s.max);
     return b;
@@ -80,11 +85,13 @@ ExitCode run_stats(const StatsOptions& o) {
             std::snprintf(b, sizeof b, "  at %g counts per inch:\n", *o.cpi);
             text += b;
             text += line("inches", si, "in");
-            std::snprintf(b, sizeof b,
-                          "  (the variance in in^2 is the variance in counts^2 / cpi^2 = %.6g / %g^2, the square of the std in "
-                          "inches)\n",
-                          sc.variance, *o.cpi);
-            text += b;
+            if (sc.n >= 2) {
+                std::snprintf(b, sizeof b,
+                              "  (the variance in in^2 is the variance in counts^2 / cpi^2 = %.6g / %g^2, the square of the std "
+                              "in inches)\n",
+                              sc.variance, *o.cpi);
+                text += b;
+            }
             j.num("cpi", *o.cpi);
             put_summary(j, "in", si);
             if (!target.empty()) {

@@ -54,7 +54,21 @@ inline double field_number(const std::string& file, unsigned long line, std::str
                            std::string_view row) {
     double v = 0.0;
     if (!drtool::parse_double(f, v))
-        throw drtool::InputError(drtool::where(file, line, column + " is not a number ('" + std::string(f) + "')", std::string(row)));
+        throw drtool::InputError(drtool::where(file, line, column + " is not a number ('" + drtool::shown(f, 40) + "')", std::string(row)));
+    return v;
+}
+// A pose component k (0 x, 1 y, 2 theta) of a replay CSV or of the ground truth: a position within +-2^32 counts
+// (the core's int32 and more), a heading within +-360 deg (it is written in (-180, 180]). Anything else is not a
+// pose these tools wrote, and would make NaN of the plots and statistics.
+inline double pose_number(const std::string& file, unsigned long line, std::string_view f, const std::string& column,
+                          std::string_view row, int k) {
+    const double v = field_number(file, line, f, column, row);
+    const double lim = (k == 2) ? 360.0 : 4294967296.0;
+    if (!(std::fabs(v) <= lim))
+        throw drtool::InputError(drtool::where(file, line,
+                                               column + " = " + drtool::shown(f, 40) +
+                                                   (k == 2 ? " is outside -360..360 deg" : " is outside +-2^32 counts"),
+                                               std::string(row)));
     return v;
 }
 }  // namespace detail
@@ -180,7 +194,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         } else {
             double p[3];
             for (int k = 0; k < 3; ++k)
-                p[k] = detail::field_number(run.name, ln, f[static_cast<std::size_t>(pi[k])], cols[static_cast<std::size_t>(pi[k])], v);
+                p[k] = detail::pose_number(run.name, ln, f[static_cast<std::size_t>(pi[k])], cols[static_cast<std::size_t>(pi[k])], v, k);
             run.estimate.push(p[0], p[1], p[2]);
             if (x_in_col >= 0 && std::fabs(p[0]) > best_abs_x) {
                 // replay wrote x_in = x_counts / cpi with 6 decimals: the largest |x| gives the best ratio
@@ -194,7 +208,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         if (run.truth) {
             double p[3];
             for (int k = 0; k < 3; ++k)
-                p[k] = detail::field_number(run.name, ln, f[static_cast<std::size_t>(ti[k])], cols[static_cast<std::size_t>(ti[k])], v);
+                p[k] = detail::pose_number(run.name, ln, f[static_cast<std::size_t>(ti[k])], cols[static_cast<std::size_t>(ti[k])], v, k);
             run.truth->push(p[0], p[1], p[2]);
         }
         if (t_us_col >= 0) {

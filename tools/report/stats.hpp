@@ -11,7 +11,7 @@ namespace drreport {
 struct Summary {
     std::size_t n = 0;
     double mean = 0.0;
-    double variance = 0.0;  // sample variance, divisor n - 1 (0 when n = 1)
+    double variance = 0.0;  // sample variance, divisor n - 1 (NaN when n = 1: undefined; JSON null, text "n/a")
     double stddev = 0.0;
     double min = 0.0, max = 0.0;
 };
@@ -32,7 +32,7 @@ inline Summary summarize(const std::vector<double>& v) {
     long double ss = 0.0L;
     for (double x : v) ss += (x - mean) * (x - mean);
     s.mean = static_cast<double>(mean);
-    s.variance = v.size() > 1 ? static_cast<double>(ss / static_cast<long double>(v.size() - 1)) : 0.0;
+    s.variance = v.size() > 1 ? static_cast<double>(ss / static_cast<long double>(v.size() - 1)) : std::nan("");
     s.stddev = std::sqrt(s.variance);
     return s;
 }
