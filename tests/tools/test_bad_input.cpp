@@ -106,6 +106,12 @@ TEST_F(BadInput, EvalPlotExport) {
         expect_bad(c + theta_huge + out, "theta_huge.csv:3: theta_deg = 1e308 is outside -360..360 deg");
         expect_bad(c + x_inf + out, "x_inf.csv:2: true_x_counts = 1e300 is outside +-2^32 counts");
     }
+    // standard input read twice: a usage error, not an empty second input
+    for (const std::string& c : {std::string("eval - -"), std::string("plot - - -o ") + path("x.svg")}) {
+        const Result r = run(c + " < " + no_baseline);
+        EXPECT_EQ(r.code, 2) << c << "\n" << r.err;
+        EXPECT_NE(r.err.find("standard input ('-') can be read once"), std::string::npos) << c << "\n" << r.err;
+    }
     // eval needs ground truth.
     const std::string no_truth = write("no_truth.csv", std::string(kTraceHeader) + "left_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
     expect_bad("eval " + no_truth, "no ground truth");

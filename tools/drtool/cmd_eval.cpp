@@ -28,6 +28,8 @@ struct EvalOptions {
 };
 
 ExitCode run_eval(const EvalOptions& o) {
+    if (o.input == "-" && o.replay_csv == "-")
+        throw UsageError("standard input ('-') can be read once: give it as INPUT or as REPLAY_CSV, not both");
     drreport::LoadOptions lo;
     lo.reference = o.reference;
     if (o.baseline_counts) lo.baseline_counts = static_cast<std::uint16_t>(*o.baseline_counts);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // drtool plot: SVG of one or more trajectories (replayed, ground truth, float64 reference) with equal axis
 // scales, or of position error against distance travelled (the paper's Figure 5).
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <optional>
@@ -38,6 +39,8 @@ std::string base_name(const std::string& p) {
 }
 
 ExitCode run_plot(const PlotOptions& o) {
+    if (std::count(o.inputs.begin(), o.inputs.end(), "-") > 1)
+        throw UsageError("standard input ('-') can be read once: give it as one of the inputs only");
     drreport::LoadOptions lo;
     lo.reference = o.reference;
     if (o.baseline_counts) lo.baseline_counts = static_cast<std::uint16_t>(*o.baseline_counts);
