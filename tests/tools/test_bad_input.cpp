@@ -66,6 +66,8 @@ TEST_F(BadInput, Simulate) {
         {"--waypoints", "# speed_in_s=1e300\nx_in,y_in\n1,0\n", ":1: speed_in_s must be a positive number up to 1000 in/s"},
         {"--waypoints", "# turn_rate_deg_s=1e300\nx_in,y_in\n1,0\n", ":1: turn_rate_deg_s must be a positive number up to 36000 deg/s"},
         {"--waypoints", "# speed_in_s=1e-300\nx_in,y_in\n1,0\n", ": the path takes more than 86400 s of robot time"},
+        // a control byte in a name is shown escaped, not sent to the terminal
+        {"--path-table", "counter,du\x1bty1_pct,duty2_pct\n1,0,0\n", ":1: unknown column 'du\\x1Bty1_pct' in a path table"},
     };
     int k = 0;
     for (const auto& a : absurd) {

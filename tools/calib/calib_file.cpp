@@ -128,9 +128,9 @@ Calibration read_calibration(const std::string& path) {
         const std::string_view value = drtool::trim(v.substr(eq + 1));
         double d = 0.0;
         if (!drtool::parse_double(value, d))
-            throw InputError(where(src.name(), src.line_number(), "the value of " + key + " is not a number", std::string(v)));
+            throw InputError(where(src.name(), src.line_number(), "the value of " + drtool::shown(key, 40) + " is not a number", std::string(v)));
         if (!seen.insert(key).second)
-            throw InputError(where(src.name(), src.line_number(), key + " is given twice", std::string(v)));
+            throw InputError(where(src.name(), src.line_number(), drtool::shown(key, 40) + " is given twice", std::string(v)));
         const std::string suffix = ".sigma";
         if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
             const std::string base = key.substr(0, key.size() - suffix.size());
@@ -142,7 +142,7 @@ Calibration read_calibration(const std::string& path) {
         }
         const auto it = keys.find(key);
         if (it == keys.end())
-            throw InputError(where(src.name(), src.line_number(), "unknown key " + key + " (docs/calibration.md lists them)", std::string(v)));
+            throw InputError(where(src.name(), src.line_number(), "unknown key " + drtool::shown(key, 40) + " (docs/calibration.md lists them)", std::string(v)));
         it->second(d, std::string(v), src.line_number());
         key_line[key] = src.line_number();
     }

@@ -229,7 +229,7 @@ void TraceReader::parse_header(std::string_view line) {
             throw InputError(where(src_.name(), src_.line_number(), "empty column name in the header row", std::string(line)));
         for (std::size_t j = 0; j < i; ++j)
             if (cols[j] == cols[i])
-                throw InputError(where(src_.name(), src_.line_number(), "column '" + cols[i] + "' appears twice", std::string(line)));
+                throw InputError(where(src_.name(), src_.line_number(), "column '" + shown(cols[i], 40) + "' appears twice", std::string(line)));
         for (int k = 0; k < 4; ++k)
             if (cols[i] == kCountColumns[k]) idx[k] = static_cast<int>(i);
     }

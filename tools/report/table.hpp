@@ -40,7 +40,7 @@ struct CsvTable {
         const std::string& f = r.fields[static_cast<std::size_t>(c)];
         if (!drtool::parse_double(f, v))
             throw drtool::InputError(drtool::where(name, r.line,
-                                                   columns[static_cast<std::size_t>(c)] + " is not a number ('" + f + "')",
+                                                   columns[static_cast<std::size_t>(c)] + " is not a number ('" + drtool::shown(f, 40) + "')",
                                                    join(r.fields)));
         return v;
     }
@@ -128,13 +128,13 @@ inline CsvTable read_csv_table(const std::string& path, const std::string& what,
                 if (name.empty())
                     throw drtool::InputError(drtool::where(t.name, src.line_number(), "empty column name in the header row", std::string(v)));
                 if (!seen.insert(name).second)
-                    throw drtool::InputError(drtool::where(t.name, src.line_number(), "column '" + name + "' appears twice", std::string(v)));
+                    throw drtool::InputError(drtool::where(t.name, src.line_number(), "column '" + drtool::shown(name, 40) + "' appears twice", std::string(v)));
                 bool known = false;
                 for (const auto& r : required) known = known || r == name;
                 for (const auto& o : optional) known = known || o == name;
                 if (!known)
                     throw drtool::InputError(drtool::where(t.name, src.line_number(),
-                                                           "unknown column '" + name + "' in a " + what + " (columns: " +
+                                                           "unknown column '" + drtool::shown(name, 40) + "' in a " + what + " (columns: " +
                                                                allowed_text() + ")",
                                                            std::string(v)));
                 t.columns.push_back(name);

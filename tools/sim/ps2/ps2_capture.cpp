@@ -125,7 +125,7 @@ CaptureResult decode_capture_file(const std::string& file, const CaptureOptions&
         std::string n = lower(header[i]);
         for (std::size_t j = 0; j < i; ++j)
             if (lower(header[j]) == n)
-                throw drtool::InputError(drtool::where(path, lineno, "column '" + header[i] + "' appears twice", line));
+                throw drtool::InputError(drtool::where(path, lineno, "column '" + drtool::shown(header[i], 40) + "' appears twice", line));
         if (t_col < 0 && time_scale(header[i]) > 0) {
             t_col = static_cast<int>(i);
             t_scale = time_scale(header[i]);
