@@ -11,24 +11,29 @@
 #   tools/run-demo.sh            builds with the default preset (build/), output in build/demo/
 #   DEMO_OUT=dir tools/run-demo.sh
 #   DEMO_BUILD_DIR=dir tools/run-demo.sh   use (configure) that build directory instead of the preset's
+#   DEMO_DRTOOL=path tools/run-demo.sh     use that drtool as it is: no package check, no build (CTest
+#                                          tools_run_demo_* runs the demo this way, so CI runs it too)
 #
 # The trace comes from one step, make_trace, so that running the firmware itself on the simulated robot
 # (the firmware issue) is one more case there; the replay, eval and plot steps do not change.
 set -euo pipefail
 cd "$(dirname "$0")/.."
-tools/ensure-deps.sh
 jobs=$(nproc 2>/dev/null || echo 2)
-if [ -n "${DEMO_BUILD_DIR:-}" ]; then
+if [ -n "${DEMO_DRTOOL:-}" ]; then
+  build=$(dirname "$(dirname "$DEMO_DRTOOL")")
+elif [ -n "${DEMO_BUILD_DIR:-}" ]; then
+  tools/ensure-deps.sh
   build=$DEMO_BUILD_DIR
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
   cmake --build "$build" --target drtool -j "$jobs" >/dev/null
 else
+  tools/ensure-deps.sh
   build=build
   cmake --preset default >/dev/null
   cmake --build --preset default --target drtool -j "$jobs" >/dev/null
 fi
 
-drtool=$build/tools/drtool
+drtool=${DEMO_DRTOOL:-$build/tools/drtool}
 table=tools/examples/table2_path.csv
 out=${DEMO_OUT:-$build/demo}
 mkdir -p "$out"

@@ -22,6 +22,14 @@ add_executable(test_trace_io test_trace_io.cpp)
 target_link_libraries(test_trace_io PRIVATE drtool_common GTest::gtest_main)
 target_compile_options(test_trace_io PRIVATE ${DR_CXX_WARNINGS})
 gtest_discover_tests(test_trace_io PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
-# The README demo script is valid bash (running it builds the default preset, so CTest does not).
+# The README demo script is valid bash, and its pipeline (fw-sim or simulate, replay --check-board, replay,
+# eval, plot) runs to the end with this build's drtool (DEMO_DRTOOL: no package check, no build).
 add_test(NAME tools_run_demo_script_parses COMMAND bash -n ${PROJECT_SOURCE_DIR}/tools/run-demo.sh)
+foreach(_src firmware simulate)
+  add_test(NAME tools_run_demo_${_src}
+           COMMAND ${CMAKE_COMMAND} -E env DEMO_DRTOOL=$<TARGET_FILE:drtool> DEMO_SOURCE=${_src}
+                   DEMO_OUT=${CMAKE_CURRENT_BINARY_DIR}/demo_${_src} bash ${PROJECT_SOURCE_DIR}/tools/run-demo.sh)
+  # set -euo pipefail: any step that fails (replay --check-board on a difference included) fails the test
+  set_tests_properties(tools_run_demo_${_src} PROPERTIES LABELS tools)
+endforeach()
 set_tests_properties(tools_run_demo_script_parses PROPERTIES LABELS tools)

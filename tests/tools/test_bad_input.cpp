@@ -105,7 +105,7 @@ TEST_F(BadInput, EvalPlotExport) {
         expect_bad(c + fields + out, "fields.csv:5: expected 4 fields, found 3");
         expect_bad(c + replay_bad + out, "replay_bad.csv:3: y_counts is not a number ('2o')");
         expect_bad(c + no_baseline + out, "no '# baseline_counts=' metadata");
-        expect_bad(c + theta_huge + out, "theta_huge.csv:3: theta_deg = 1e308 is outside -360..360 deg");
+        expect_bad(c + theta_huge + out, "theta_huge.csv:3: theta_deg = 1e308 is outside +-1e10 deg");
         expect_bad(c + x_inf + out, "x_inf.csv:2: true_x_counts = 1e300 is outside +-2^32 counts");
     }
     // standard input read twice: a usage error, not an empty second input

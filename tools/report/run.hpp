@@ -58,16 +58,17 @@ inline double field_number(const std::string& file, unsigned long line, std::str
     return v;
 }
 // A pose component k (0 x, 1 y, 2 theta) of a replay CSV or of the ground truth: a position within +-2^32 counts
-// (the core's int32 and more), a heading within +-360 deg (it is written in (-180, 180]). Anything else is not a
-// pose these tools wrote, and would make NaN of the plots and statistics.
+// (the core's int32 and more), a heading within +-1e10 deg (the ground truth's heading is unwrapped: a day of the
+// simulator's fastest spin is 3.1e9 deg). Anything else is not a pose these tools wrote, and would make NaN of
+// the plots and statistics.
 inline double pose_number(const std::string& file, unsigned long line, std::string_view f, const std::string& column,
                           std::string_view row, int k) {
     const double v = field_number(file, line, f, column, row);
-    const double lim = (k == 2) ? 360.0 : 4294967296.0;
+    const double lim = (k == 2) ? 1e10 : 4294967296.0;
     if (!(std::fabs(v) <= lim))
         throw drtool::InputError(drtool::where(file, line,
                                                column + " = " + drtool::shown(f, 40) +
-                                                   (k == 2 ? " is outside -360..360 deg" : " is outside +-2^32 counts"),
+                                                   (k == 2 ? " is outside +-1e10 deg" : " is outside +-2^32 counts"),
                                                std::string(row)));
     return v;
 }
