@@ -317,6 +317,9 @@ TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
     }
     Result ok = run("replay " + t + " --cpi 400.5 --baseline-counts +1600");
     EXPECT_EQ(ok.code, 0) << ok.out;
+    Result fw = run("fw-sim --duration 0");  // 0 is not a duration (it used to mean the default)
+    EXPECT_EQ(fw.code, 2) << fw.out;
+    EXPECT_NE(fw.out.find("--duration: must be a number in (0, 3600], not '0'"), std::string::npos) << fw.out;
     for (const std::string& w : {"frob", "--bogus"}) {
         Result r = run(w);
         EXPECT_EQ(r.code, 2) << r.out;

@@ -175,8 +175,10 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
 
 void setup(CLI::App& sub, Runner& run) {
     auto o = std::make_shared<FwSimOptions>();
-    sub.add_option("--duration", o->duration_s, "Seconds of robot time to run (default: until the path table has run, plus --settle)")
-        ->check(checks::range(0.0, 3600.0));
+    sub.add_option("--duration", o->duration_s,
+                   "Seconds of robot time from power-on, and at least up to the start press (default: until the path "
+                   "table has run, plus --settle)")
+        ->check(checks::number(0.0, 3600.0, true, "a number in (0, 3600]"));
     sub.add_option("--settle", o->settle_s, "Seconds to keep running after the path table ends")->check(checks::range(0.0, 60.0));
     sub.add_option("--start-at", o->start_at_s,
                    "When the start button (RB0) is pressed, seconds after power-on (default: once both mice are initialised)")
