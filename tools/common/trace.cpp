@@ -19,7 +19,7 @@
 namespace drtool {
 
 LineSource::LineSource(const std::string& path, std::size_t block_bytes)
-    : name_(path == "-" ? std::string("<stdin>") : path), buf_(block_bytes < 16 ? 16 : block_bytes) {
+    : name_(path == "-" ? std::string("<stdin>") : path), buf_(std::clamp(block_bytes, std::size_t{16}, kMaxLineBytes)) {
     if (path == "-") {
         fd_ = STDIN_FILENO;
     } else {
@@ -33,10 +33,7 @@ LineSource::LineSource(const std::string& path, std::size_t block_bytes)
             ::close(fd_);
             fd_ = -1;
         }
-        if (fd_ < 0) {
-            const int err = fd_open_errno;
-            throw InputError(path + ": cannot open file for reading (" + std::strerror(err) + ")");
-        }
+        if (fd_ < 0) throw InputError(path + ": cannot open file for reading (" + std::strerror(fd_open_errno) + ")");
         owned_ = true;
     }
     struct stat st {};
@@ -54,7 +51,9 @@ bool LineSource::refill() {
         end_ -= begin_;
         begin_ = 0;
     }
-    if (end_ == buf_.size()) {  // one line longer than the buffer
+    // One line longer than the buffer: it grows, to kMaxLineBytes + 1 at most (a whole line and its '\n'). The
+    // block is never larger, so this is the only place a line can be too long, with or without a '\n'.
+    if (end_ == buf_.size()) {
         if (end_ > kMaxLineBytes)
             throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": line longer than " +
                              std::to_string(kMaxLineBytes) + " bytes (not a text file of this project's formats?)");
@@ -94,9 +93,6 @@ bool LineSource::next(std::string_view& line) {
             break;
         }
     }
-    if (line.size() > kMaxLineBytes)  // a last line without '\n' that a block held whole
-        throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": line longer than " +
-                         std::to_string(kMaxLineBytes) + " bytes (not a text file of this project's formats?)");
     if (line_ == 0 && line.substr(0, 3) == "\xEF\xBB\xBF") line.remove_prefix(3);  // a UTF-8 byte-order mark
     ++line_;
     if (!line.empty() && line.back() == '\r') line.remove_suffix(1);
@@ -331,10 +327,6 @@ std::int16_t parse_count_field(int k, std::string_view fld, const std::string& f
     return static_cast<std::int16_t>(n);
 }
 
-std::int16_t TraceReader::parse_count_slow(int k, std::string_view fld, std::string_view v) const {
-    return parse_count_field(k, fld, src_.name(), src_.line_number(), v);
-}
-
 bool TraceReader::next(TraceSample& s) {
     std::string_view line;
     while (src_.next(line)) {
@@ -370,7 +362,7 @@ bool TraceReader::next(TraceSample& s) {
                                        std::string(v)));
             std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
             for (int k = 0; k < 4; ++k)
-                *dst[k] = parse_count_slow(k, s.fields[static_cast<std::size_t>(idx_[k])], v);
+                *dst[k] = parse_count_field(k, s.fields[static_cast<std::size_t>(idx_[k])], src_.name(), src_.line_number(), v);
         }
         s.line = src_.line_number();
         s.segment_start = pending_segment_;

@@ -43,7 +43,7 @@ struct TraceSample {
 };
 
 // Reads a line-oriented text file or standard input ("-"), one line at a time, in constant memory: it
-// reads blocks of block_bytes with read() and finds the line ends with memchr. A line longer than a
+// reads blocks of block_bytes (16 B..kMaxLineBytes) with read() and finds the line ends with memchr. A line longer than a
 // block grows the buffer to hold that line, up to kMaxLineBytes: a longer line is an InputError (file:line),
 // so memory stays bounded whatever the input. A UTF-8 byte-order mark before the first line is skipped.
 class LineSource {
@@ -139,9 +139,6 @@ class TraceReader {
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
-    // Count column k of a row that the fast parse did not take (e.g. "000012", "40000", "x"): parse_i64, or throw
-    // the error with its reason ("not an integer", or "outside the int16 range" for an integer of any length).
-    std::int16_t parse_count_slow(int k, std::string_view fld, std::string_view v) const;
 
     LineSource src_;
     TraceMetadata meta_;
