@@ -114,7 +114,6 @@ ExitCode run_simulate(const SimulateOptions& o) {
         const auto w = drsim::read_waypoints(o.waypoints);
         const double v = o.speed_in_s.value_or(w.speed_in_s.value_or(5.0));
         const double r = o.turn_rate_deg_s.value_or(w.turn_rate_deg_s.value_or(90.0));
-        if (!(v > 0.0) || !(r > 0.0)) throw UsageError("--speed-in-s and --turn-rate-deg-s must be > 0");
         try {
             source = std::make_unique<drsim::SegmentSource>(drsim::waypoints_to_segments(w.waypoints, v, r, o.sample_hz));
         } catch (const InputError& e) {
@@ -178,9 +177,9 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (0 = none)")->check(checks::non_negative())->capture_default_str();
     sub.add_option("--substep-us", o->robot.substep_us, "True-pose integration step, us")->check(checks::integer(1, 1000000))->capture_default_str();
     sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")
-        ->check(checks::number(0.0, drsim::kMaxSpeedInS, true, "a positive number up to 1000"));
+        ->check(checks::positive_upto(drsim::kMaxSpeedInS));
     sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")
-        ->check(checks::number(0.0, drsim::kMaxTurnRateDegS, true, "a positive number up to 36000"));
+        ->check(checks::positive_upto(drsim::kMaxTurnRateDegS));
     sub.add_option("--left-cpi", o->left_cpi, "Left mouse's true counts per inch, X or X,Y (default --cpi)");
     sub.add_option("--right-cpi", o->right_cpi, "Right mouse's true counts per inch, X or X,Y (default --cpi)");
     sub.add_option("--left-yaw-deg", o->left_yaw_deg, "Left mouse's mounting yaw, deg counter-clockwise");

@@ -55,6 +55,11 @@ inline CLI::Validator number(double lo, double hi, bool lo_open, std::string wha
         "NUMBER");
 }
 inline CLI::Validator positive() { return number(0.0, HUGE_VAL, true, "a positive number"); }
+inline CLI::Validator positive_upto(double hi) {
+    char what[64];
+    std::snprintf(what, sizeof what, "a positive number up to %g", hi);
+    return number(0.0, hi, true, what);
+}
 inline CLI::Validator non_negative() { return number(0.0, HUGE_VAL, false, "a number >= 0"); }
 inline CLI::Validator range(double lo, double hi) {
     char what[64];

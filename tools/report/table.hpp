@@ -58,15 +58,15 @@ struct CsvTable {
         std::snprintf(buf, sizeof buf, "%g..%g%s%s", lo, hi, unit.empty() ? "" : " ", unit.c_str());
         return buf;
     }
-    // A metadata number in (0, hi] (or def when the key is absent); throws on a malformed value, with its line.
-    double meta_number_upto(const std::string& key, double def, double hi, const std::string& unit) const {
+    // A positive metadata number in [lo, hi] (or def when the key is absent; lo = 0: any positive number up to hi);
+    // throws on a malformed value, at its line: "must be a positive number up to hi unit" / "must be at least lo unit".
+    double meta_number_in(const std::string& key, double def, double lo, double hi, const std::string& unit) const {
         const double v = meta_number(key, def);
-        if (meta.count(key) != 0 && !(v <= hi)) {
-            char bound[64];
-            std::snprintf(bound, sizeof bound, "%g", hi);
-            throw drtool::InputError(drtool::where(name, meta_line.at(key),
-                                                   key + " must be a positive number up to " + bound + " " + unit,
-                                                   "# " + key + "=" + meta.at(key)));
+        if (meta.count(key) != 0 && !(v >= lo && v <= hi)) {
+            char reason[96];
+            std::snprintf(reason, sizeof reason, v > hi ? " must be a positive number up to %g %s" : " must be at least %g %s",
+                          v > hi ? hi : lo, unit.c_str());
+            throw drtool::InputError(drtool::where(name, meta_line.at(key), key + reason, "# " + key + "=" + meta.at(key)));
         }
         return v;
     }

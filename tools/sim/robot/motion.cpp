@@ -15,6 +15,15 @@ constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
 std::int64_t s_to_us(double t_s) { return static_cast<std::int64_t>(std::llround(t_s * 1e6)); }
 
+// "the <what> run(s) longer than kMaxRunS s by this row", at row r of table t, once total_s is past kMaxRunS.
+void check_run_length(double total_s, const drreport::CsvTable& t, const drreport::CsvRow& r, const char* what) {
+    if (!(total_s <= kMaxRunS))
+        throw drtool::InputError(drtool::where(t.name, r.line,
+                                               std::string("the ") + what + " longer than " +
+                                                   std::to_string(static_cast<int>(kMaxRunS)) + " s by this row",
+                                               drreport::CsvTable::join(r.fields)));
+}
+
 double wrap_rad(double a) {
     double w = std::fmod(a, 2.0 * kPi);
     if (w <= -kPi) w += 2.0 * kPi;
@@ -105,11 +114,8 @@ std::vector<Segment> waypoints_to_segments(const std::vector<Waypoint>& wps, dou
 PathTable read_path_table(const std::string& path) {
     const auto t = drreport::read_csv_table(path, "path table", {"counter", "duty1_pct", "duty2_pct"});
     PathTable p;
-    p.tick_ms = t.meta_number_upto("tick_ms", 10.0, kMaxTickMs, "ms");
-    if (p.tick_ms < kMinTickMs)
-        throw drtool::InputError(drtool::where(t.name, t.meta_line.at("tick_ms"), "tick_ms must be at least 0.001 ms",
-                                               "# tick_ms=" + t.meta.at("tick_ms")));
-    double total_ms = 0.0;
+    p.tick_ms = t.meta_number_in("tick_ms", 10.0, kMinTickMs, kMaxTickMs, "ms");
+    double total_s = 0.0;
     const int c = t.col("counter"), d1 = t.col("duty1_pct"), d2 = t.col("duty2_pct");
     for (const auto& r : t.rows) {
         long long n = 0;
@@ -119,11 +125,8 @@ PathTable read_path_table(const std::string& path) {
         row.counter = static_cast<std::uint32_t>(n);
         row.duty1_pct = t.number(r, d1);
         row.duty2_pct = t.number(r, d2);
-        total_ms += static_cast<double>(n) * p.tick_ms;
-        if (total_ms > kMaxRunS * 1e3)
-            throw drtool::InputError(drtool::where(t.name, r.line, "the path table runs longer than " +
-                                                                       std::to_string(static_cast<int>(kMaxRunS)) + " s by this row",
-                                                   drreport::CsvTable::join(r.fields)));
+        total_s += static_cast<double>(n) * p.tick_ms * 1e-3;
+        check_run_length(total_s, t, r, "path table runs");
         for (double d : {row.duty1_pct, row.duty2_pct})
             if (d < 0.0 || d > 100.0)
                 throw drtool::InputError(drtool::where(t.name, r.line, "a duty must be in 0..100 %", drreport::CsvTable::join(r.fields)));
@@ -143,10 +146,7 @@ std::vector<Segment> read_segments(const std::string& path) {
         if (!(s.duration_s >= 1e-6))  // at least a microsecond, the simulation's time step
             throw drtool::InputError(drtool::where(t.name, r.line, "duration_s must be at least 1e-06 s", drreport::CsvTable::join(r.fields)));
         total_s += s.duration_s;
-        if (!(total_s <= kMaxRunS))
-            throw drtool::InputError(drtool::where(t.name, r.line, "the segments run longer than " +
-                                                                       std::to_string(static_cast<int>(kMaxRunS)) + " s by this row",
-                                                   drreport::CsvTable::join(r.fields)));
+        check_run_length(total_s, t, r, "segments run");
         out.push_back(s);
     }
     return out;
@@ -155,8 +155,8 @@ std::vector<Segment> read_segments(const std::string& path) {
 WaypointFile read_waypoints(const std::string& path) {
     const auto t = drreport::read_csv_table(path, "waypoint list", {"x_in", "y_in"});
     WaypointFile w;
-    if (t.meta.count("speed_in_s")) w.speed_in_s = t.meta_number_upto("speed_in_s", 0.0, kMaxSpeedInS, "in/s");
-    if (t.meta.count("turn_rate_deg_s")) w.turn_rate_deg_s = t.meta_number_upto("turn_rate_deg_s", 0.0, kMaxTurnRateDegS, "deg/s");
+    if (t.meta.count("speed_in_s")) w.speed_in_s = t.meta_number_in("speed_in_s", 0.0, 0.0, kMaxSpeedInS, "in/s");
+    if (t.meta.count("turn_rate_deg_s")) w.turn_rate_deg_s = t.meta_number_in("turn_rate_deg_s", 0.0, 0.0, kMaxTurnRateDegS, "deg/s");
     const int cx = t.col("x_in"), cy = t.col("y_in");
     for (const auto& r : t.rows)
         w.waypoints.push_back({t.number_in(r, cx, -kMaxWaypointIn, kMaxWaypointIn, "in"),
