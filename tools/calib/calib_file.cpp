@@ -41,7 +41,7 @@ std::uint16_t Calibration::baseline_counts() const {
 Calibration read_calibration(const std::string& path) {
     drtool::LineSource src(path);
     Calibration c;
-    std::set<std::string> seen;
+    std::map<std::string, unsigned long> seen;  // each key given, and its line (for the checks at the end)
     bool format_seen = false;
     std::string line;
     using Setter = std::function<void(double, const std::string&, unsigned long)>;
@@ -91,7 +91,6 @@ Calibration read_calibration(const std::string& path) {
         keys[m + ".cpi_y"] = cpi(c.mouse[i].cpi_y, "cpi_y");
         keys[m + ".yaw_deg"] = within(c.mouse[i].yaw_deg, 180.0, "yaw_deg");
     }
-    std::map<std::string, unsigned long> key_line;  // where each key was given, for the checks at the end
     keys["slip.window_log2"] = small_int(c.slip.window_log2, 0, DR_SLIP_WINDOW_LOG2_MAX, "slip.window_log2");
     keys["slip.residual_floor_counts"] = small_int(c.slip.residual_floor_counts, 0, 65535, "slip.residual_floor_counts");
     keys["slip.residual_rel_shift"] = small_int(c.slip.residual_rel_shift, 0, 15, "slip.residual_rel_shift");
@@ -129,7 +128,7 @@ Calibration read_calibration(const std::string& path) {
         double d = 0.0;
         if (!drtool::parse_double(value, d))
             throw InputError(where(src.name(), src.line_number(), "the value of " + drtool::shown(key, 40) + " is not a number", std::string(v)));
-        if (!seen.insert(key).second)
+        if (!seen.emplace(key, src.line_number()).second)
             throw InputError(where(src.name(), src.line_number(), drtool::shown(key, 40) + " is given twice", std::string(v)));
         const std::string suffix = ".sigma";
         if (key.size() > suffix.size() && key.compare(key.size() - suffix.size(), suffix.size(), suffix) == 0) {
@@ -144,7 +143,6 @@ Calibration read_calibration(const std::string& path) {
         if (it == keys.end())
             throw InputError(where(src.name(), src.line_number(), "unknown key " + drtool::shown(key, 40) + " (docs/calibration.md lists them)", std::string(v)));
         it->second(d, std::string(v), src.line_number());
-        key_line[key] = src.line_number();
     }
     if (!format_seen) throw InputError(src.name() + ":" + std::to_string(src.line_number()) + ": no '# format=dr_calib_v1' line: not a calibration file");
     for (const auto& k : required)
@@ -155,12 +153,12 @@ Calibration read_calibration(const std::string& path) {
     try {
         (void)c.baseline_counts();
     } catch (const InputError& e) {
-        throw InputError(where(src.name(), key_line.at("baseline_in"), e.what()));
+        throw InputError(where(src.name(), seen.at("baseline_in"), e.what()));
     }
     try {
         (void)to_core_params(c);
     } catch (const InputError& e) {
-        throw InputError(where(src.name(), key_line.at("unit_cpi"), e.what()));
+        throw InputError(where(src.name(), seen.at("unit_cpi"), e.what()));
     }
     return c;
 }
