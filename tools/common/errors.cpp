@@ -24,6 +24,12 @@ std::string shown(std::string_view text, std::size_t max_bytes) {
     return out;
 }
 
+std::string number_text(double v) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.10g", v);
+    return buf;
+}
+
 std::string where(const std::string& file, unsigned long line, const std::string& reason, const std::string& text) {
     std::string msg = file + ":" + std::to_string(line) + ": " + reason;
     if (!text.empty()) msg += ": '" + shown(text) + "'";

@@ -28,6 +28,9 @@ class UsageError : public std::runtime_error {
 // (NUL, CR, ESC, ...) written as \xNN, so that a message stays one readable line whatever the input holds.
 std::string shown(std::string_view text, std::size_t max_bytes = 120);
 
+// A number from the input as a message states it: up to 10 significant digits, no trailing zeros (1e-09, 400).
+std::string number_text(double v);
+
 // "file:line: reason: 'text'" with the offending text as shown() shows it.
 std::string where(const std::string& file, unsigned long line, const std::string& reason,
                   const std::string& text = std::string());

@@ -27,12 +27,9 @@ std::vector<std::string_view> views(const std::vector<std::string>& f) {
 ReplayCalibration identity_calibration(std::uint16_t baseline_counts, double cpi) {
     ReplayCalibration c;
     const long unit = std::lround(cpi);
-    if (unit < 1 || unit > 65535 || std::fabs(cpi - static_cast<double>(unit)) > 1e-9) {
-        char said[40];
-        std::snprintf(said, sizeof said, "%.10g", cpi);
-        throw InputError(std::string("the board's identity calibration needs an integer cpi in 1..65535 (the trace says ") +
-                         said + ")");
-    }
+    if (unit < 1 || unit > 65535 || std::fabs(cpi - static_cast<double>(unit)) > 1e-9)
+        throw InputError("the board's identity calibration needs an integer cpi in 1..65535 (the trace says " +
+                         number_text(cpi) + ")");
     c.params.unit_cpi = static_cast<std::uint16_t>(unit);
     for (auto& m : c.params.mouse) {
         m.cpi_x_q8 = static_cast<std::uint32_t>(unit) * 256u;

@@ -9,7 +9,6 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <limits>
 
@@ -174,16 +173,6 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
         (key == "cpi" ? meta.cpi : meta.sample_hz) = c;
     }
 }
-
-namespace {
-
-std::string number_text(double v) {
-    char buf[32];
-    std::snprintf(buf, sizeof buf, "%.10g", v);
-    return buf;
-}
-
-}  // namespace
 
 void TraceReader::parse_comment(std::string_view line) {
     std::string_view key, value;
