@@ -7,9 +7,9 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "run_command.hpp"
-#include <vector>
 
 namespace {
 
