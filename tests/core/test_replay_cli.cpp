@@ -183,6 +183,66 @@ std::string slurp(const std::string& path) {
     return ss.str();
 }
 
+TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDifferAfterIt) {
+    // A board log whose line seq 2 was dropped: the board stepped that sample, the trace lacks it, so the rows after
+    // the gap differ, as expected. The next segment (after a reset: a new header, the counter goes on) starts from
+    // the start pose on both sides and matches again.
+    const std::string hdr = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy,board_x_q8,board_y_q8,board_heading_bam32\n";
+    const auto t = write("t.csv", hdr + "0,0,10,0,10,0,2560,0\n1,0,10,0,10,0,5120,0\n3,0,10,0,10,0,10240,0\n"
+                                        "4,0,10,0,10,0,12800,0\n" +
+                                        hdr + "5,0,10,0,10,0,2560,0\n6,0,10,0,10,0,5120,0\n");
+    Result r = run("replay --check-board " + t);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("drtool: warning: " + t +
+                         ":5: seq goes from 1 to 3: 1 sample is missing before this row (lines the logger dropped); the "
+                         "replayed pose lacks their motion\n"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("; seq breaks 1 (1 samples missing); board pose 4/6 bit-identical (2 differ after a seq break: the "
+                         "board stepped the samples the trace lacks)"),
+              std::string::npos)
+        << r.out;
+    // A break with no motion in the missing samples: every row still matches.
+    const auto still = write("still.csv", hdr + "0,0,10,0,10,0,2560,0\n1,0,10,0,10,0,5120,0\n7,0,10,0,10,0,7680,0\n");
+    r = run("replay --check-board " + still);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("; seq breaks 1 (5 samples missing); board pose 3/3 bit-identical\n"), std::string::npos) << r.out;
+    // A row that differs before any break is still an error.
+    const auto bad = write("bad.csv", hdr + "0,0,10,0,10,0,2561,0\n2,0,10,0,10,0,5120,0\n");
+    r = run("replay --check-board " + bad);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("1 of 2 samples differ from the on-board pose; first: " + bad + ":3: on-board pose"), std::string::npos)
+        << r.out;
+    // Without the seq column the same rows are a mismatch, as before.
+    std::string no_seq;
+    std::istringstream in(slurp(t));
+    for (std::string l; std::getline(in, l);) no_seq += (l[0] == '#' ? l : l.substr(l.find(',') + 1)) + "\n";
+    r = run("replay --check-board " + write("n.csv", no_seq));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("2 of 6 samples differ from the on-board pose"), std::string::npos) << r.out;
+
+    // The same warnings from the reader thread (a file, no -o), one thread (-o) and a pipe; a wrap is no break.
+    std::string trace = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy\n";
+    for (unsigned q : {65533u, 65534u, 65535u, 0u, 1u, 5u, 5u, 4u, 10u, 20u, 30u, 40u, 41u})
+        trace += std::to_string(q) + ",0,10,0,10\n";
+    const auto g = write("g.csv", trace);
+    const Result a = run("replay " + g), b = run("replay " + g + " -o " + path("o.csv"));
+    const Result c = drtest::run_command("cat " + g + " | " + std::string(DRTOOL_PATH) + " replay - 2>&1");
+    for (const Result* x : {&a, &b, &c}) {
+        EXPECT_EQ(x->code, 0) << x->out;
+        EXPECT_NE(x->out.find(":8: seq goes from 1 to 5: 3 samples are missing before this row"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find(":9: seq 5 repeats the previous row's: a repeated line"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find(":10: seq goes back from 5 to 4 without a new header"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find(":11: seq goes from 4 to 10: 5 samples"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find(":12: seq goes from 10 to 20: 9 samples"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find("drtool: warning: 2 more seq breaks (not shown)\n"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find("13 samples; final x=0.000 y=130.000 counts"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find("; seq breaks 7 (35 samples missing)\n"), std::string::npos) << x->out;
+        EXPECT_EQ(x->out.find("65535"), std::string::npos) << x->out;  // the wrap is the counter's next value
+    }
+    EXPECT_EQ(a.out.substr(a.out.find("replay (")), c.out.substr(c.out.find("replay (")));
+}
+
 TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {
     const auto lf = write("lf.csv", big_trace(70000));  // about 1.3 MB: more than one block
     std::string crlf_text = big_trace(70000, "\r\n");

@@ -248,6 +248,23 @@ TEST(FirmwareInTheLoop, AResetUnderHeavyLoadStillStartsTheNewSegmentWithItsHeade
     w.press_buttons(HAL_BUTTON_RA5);
     w.run_until_us(w.now_us() + 5 * kSecond);
     EXPECT_EQ(headers(), before + 1);
+
+    // Under this load the log drops lines (seq shows the gaps). The replay says where and how many; the board
+    // poses after a gap differ, as they must (the board stepped the dropped samples), and are not an error; every
+    // row before the first gap matches.
+    int code = -1;
+    const std::string out = replay_check_board(w.serial_log(), "fw_reset_load_log.csv", &code);
+    EXPECT_EQ(code, 0) << out;
+    EXPECT_NE(out.find("samples are missing before this row (lines the logger dropped)"), std::string::npos) << out;
+    unsigned same = 0, compared = 0, after = 0;
+    const std::size_t at = out.find("board pose ");
+    ASSERT_NE(at, std::string::npos) << out;
+    ASSERT_EQ(std::sscanf(out.c_str() + at, "board pose %u/%u bit-identical (%u differ after a seq break", &same, &compared, &after),
+              3)
+        << out;
+    EXPECT_GT(same, 0u) << out;
+    EXPECT_GT(after, 0u) << out;
+    EXPECT_EQ(same + after, compared) << out;
 }
 
 TEST(FirmwareInTheLoop, AtThePs2PacketLimitCountsAreLostOnlyWhenFlagged) {

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <string>
@@ -188,6 +189,7 @@ struct Row {
     unsigned long line;
     bool segment_start;
     std::vector<std::string> fields;
+    std::optional<std::uint64_t> seq;  // none: no seq column
     bool operator==(const Row&) const = default;
 };
 
@@ -199,7 +201,8 @@ std::pair<std::vector<Row>, std::string> read_all(const std::string& path, std::
         TraceSample s;
         while (r.next(s))
             rows.push_back({s.left_dx, s.left_dy, s.right_dx, s.right_dy, s.line, s.segment_start,
-                            std::vector<std::string>(s.fields.begin(), s.fields.end())});
+                            std::vector<std::string>(s.fields.begin(), s.fields.end()),
+                            s.has_seq ? std::optional<std::uint64_t>(s.seq) : std::nullopt});
     } catch (const InputError& e) {
         return {rows, e.what()};
     }
@@ -225,12 +228,12 @@ TEST_F(TraceIo, RowsWithBlanksCrlfSignsAndLongCountsParseAsBefore) {
         "5,0,10,0,10,e";
     const std::string path = write("t.csv", text);
     const std::vector<Row> expect = {
-        {1, 10, 0, 10, 3, false, {"0", "1", "+10", "0", "10", "a b"}},
-        {-3, 10, -32768, 32767, 6, false, {"1", "-3", "10", "-32768", "32767", ""}},
-        {0, 10, 0, 0, 8, false, {"2", "0", "0000010", "-0", "+0", "c"}},
-        {5, 10, 0, 10, 9, false, {"3", "+5", "10", "0", "10", "d"}},
-        {1, 2, 3, 4, 10, false, {"4", "1", "2", "3", "4", ""}},
-        {0, 10, 0, 10, 13, true, {"5", "0", "10", "0", "10", "e"}},
+        {1, 10, 0, 10, 3, false, {"0", "1", "+10", "0", "10", "a b"}, 0u},
+        {-3, 10, -32768, 32767, 6, false, {"1", "-3", "10", "-32768", "32767", ""}, 1u},
+        {0, 10, 0, 0, 8, false, {"2", "0", "0000010", "-0", "+0", "c"}, 2u},
+        {5, 10, 0, 10, 9, false, {"3", "+5", "10", "0", "10", "d"}, 3u},
+        {1, 2, 3, 4, 10, false, {"4", "1", "2", "3", "4", ""}, 4u},
+        {0, 10, 0, 10, 13, true, {"5", "0", "10", "0", "10", "e"}, 5u},
     };
     for (const std::size_t b : kBlockSizes) {
         SCOPED_TRACE("block " + std::to_string(b));
@@ -272,6 +275,114 @@ TEST_F(TraceIo, AMalformedRowAfterABlockBoundaryStopsAtItsOwnLine) {
             EXPECT_EQ(rows.back().line, 3002u);
             EXPECT_EQ(err, path + ":3003: " + c.reason + ": '" + c.row + "'");
         }
+    }
+}
+
+TEST_F(TraceIo, SeqIsReadByBothPathsAndOneThatIsNotACounterStopsAtItsLine) {
+    const std::string head = "# baseline_counts=1600\nleft_dx,seq,left_dy,right_dx,right_dy\n";
+    const std::string good = head + "0,0,10,0,10\n0,+1,10,0,10\n0, 2 ,10,0,10\n0,9999999999999999999,1,0,1\n"
+                                    "0,18446744073709551615,1,0,1\n0,00007,1,0,1\n";
+    const std::string path = write("seq.csv", good);
+    for (const std::size_t b : kBlockSizes) {
+        SCOPED_TRACE("block " + std::to_string(b));
+        const auto [rows, err] = read_all(path, b);
+        EXPECT_EQ(err, "");
+        ASSERT_EQ(rows.size(), 6u);
+        const std::uint64_t want[] = {0, 1, 2, 9999999999999999999ULL, std::numeric_limits<std::uint64_t>::max(), 7};
+        for (std::size_t i = 0; i < rows.size(); ++i) EXPECT_EQ(rows[i].seq, want[i]) << i;
+        EXPECT_EQ(rows[2].fields[1], "2");  // carried through, trimmed, as every field
+    }
+    const struct {
+        std::string row, shown;
+    } bad[] = {{"0,-1,10,0,10", "-1"},     {"0,x,10,0,10", "x"},  {"0,,10,0,10", ""},
+               {"0,1.5,10,0,10", "1.5"},   {"0,+-1,10,0,10", "+-1"},
+               {"0,18446744073709551616,10,0,10", "18446744073709551616"}};
+    for (const auto& c : bad) {
+        const std::string p = write("badseq.csv", head + "0,0,10,0,10\n" + c.row + "\n0,1,10,0,10\n");
+        for (const std::size_t b : {std::size_t{16}, LineSource::kDefaultBlockBytes}) {
+            SCOPED_TRACE(c.row + ", block " + std::to_string(b));
+            const auto [rows, err] = read_all(p, b);
+            EXPECT_EQ(rows.size(), 1u);
+            EXPECT_EQ(err, p + ":4: seq is not a sample counter, a non-negative integer ('" + c.shown + "'): '" + c.row + "'");
+        }
+    }
+    // Long runs (the reader expects the previous value + 1 as text: carries 9 -> 10 ... 9999 -> 10000), with jumps of
+    // the same length and of another length, a repeat, a step back and leading zeros in between.
+    std::string run = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy\n";
+    std::vector<std::uint64_t> values;
+    for (std::uint64_t v = 0; v < 12000; ++v) values.push_back(v);
+    for (const std::uint64_t v : {12001ull, 12001ull, 11999ull, 12000ull, 99999ull, 100000ull, 100002ull, 5ull, 6ull,
+                                  18446744073709551614ull, 18446744073709551615ull, 0ull, 1ull})
+        values.push_back(v);
+    // a random walk, mostly + 1, with small jumps either way: rows whose text is near the expected one
+    std::mt19937_64 rng(0x5e9u);
+    for (std::uint64_t v = 95, i = 0; i < 60000; ++i) {
+        values.push_back(v);
+        const auto r = static_cast<long long>(rng() % 40);
+        v = (r < 28 || v < 20) ? v + 1 : static_cast<std::uint64_t>(static_cast<long long>(v) + r - 33);
+    }
+    for (const std::uint64_t v : values) run += std::to_string(v) + ",0,1,0,1\n";
+    run += "0002,0,1,0,1\n0003,0,1,0,1\n4,0,1,0,1\n";
+    values.insert(values.end(), {2, 3, 4});
+    const std::string rp = write("run.csv", run);
+    for (const std::size_t b : {std::size_t{16}, LineSource::kDefaultBlockBytes}) {
+        const auto [rows, err] = read_all(rp, b);
+        EXPECT_EQ(err, "");
+        ASSERT_EQ(rows.size(), values.size());
+        for (std::size_t i = 0; i < rows.size(); ++i) ASSERT_EQ(rows[i].seq, values[i]) << "row " << i;
+    }
+    {
+        // Only the rows that are not the previous + 1 (or have leading zeros) parse their digits.
+        unsigned long long breaks = 1;  // the first row
+        for (std::size_t i = 1; i < values.size(); ++i) breaks += values[i] != values[i - 1] + 1;
+        breaks += 2;  // "0002" (after 1: the expected text is "2") and "0003"
+        TraceReader r(rp);
+        TraceSample smp;
+        while (r.next(smp)) {
+        }
+        EXPECT_EQ(r.seq_rows_parsed(), breaks);
+    }
+
+    // without a seq column the rows say so
+    const std::string none = write("noseq.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,1,0,1\n");
+    const auto [rows, err] = read_all(none, LineSource::kDefaultBlockBytes);
+    ASSERT_EQ(rows.size(), 1u);
+    EXPECT_FALSE(rows[0].seq.has_value());
+}
+
+TEST(SeqStep, JudgesTheNextRowGapsTheUint16WrapRepeatsStepsBackAndRestarts) {
+    using drtool::SeqStep;
+    const struct {
+        std::uint64_t prev, cur;
+        bool segment_start;
+        SeqStep::Kind kind;
+        std::uint64_t missing;
+    } cases[] = {
+        {41, 42, false, SeqStep::kNext, 0},
+        {65535, 0, false, SeqStep::kNext, 0},        // the firmware's uint16 counter wraps
+        {41, 44, false, SeqStep::kGap, 2},
+        {65534, 1, false, SeqStep::kGap, 2},         // a gap across the wrap
+        {100, 100 + 32768, false, SeqStep::kGap, 32767},
+        {100 + 32768, 100, false, SeqStep::kGap, 32767},  // (modulo 2^16: 32768 ahead)
+        {100, 100 + 32769, false, SeqStep::kBack, 0},  // more than half the counter ahead: a step back
+        {41, 41, false, SeqStep::kRepeat, 0},
+        {41, 30, false, SeqStep::kBack, 0},
+        {41, 42, true, SeqStep::kNext, 0},           // the firmware's counter goes on across a reset
+        {41, 45, true, SeqStep::kGap, 3},            // lines dropped while the new header waited
+        {41, 0, true, SeqStep::kNext, 0},            // a counter that started again with its header
+        {41, 0, false, SeqStep::kBack, 0},           // ... but not without one
+        {70000, 70001, false, SeqStep::kNext, 0},    // a wider counter (a simulated trace)
+        {70000, 70010, false, SeqStep::kGap, 9},
+        {65535, 65536, false, SeqStep::kNext, 0},
+        {65535, 70000, false, SeqStep::kGap, 4464},
+        {70000, 70000, false, SeqStep::kRepeat, 0},
+        {70000, 5, false, SeqStep::kBack, 0},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(std::to_string(c.prev) + " -> " + std::to_string(c.cur) + (c.segment_start ? " (new segment)" : ""));
+        const SeqStep st = drtool::seq_step(c.prev, c.cur, c.segment_start);
+        EXPECT_EQ(st.kind, c.kind);
+        EXPECT_EQ(st.missing, c.missing);
     }
 }
 
@@ -321,7 +432,8 @@ std::pair<std::vector<Row>, std::string> read_all_ahead(const std::string& path)
         TraceSample s;
         while (ahead.next(s)) {
             EXPECT_TRUE(s.fields.empty());
-            rows.push_back({s.left_dx, s.left_dy, s.right_dx, s.right_dy, s.line, s.segment_start, {}});
+            rows.push_back({s.left_dx, s.left_dy, s.right_dx, s.right_dy, s.line, s.segment_start, {},
+                            s.has_seq ? std::optional<std::uint64_t>(s.seq) : std::nullopt});
         }
         EXPECT_FALSE(ahead.next(s));  // the end (or the error) comes once
     } catch (const InputError& e) {

@@ -200,6 +200,10 @@ void Replayer::check_board(const TraceReader& reader, unsigned long line, const 
                                static_cast<long long>(core_pose_.heading_bam32)};
     ++board_checked_;
     if (mine[0] != v[0] || mine[1] != v[1] || mine[2] != v[2]) {
+        if (board_unsynced_) {  // the board went on through samples that are not here
+            ++board_after_break_;
+            return;
+        }
         if (board_mismatches_ == 0) {
             std::ostringstream m;
             m << reader.name() << ":" << line << ": on-board pose (" << v[0] << ", " << v[1] << ", " << v[2]
@@ -273,11 +277,49 @@ void Replayer::write_row(const TraceReader& reader, unsigned long long sample, c
     std::fwrite(buf, 1, static_cast<std::size_t>(p - buf), out);
 }
 
+void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
+    const std::uint64_t prev = prev_seq_;
+    const bool had = have_seq_;
+    have_seq_ = true;
+    prev_seq_ = s.seq;
+    if (!had) return;
+    const SeqStep st = seq_step(prev, s.seq, s.segment_start);
+    if (st.kind == SeqStep::kNext) return;
+    ++seq_breaks_;
+    seq_missing_ += st.missing;
+    board_unsynced_ = true;  // from here the board's pose may include samples that are not here
+    if (seq_notes_.size() >= kMaxSeqNotes) return;
+    const std::string a = std::to_string(prev), b = std::to_string(s.seq);
+    std::string what;
+    switch (st.kind) {
+    case SeqStep::kGap:
+        what = "seq goes from " + a + " to " + b + ": " + std::to_string(st.missing) +
+               (st.missing == 1 ? " sample is" : " samples are") +
+               " missing before this row (lines the logger dropped); the replayed pose lacks their motion";
+        break;
+    case SeqStep::kRepeat:
+        what = "seq " + b + " repeats the previous row's: a repeated line, replayed as a sample of its own";
+        break;
+    default:
+        what = "seq goes back from " + a + " to " + b + " without a new header: rows out of order or from another run";
+        break;
+    }
+    seq_notes_.push_back(reader.name() + ":" + std::to_string(s.line) + ": " + what);
+}
+
 void Replayer::step(const TraceReader& reader, const TraceSample& s, std::FILE* out) {
     if (s.segment_start) {
         finish(&reader, out);
         reset();
         ++segments_;
+        board_unsynced_ = false;  // the board started this segment from the start pose too
+    }
+    if (s.has_seq) {
+        if (have_seq_ && s.seq == prev_seq_ + 1 && !s.segment_start) {
+            prev_seq_ = s.seq;  // the next sample (the common case, inline)
+        } else {
+            check_seq(reader, s);
+        }
     }
     if (!settings_.calib) {
         const unsigned long long sample = samples_;
@@ -360,9 +402,15 @@ std::string Replayer::summary(const TraceReader& reader) const {
                       flagged_, degraded_, cal_saturated_);
         s += buf;
     }
+    if (seq_breaks_ > 0) {
+        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + std::to_string(seq_missing_) + " samples missing)";
+    }
     if (settings_.check_board && !settings_.reference) {
-        s += "; board pose " + std::to_string(board_checked_ - board_mismatches_) + "/" + std::to_string(board_checked_) +
-             " bit-identical";
+        s += "; board pose " + std::to_string(board_checked_ - board_mismatches_ - board_after_break_) + "/" +
+             std::to_string(board_checked_) + " bit-identical";
+        if (board_after_break_ > 0)
+            s += " (" + std::to_string(board_after_break_) +
+                 " differ after a seq break: the board stepped the samples the trace lacks)";
     }
     (void)reader;
     return s;

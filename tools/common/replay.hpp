@@ -97,7 +97,16 @@ class Replayer {
     unsigned long long samples() const { return samples_; }
     std::string summary(const TraceReader& reader) const;
     unsigned long long board_mismatches() const { return board_mismatches_; }
+    // Rows whose on-board pose differs after a seq break in their segment: expected, as the board stepped the
+    // samples the trace lacks. They are not board_mismatches().
+    unsigned long long board_differ_after_break() const { return board_after_break_; }
     std::string board_mismatch_text() const;
+    // seq continuity (a trace with a `seq` column; docs/trace-format.md "Dropped lines"): rows whose seq does not
+    // follow the previous row's, the samples missing in the gaps, and "file:line: what" for the first kMaxSeqNotes.
+    static constexpr std::size_t kMaxSeqNotes = 5;
+    unsigned long long seq_breaks() const { return seq_breaks_; }
+    unsigned long long seq_missing() const { return seq_missing_; }
+    const std::vector<std::string>& seq_notes() const { return seq_notes_; }
     void reset();
 
   private:
@@ -106,6 +115,7 @@ class Replayer {
     void find_carried(const TraceReader& reader);
     void find_board_columns(const TraceReader& reader);
     void check_board(const TraceReader& reader, unsigned long line, const std::vector<std::string_view>& fields);
+    void check_seq(const TraceReader& reader, const TraceSample& s);
     void write_row(const TraceReader& reader, unsigned long long sample, const std::vector<std::string_view>& fields,
                    std::FILE* out);
     struct Pending {
@@ -147,7 +157,15 @@ class Replayer {
     bool board_idx_known_ = false;
     unsigned long long board_checked_ = 0;
     unsigned long long board_mismatches_ = 0;
+    unsigned long long board_after_break_ = 0;
+    bool board_unsynced_ = false;  // a seq break in this segment
     std::string first_mismatch_;
+    // seq continuity
+    bool have_seq_ = false;
+    std::uint64_t prev_seq_ = 0;
+    unsigned long long seq_breaks_ = 0;
+    unsigned long long seq_missing_ = 0;
+    std::vector<std::string> seq_notes_;
 };
 
 }  // namespace drtool

@@ -230,6 +230,8 @@ void TraceReader::parse_header(std::string_view line) {
         idx_[k] = idx[k];
         kind_[static_cast<std::size_t>(idx[k])] = static_cast<signed char>(k);
     }
+    seq_idx_ = column_index("seq");
+    if (seq_idx_ >= 0) kind_[static_cast<std::size_t>(seq_idx_)] = kSeqKind;
 }
 
 int TraceReader::column_index(std::string_view name) const {
@@ -241,7 +243,7 @@ int TraceReader::column_index(std::string_view name) const {
 std::vector<std::string> TraceReader::extra_columns() const {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < columns_.size(); ++i)
-        if (kind_[i] < 0) out.push_back(columns_[i]);
+        if (kind_[i] < 0 || kind_[i] == kSeqKind) out.push_back(columns_[i]);
     return out;
 }
 
@@ -257,10 +259,26 @@ bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
     const char* p = v.data();
     const char* const end = p + v.size();
     std::int32_t counts[4] = {0, 0, 0, 0};
+    std::uint64_t seq = 0;
     for (std::size_t i = 0; i < n; ++i) {
         const char* const start = p;
         const int k = kind_[i];
-        if (k >= 0) {
+        if (k == kSeqKind) {
+            while (p != end && *p != ',') ++p;
+            const auto len = static_cast<std::size_t>(p - start);
+            if (len == seq_next_len_ && std::memcmp(start, seq_next_text_, len) == 0) {
+                seq = seq_next_;  // the previous row's seq + 1
+            } else {
+                // 1..19 digits (below 10^19 < 2^64); anything else (a sign, blanks) goes to the general path
+                if (len == 0 || len > 19) return false;
+                ++seq_parsed_;
+                for (const char* q = start; q != p; ++q) {
+                    const unsigned d = static_cast<unsigned>(static_cast<unsigned char>(*q)) - static_cast<unsigned>('0');
+                    if (d > 9) return false;
+                    seq = seq * 10 + d;
+                }
+            }
+        } else if (k >= 0) {
             bool neg = false;
             if (p != end && (*p == '-' || *p == '+')) neg = *p++ == '-';
             const char* const digits = p;
@@ -293,7 +311,73 @@ bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
     s.left_dy = static_cast<std::int16_t>(counts[1]);
     s.right_dx = static_cast<std::int16_t>(counts[2]);
     s.right_dy = static_cast<std::int16_t>(counts[3]);
+    s.seq = seq;
     return true;
+}
+
+void TraceReader::expect_seq_after(std::uint64_t seq) {
+    if (seq_next_len_ != 0 && seq == seq_next_ && seq != std::numeric_limits<std::uint64_t>::max()) {
+        // increment the text of seq (which seq_next_text_ holds) in place
+        std::size_t i = seq_next_len_;
+        while (i > 0 && seq_next_text_[i - 1] == '9') seq_next_text_[--i] = '0';
+        if (i > 0) {
+            ++seq_next_text_[i - 1];
+        } else {  // 99..9 -> 100..0
+            std::memmove(seq_next_text_ + 1, seq_next_text_, seq_next_len_);
+            seq_next_text_[0] = '1';
+            ++seq_next_len_;
+        }
+        seq_next_ = seq + 1;
+        return;
+    }
+    if (seq == std::numeric_limits<std::uint64_t>::max()) {
+        seq_next_len_ = 0;  // no next value: every row parses its digits
+        return;
+    }
+    seq_next_ = seq + 1;
+    const auto r = std::to_chars(seq_next_text_, seq_next_text_ + sizeof seq_next_text_, seq_next_);
+    seq_next_len_ = static_cast<std::size_t>(r.ptr - seq_next_text_);
+}
+
+namespace {
+// The seq field of a row the fast parse declined: a non-negative integer (an optional '+'), or an InputError.
+std::uint64_t parse_seq_field(std::string_view fld, const std::string& file, unsigned long line, std::string_view text) {
+    std::string_view digits = fld;
+    if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
+    std::uint64_t v = 0;
+    const auto [p, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (digits.empty() || digits.front() == '-' || ec != std::errc() || p != digits.data() + digits.size())
+        throw InputError(where(file, line,
+                               "seq is not a sample counter, a non-negative integer ('" + shown(fld, 40) + "')",
+                               std::string(text)));
+    return v;
+}
+}  // namespace
+
+SeqStep seq_step(std::uint64_t prev, std::uint64_t cur, bool segment_start) {
+    SeqStep r;
+    if (segment_start && cur == 0) return r;  // a counter that started again, with its header
+    if (prev <= 0xFFFFu && cur <= 0xFFFFu) {
+        const std::uint64_t d = (cur - prev) & 0xFFFFu;
+        if (d == 1) return r;
+        if (d == 0) {
+            r.kind = SeqStep::kRepeat;
+        } else if (d <= 0x8000u) {
+            r.kind = SeqStep::kGap;
+            r.missing = d - 1;
+        } else {
+            r.kind = SeqStep::kBack;
+        }
+        return r;
+    }
+    if (cur == prev + 1) return r;
+    if (cur > prev) {
+        r.kind = SeqStep::kGap;
+        r.missing = cur - prev - 1;
+    } else {
+        r.kind = cur == prev ? SeqStep::kRepeat : SeqStep::kBack;
+    }
+    return r;
 }
 
 std::int16_t parse_count_field(int k, std::string_view fld, const std::string& file, unsigned long line, std::string_view text) {
@@ -352,6 +436,16 @@ bool TraceReader::next(TraceSample& s) {
             std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
             for (int k = 0; k < 4; ++k)
                 *dst[k] = parse_count_field(k, s.fields[static_cast<std::size_t>(idx_[k])], src_.name(), src_.line_number(), v);
+            if (seq_idx_ >= 0) {
+                s.seq = parse_seq_field(s.fields[static_cast<std::size_t>(seq_idx_)], src_.name(), src_.line_number(), v);
+                ++seq_parsed_;
+            }
+        }
+        s.has_seq = seq_idx_ >= 0;
+        if (s.has_seq) {
+            expect_seq_after(s.seq);
+        } else {
+            s.seq = 0;
         }
         s.line = src_.line_number();
         s.segment_start = pending_segment_;

@@ -39,8 +39,22 @@ struct TraceSample {
     std::int16_t left_dx = 0, left_dy = 0, right_dx = 0, right_dy = 0;
     unsigned long line = 0;             // 1-based line number in the file
     bool segment_start = false;         // first row after a (repeated) header
+    bool has_seq = false;               // the trace has a `seq` column (the firmware's sample counter)
+    std::uint64_t seq = 0;              // ... and this row's value of it
     std::vector<std::string_view> fields;  // all fields of the row, in header order (valid until next())
 };
+
+// What a row's seq says of the rows before it (docs/trace-format.md "Dropped lines"). The firmware's counter is a
+// uint16 that wraps (65535 -> 0) and goes on across resets; a simulated trace's may be wider.
+struct SeqStep {
+    enum Kind { kNext, kGap, kRepeat, kBack } kind = kNext;
+    std::uint64_t missing = 0;  // kGap: rows missing between the two
+};
+// prev, then cur (both seq values of consecutive rows). A new segment's row whose seq is 0 is a counter that
+// started again (a board that was switched off and on), kNext; any other jump is judged as within a segment.
+// Within 0..65535 the difference is taken modulo 2^16 (the wrap): 1 is kNext, 2..32768 a gap of that minus 1,
+// 0 a repeat, above 32768 a step back. A wider value jumps by its plain difference.
+SeqStep seq_step(std::uint64_t prev, std::uint64_t cur, bool segment_start);
 
 // Reads a line-oriented text file or standard input ("-"), one line at a time, in constant memory: it
 // reads blocks of block_bytes (16 B..kMaxLineBytes) with read() and finds the line ends with memchr. A line longer than a
@@ -132,6 +146,9 @@ class TraceReader {
     const std::string& name() const { return src_.name(); }
     unsigned long rows_read() const { return rows_; }
     bool is_regular_file() const { return src_.is_regular_file(); }
+    // Rows whose seq was not the previous row's + 1 in the text the reader expected, so that their digits were
+    // parsed (the first row, breaks, leading zeros, rows the fast parse declined): a measure of the fast path.
+    unsigned long long seq_rows_parsed() const { return seq_parsed_; }
 
   private:
     void parse_comment(std::string_view line);
@@ -139,12 +156,22 @@ class TraceReader {
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
+    // The seq after `seq`, as text (seq_next_text_) and value: a row whose seq field is that text needs no digit
+    // parse (the common case: one increment per row, the carry seldom goes past the last digit).
+    void expect_seq_after(std::uint64_t seq);
 
     LineSource src_;
     TraceMetadata meta_;
     std::vector<std::string> columns_;
     int idx_[4] = {-1, -1, -1, -1};
-    std::vector<signed char> kind_;  // per column: 0..3 = which count column, -1 = carried through
+    int seq_idx_ = -1;               // the `seq` column, or -1
+    // per column: 0..3 = which count column, kSeqKind = seq (parsed, and carried through), -1 = carried through
+    static constexpr signed char kSeqKind = 4;
+    std::vector<signed char> kind_;
+    char seq_next_text_[24] = {};  // decimal digits of seq_next_ (no leading zeros), seq_next_len_ of them
+    std::size_t seq_next_len_ = 0;    // 0: no expectation yet
+    std::uint64_t seq_next_ = 0;
+    mutable unsigned long long seq_parsed_ = 0;
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
 };

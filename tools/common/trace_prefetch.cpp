@@ -37,7 +37,7 @@ void TracePrefetcher::run() {
                     b.last = true;
                     break;
                 }
-                b.rows.push_back({{s.left_dx, s.left_dy, s.right_dx, s.right_dy}, s.segment_start, s.line});
+                b.rows.push_back({{s.left_dx, s.left_dy, s.right_dx, s.right_dy}, s.segment_start, s.has_seq, s.line, s.seq});
             }
         } catch (...) {
             b.error = std::current_exception();
@@ -79,6 +79,8 @@ bool TracePrefetcher::next(TraceSample& s) {
     s.right_dx = r.counts[2];
     s.right_dy = r.counts[3];
     s.segment_start = r.segment_start;
+    s.has_seq = r.has_seq;
+    s.seq = r.seq;
     s.line = r.line;
     s.fields.clear();
     return true;

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // Reads a trace's rows in a second thread, ahead of the one that steps the core, so that reading and
 // parsing overlap the core's work. Constant memory: a bounded queue of batches of rows. Only the counts,
-// line numbers and segment starts are passed on, not the fields (for callers that need no other column).
+// line numbers, segment starts and seq values are passed on, not the fields (for callers that need no other column).
 #pragma once
 
 #include <condition_variable>
@@ -19,7 +19,7 @@ namespace drtool {
 
 class TracePrefetcher {
   public:
-    static constexpr std::size_t kBatchRows = 4096;  // 64 KiB of rows per batch
+    static constexpr std::size_t kBatchRows = 4096;  // 128 KiB of rows per batch
     static constexpr std::size_t kMaxBatches = 8;    // read ahead at most this many batches
 
     // Starts reading `reader` in a thread. The caller must not use `reader` until this is destroyed.
@@ -36,7 +36,9 @@ class TracePrefetcher {
     struct Row {
         std::int16_t counts[4];
         bool segment_start;
+        bool has_seq;
         unsigned long line;
+        std::uint64_t seq;
     };
     struct Batch {
         std::vector<Row> rows;

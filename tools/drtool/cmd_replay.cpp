@@ -77,6 +77,15 @@ ExitCode run_replay(const ReplayOptions& o) {
     // The summary line goes to stdout, or to stderr when the trajectory does (-o -), so the CSV stays a CSV.
     std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
 
+    // A seq break (a dropped, repeated or out-of-order line) is not a malformed row: the replay goes on, and says
+    // where, on stderr, before the summary.
+    auto warn_seq = [&replayer] {
+        for (const std::string& n : replayer.seq_notes()) std::cerr << "drtool: warning: " << n << '\n';
+        if (replayer.seq_breaks() > replayer.seq_notes().size())
+            std::cerr << "drtool: warning: " << (replayer.seq_breaks() - replayer.seq_notes().size())
+                      << " more seq breaks (not shown)\n";
+    };
+
     Progress progress("replay");
     TraceSample s;
     unsigned long long rows = 0;
@@ -91,12 +100,14 @@ ExitCode run_replay(const ReplayOptions& o) {
         // Nothing measured is lost: the rows before the bad one are written, and the summary printed.
         replayer.finish(&reader, out ? out->get() : nullptr);
         if (out) out->close();
+        warn_seq();
         if (!o.quiet) summary_out << replayer.summary(reader) << " (stopped at a bad row)\n";
         throw;
     }
     progress.finish();
     replayer.finish(&reader, out ? out->get() : nullptr);
     if (out) out->close();
+    warn_seq();
     if (!o.quiet) summary_out << replayer.summary(reader) << '\n';
     if (o.check_board && replayer.board_mismatches() > 0) {
         std::cerr << "drtool: error: " << replayer.board_mismatch_text() << '\n';
