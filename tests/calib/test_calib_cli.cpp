@@ -136,6 +136,42 @@ TEST_F(CalibCli, FewOrContradictoryRunsAreRefusedWithAClearMessage) {
     EXPECT_NE(r.out.find("nope.csv"), std::string::npos) << r.out;
 }
 
+// A run whose log lost a line (a gap in seq) has sums short of that sample's counts: the fit and the square test refuse
+// it at that line instead of fitting a biased run.
+TEST_F(CalibCli, ARunWithADroppedLineIsRefusedAtItsLine) {
+    std::ifstream in(p("f0.csv"));
+    std::string text;
+    unsigned long n = 0, dropped_line = 0, data = 0;
+    std::string dropped_seq;
+    for (std::string l; std::getline(in, l);) {
+        ++n;
+        if (!l.empty() && l[0] != '#' && l.rfind("seq,", 0) != 0 && ++data == 300) {
+            dropped_line = n;
+            dropped_seq = l.substr(0, l.find(','));
+            continue;
+        }
+        text += l + "\n";
+    }
+    ASSERT_GT(dropped_line, 0u);
+    std::ofstream(p("gap.csv")) << text;
+    const unsigned long s = std::stoul(dropped_seq);
+    const std::string where = p("gap.csv") + ":" + std::to_string(dropped_line) + ": seq goes from " + std::to_string(s - 1) +
+                              " to " + std::to_string(s + 1);  // the row after the gap is the dropped row's line now
+    std::string runs = all_runs();
+    runs.replace(runs.find(p("f0.csv")), p("f0.csv").size(), p("gap.csv"));
+    Result r = run("calibrate" + runs + " -o " + p("gap_cal.txt"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(where + ": the run lacks samples or has one twice (lines the logger dropped or repeated), so its sums "
+                                 "are wrong; capture the run again"),
+              std::string::npos)
+        << r.out;
+    EXPECT_FALSE(fs::exists(p("gap_cal.txt")));
+    r = run("calibrate" + all_runs() + " --square-cw " + p("gap.csv") + " --square-ccw " + p("b0.csv") + " --side 36");
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(where + ": 1 sample is missing"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; a square run must be whole (1 seq breaks): capture it again"), std::string::npos) << r.out;
+}
+
 TEST_F(CalibCli, ReplayRejectsABadCalibrationFileWithItsLine) {
     std::ofstream(p("broken.txt")) << "# format=dr_calib_v1\nunit_cpi=400\nbaseline_in=four\n";
     const Result r = run("replay " + p("f0.csv") + " --calib " + p("broken.txt"));

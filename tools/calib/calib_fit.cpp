@@ -6,6 +6,7 @@
 #include <cmath>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <sstream>
 
 #include "errors.hpp"
@@ -316,9 +317,19 @@ RawSums sum_trace(const std::string& path) {
     s.cpi = reader.metadata().cpi;
     s.baseline_counts = reader.metadata().baseline_counts;
     drtool::TraceSample t;
+    std::optional<std::uint64_t> prev_seq;
     while (reader.next(t)) {
         if (t.segment_start)
             throw InputError(drtool::where(reader.name(), t.line, "a second segment (repeated header): give one run per trace file"));
+        if (t.has_seq) {
+            // The fit takes the run's sums: a dropped or repeated line would bias them without a trace.
+            if (prev_seq && drtool::seq_step(*prev_seq, t.seq, false).kind != drtool::SeqStep::kNext)
+                throw InputError(drtool::where(reader.name(), t.line,
+                                               "seq goes from " + std::to_string(*prev_seq) + " to " + std::to_string(t.seq) +
+                                                   ": the run lacks samples or has one twice (lines the logger dropped or "
+                                                   "repeated), so its sums are wrong; capture the run again"));
+            prev_seq = t.seq;
+        }
         s.left[0] += t.left_dx;
         s.left[1] += t.left_dy;
         s.right[0] += t.right_dx;
@@ -551,6 +562,9 @@ UmbmarkResult umbmark(const std::vector<std::string>& cw, const std::vector<std:
             }
         }
         rp.finish(&reader, nullptr);
+        if (rp.seq_breaks() > 0)
+            throw InputError(rp.seq_notes().front() + "; a square run must be whole (" + std::to_string(rp.seq_breaks()) +
+                             " seq breaks): capture it again");
         SquareError e;
         e.name = reader.name();
         e.cw = is_cw;
