@@ -161,15 +161,15 @@ TEST_F(CalibCli, ARunWithADroppedLineIsRefusedAtItsLine) {
     runs.replace(runs.find(p("f0.csv")), p("f0.csv").size(), p("gap.csv"));
     Result r = run("calibrate" + runs + " -o " + p("gap_cal.txt"));
     EXPECT_EQ(r.code, 1) << r.out;
-    EXPECT_NE(r.out.find(where + ": the run lacks samples or has one twice (lines the logger dropped or repeated), so its sums "
-                                 "are wrong; capture the run again"),
+    EXPECT_NE(r.out.find(where + ": the run lacks samples, has one twice or has rows out of order, so its sums are wrong; "
+                                 "capture the run again"),
               std::string::npos)
         << r.out;
     EXPECT_FALSE(fs::exists(p("gap_cal.txt")));
     r = run("calibrate" + all_runs() + " --square-cw " + p("gap.csv") + " --square-ccw " + p("b0.csv") + " --side 36");
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find(where + ": 1 sample is missing"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("; a square run must be whole (1 seq breaks): capture it again"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; a square run must be whole (1 seq break): capture it again"), std::string::npos) << r.out;
 }
 
 TEST_F(CalibCli, ReplayRejectsABadCalibrationFileWithItsLine) {

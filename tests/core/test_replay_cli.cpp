@@ -198,7 +198,7 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
                          "replayed pose lacks their motion\n"),
               std::string::npos)
         << r.out;
-    EXPECT_NE(r.out.find("; seq breaks 1 (1 samples missing); board pose 4/6 bit-identical (2 differ after a seq break: the "
+    EXPECT_NE(r.out.find("; seq breaks 1 (1 sample missing); board pose 4/6 bit-identical (2 differ after a seq break: the "
                          "board stepped the samples the trace lacks)"),
               std::string::npos)
         << r.out;
@@ -207,6 +207,14 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
     r = run("replay --check-board " + still);
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("; seq breaks 1 (5 samples missing); board pose 3/3 bit-identical\n"), std::string::npos) << r.out;
+    // A counter that goes back at a new header is named as such.
+    const auto back = write("back.csv", hdr + "40,0,10,0,10,0,2560,0\n" + hdr + "3,0,10,0,10,0,2560,0\n");
+    r = run("replay --check-board " + back);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find(back + ":6: seq goes back from 40 to 3 at a new header: a counter that started again with its first "
+                                "rows missing, or another run\n"),
+              std::string::npos)
+        << r.out;
     // A row that differs before any break is still an error.
     const auto bad = write("bad.csv", hdr + "0,0,10,0,10,0,2561,0\n2,0,10,0,10,0,5120,0\n");
     r = run("replay --check-board " + bad);

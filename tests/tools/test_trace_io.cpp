@@ -295,16 +295,25 @@ TEST_F(TraceIo, SeqIsReadByBothPathsAndOneThatIsNotACounterStopsAtItsLine) {
     const struct {
         std::string row, shown;
     } bad[] = {{"0,-1,10,0,10", "-1"},     {"0,x,10,0,10", "x"},  {"0,,10,0,10", ""},
-               {"0,1.5,10,0,10", "1.5"},   {"0,+-1,10,0,10", "+-1"},
-               {"0,18446744073709551616,10,0,10", "18446744073709551616"}};
-    for (const auto& c : bad) {
-        const std::string p = write("badseq.csv", head + "0,0,10,0,10\n" + c.row + "\n0,1,10,0,10\n");
-        for (const std::size_t b : {std::size_t{16}, LineSource::kDefaultBlockBytes}) {
-            SCOPED_TRACE(c.row + ", block " + std::to_string(b));
-            const auto [rows, err] = read_all(p, b);
-            EXPECT_EQ(rows.size(), 1u);
-            EXPECT_EQ(err, p + ":4: seq is not a sample counter, a non-negative integer ('" + c.shown + "'): '" + c.row + "'");
+               {"0,1.5,10,0,10", "1.5"},   {"0,+-1,10,0,10", "+-1"}};
+    // after a good row, as the first row, and after 2^64 - 1 (no value comes next: the reader expects none)
+    for (const std::string& before : {std::string("0,0,10,0,10\n"), std::string(), std::string("0,18446744073709551615,1,0,1\n")}) {
+        for (const auto& c : bad) {
+            const std::string p = write("badseq.csv", head + before + c.row + "\n0,1,10,0,10\n");
+            const std::string at = before.empty() ? ":3: " : ":4: ";
+            for (const std::size_t b : {std::size_t{16}, LineSource::kDefaultBlockBytes}) {
+                SCOPED_TRACE(before + c.row + ", block " + std::to_string(b));
+                const auto [rows, err] = read_all(p, b);
+                EXPECT_EQ(rows.size(), before.empty() ? 0u : 1u);
+                EXPECT_EQ(err, p + at + "seq is not a sample counter, a non-negative integer ('" + c.shown + "'): '" + c.row + "'");
+            }
         }
+    }
+    {
+        const std::string row = "0,18446744073709551616,10,0,10";
+        const std::string p = write("bigseq.csv", head + row + "\n");
+        EXPECT_EQ(read_all(p, LineSource::kDefaultBlockBytes).second,
+                  p + ":3: seq = 18446744073709551616 is outside the range of a sample counter (0..2^64 - 1): '" + row + "'");
     }
     // Long runs (the reader expects the previous value + 1 as text: carries 9 -> 10 ... 9999 -> 10000), with jumps of
     // the same length and of another length, a repeat, a step back and leading zeros in between.
@@ -341,6 +350,12 @@ TEST_F(TraceIo, SeqIsReadByBothPathsAndOneThatIsNotACounterStopsAtItsLine) {
         while (r.next(smp)) {
         }
         EXPECT_EQ(r.seq_rows_parsed(), breaks);
+        // a row the fast parse declines (blanks) parses once, and a repeated header not at all
+        TraceReader r2(write("declined.csv", "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy\n 3,0,1,0,1\n"
+                                             "seq,left_dx,left_dy,right_dx,right_dy\n4,0,1,0,1\n5, 0,1,0,1\n"));
+        while (r2.next(smp)) {
+        }
+        EXPECT_EQ(r2.seq_rows_parsed(), 2u);
     }
 
     // without a seq column the rows say so
@@ -377,6 +392,8 @@ TEST(SeqStep, JudgesTheNextRowGapsTheUint16WrapRepeatsStepsBackAndRestarts) {
         {65535, 70000, false, SeqStep::kGap, 4464},
         {70000, 70000, false, SeqStep::kRepeat, 0},
         {70000, 5, false, SeqStep::kBack, 0},
+        {18446744073709551615ull, 0, false, SeqStep::kBack, 0},  // a wide counter does not wrap
+        {18446744073709551614ull, 18446744073709551615ull, false, SeqStep::kNext, 0},
     };
     for (const auto& c : cases) {
         SCOPED_TRACE(std::to_string(c.prev) + " -> " + std::to_string(c.cur) + (c.segment_start ? " (new segment)" : ""));

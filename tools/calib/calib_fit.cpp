@@ -326,8 +326,8 @@ RawSums sum_trace(const std::string& path) {
             if (prev_seq && drtool::seq_step(*prev_seq, t.seq, false).kind != drtool::SeqStep::kNext)
                 throw InputError(drtool::where(reader.name(), t.line,
                                                "seq goes from " + std::to_string(*prev_seq) + " to " + std::to_string(t.seq) +
-                                                   ": the run lacks samples or has one twice (lines the logger dropped or "
-                                                   "repeated), so its sums are wrong; capture the run again"));
+                                                   ": the run lacks samples, has one twice or has rows out of order, so "
+                                                   "its sums are wrong; capture the run again"));
             prev_seq = t.seq;
         }
         s.left[0] += t.left_dx;
@@ -564,7 +564,7 @@ UmbmarkResult umbmark(const std::vector<std::string>& cw, const std::vector<std:
         rp.finish(&reader, nullptr);
         if (rp.seq_breaks() > 0)
             throw InputError(rp.seq_notes().front() + "; a square run must be whole (" + std::to_string(rp.seq_breaks()) +
-                             " seq breaks): capture it again");
+                             (rp.seq_breaks() == 1 ? " seq break" : " seq breaks") + "): capture it again");
         SquareError e;
         e.name = reader.name();
         e.cw = is_cw;

@@ -286,7 +286,7 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
     const SeqStep st = seq_step(prev, s.seq, s.segment_start);
     if (st.kind == SeqStep::kNext) return;
     ++seq_breaks_;
-    seq_missing_ += st.missing;
+    seq_missing_ = (st.missing > ~seq_missing_) ? ~0ull : seq_missing_ + st.missing;  // saturates (wide counters)
     board_unsynced_ = true;  // from here the board's pose may include samples that are not here
     if (seq_notes_.size() >= kMaxSeqNotes) return;
     const std::string a = std::to_string(prev), b = std::to_string(s.seq);
@@ -301,7 +301,11 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
         what = "seq " + b + " repeats the previous row's: a repeated line, replayed as a sample of its own";
         break;
     default:
-        what = "seq goes back from " + a + " to " + b + " without a new header: rows out of order or from another run";
+        what = s.segment_start ? "seq goes back from " + a + " to " + b +
+                                     " at a new header: a counter that started again with its first rows missing, "
+                                     "or another run"
+                               : "seq goes back from " + a + " to " + b +
+                                     " without a new header: rows out of order or from another run";
         break;
     }
     seq_notes_.push_back(reader.name() + ":" + std::to_string(s.line) + ": " + what);
@@ -315,7 +319,7 @@ void Replayer::step(const TraceReader& reader, const TraceSample& s, std::FILE* 
         board_unsynced_ = false;  // the board started this segment from the start pose too
     }
     if (s.has_seq) {
-        if (have_seq_ && s.seq == prev_seq_ + 1 && !s.segment_start) {
+        if (have_seq_ && s.seq == prev_seq_ + 1 && s.seq != 0 && !s.segment_start) {
             prev_seq_ = s.seq;  // the next sample (the common case, inline)
         } else {
             check_seq(reader, s);
@@ -403,7 +407,8 @@ std::string Replayer::summary(const TraceReader& reader) const {
         s += buf;
     }
     if (seq_breaks_ > 0) {
-        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + std::to_string(seq_missing_) + " samples missing)";
+        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + std::to_string(seq_missing_) +
+             (seq_missing_ == 1 ? " sample missing)" : " samples missing)");
     }
     if (settings_.check_board && !settings_.reference) {
         s += "; board pose " + std::to_string(board_checked_ - board_mismatches_ - board_after_break_) + "/" +

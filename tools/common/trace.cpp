@@ -260,18 +260,19 @@ bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
     const char* const end = p + v.size();
     std::int32_t counts[4] = {0, 0, 0, 0};
     std::uint64_t seq = 0;
+    bool seq_digits = false;  // seq parsed digit by digit (not the expected text)
     for (std::size_t i = 0; i < n; ++i) {
         const char* const start = p;
         const int k = kind_[i];
         if (k == kSeqKind) {
             while (p != end && *p != ',') ++p;
             const auto len = static_cast<std::size_t>(p - start);
-            if (len == seq_next_len_ && std::memcmp(start, seq_next_text_, len) == 0) {
-                seq = seq_next_;  // the previous row's seq + 1
+            if (len != 0 && len == seq_next_len_ && std::memcmp(start, seq_next_text_, len) == 0) {
+                seq = seq_next_;  // the previous row's seq + 1 (seq_next_len_ = 0: no expectation)
             } else {
                 // 1..19 digits (below 10^19 < 2^64); anything else (a sign, blanks) goes to the general path
                 if (len == 0 || len > 19) return false;
-                ++seq_parsed_;
+                seq_digits = true;
                 for (const char* q = start; q != p; ++q) {
                     const unsigned d = static_cast<unsigned>(static_cast<unsigned char>(*q)) - static_cast<unsigned>('0');
                     if (d > 9) return false;
@@ -312,6 +313,7 @@ bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
     s.right_dx = static_cast<std::int16_t>(counts[2]);
     s.right_dy = static_cast<std::int16_t>(counts[3]);
     s.seq = seq;
+    if (seq_digits) ++seq_parsed_;
     return true;
 }
 
@@ -346,6 +348,9 @@ std::uint64_t parse_seq_field(std::string_view fld, const std::string& file, uns
     if (!digits.empty() && digits.front() == '+') digits.remove_prefix(1);
     std::uint64_t v = 0;
     const auto [p, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), v);
+    if (!digits.empty() && digits.front() != '-' && p == digits.data() + digits.size() && ec == std::errc::result_out_of_range)
+        throw InputError(where(file, line, "seq = " + shown(fld, 40) + " is outside the range of a sample counter (0..2^64 - 1)",
+                               std::string(text)));
     if (digits.empty() || digits.front() == '-' || ec != std::errc() || p != digits.data() + digits.size())
         throw InputError(where(file, line,
                                "seq is not a sample counter, a non-negative integer ('" + shown(fld, 40) + "')",
@@ -370,7 +375,7 @@ SeqStep seq_step(std::uint64_t prev, std::uint64_t cur, bool segment_start) {
         }
         return r;
     }
-    if (cur == prev + 1) return r;
+    if (prev != std::numeric_limits<std::uint64_t>::max() && cur == prev + 1) return r;
     if (cur > prev) {
         r.kind = SeqStep::kGap;
         r.missing = cur - prev - 1;

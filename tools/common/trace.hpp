@@ -6,7 +6,8 @@
 //   # cpi=400
 //   # sample_hz=100
 //   seq,left_dx,left_dy,right_dx,right_dy     header row: the four count columns are required,
-//   0,0,10,0,10                               in any order; other columns are carried through
+//   0,0,10,0,10                               in any order; other columns are carried through (seq,
+//                                             the firmware's sample counter, is read too: "Dropped lines")
 //
 // A metadata block and header row may appear again later (the firmware prints them after a reset):
 // the reader then starts a new segment, and replay restarts from the start pose. baseline_counts and cpi
@@ -53,7 +54,7 @@ struct SeqStep {
 // prev, then cur (both seq values of consecutive rows). A new segment's row whose seq is 0 is a counter that
 // started again (a board that was switched off and on), kNext; any other jump is judged as within a segment.
 // Within 0..65535 the difference is taken modulo 2^16 (the wrap): 1 is kNext, 2..32768 a gap of that minus 1,
-// 0 a repeat, above 32768 a step back. A wider value jumps by its plain difference.
+// 0 a repeat, above 32768 a step back. A wider value jumps by its plain difference (2^64 - 1 -> 0 is a step back).
 SeqStep seq_step(std::uint64_t prev, std::uint64_t cur, bool segment_start);
 
 // Reads a line-oriented text file or standard input ("-"), one line at a time, in constant memory: it

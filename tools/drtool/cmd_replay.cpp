@@ -78,15 +78,21 @@ ExitCode run_replay(const ReplayOptions& o) {
     std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
 
     // A seq break (a dropped, repeated or out-of-order line) is not a malformed row: the replay goes on, and says
-    // where, on stderr, before the summary.
-    auto warn_seq = [&replayer] {
-        for (const std::string& n : replayer.seq_notes()) std::cerr << "drtool: warning: " << n << '\n';
+    // where on stderr as it meets the first ones (a live capture shows them at once), and how many more at the end.
+    Progress progress("replay");
+    std::size_t notes_shown = 0;
+    auto show_seq_notes = [&replayer, &notes_shown, &progress] {
+        if (notes_shown < replayer.seq_notes().size()) progress.break_line();
+        for (; notes_shown < replayer.seq_notes().size(); ++notes_shown)
+            std::cerr << "drtool: warning: " << replayer.seq_notes()[notes_shown] << std::endl;
+    };
+    auto warn_seq = [&replayer, &show_seq_notes] {
+        show_seq_notes();
         if (replayer.seq_breaks() > replayer.seq_notes().size())
             std::cerr << "drtool: warning: " << (replayer.seq_breaks() - replayer.seq_notes().size())
                       << " more seq breaks (not shown)\n";
     };
 
-    Progress progress("replay");
     TraceSample s;
     unsigned long long rows = 0;
     try {
@@ -94,6 +100,7 @@ ExitCode run_replay(const ReplayOptions& o) {
         if (read_ahead) ahead.emplace(reader);
         while (ahead ? ahead->next(s) : reader.next(s)) {
             replayer.step(reader, s, out ? out->get() : nullptr);
+            if (replayer.seq_notes().size() != notes_shown) show_seq_notes();
             progress.update(++rows);
         }
     } catch (const InputError&) {
@@ -127,7 +134,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_flag("--reference", o->reference, "Run the float64 Equations 1-18 instead of the fixed-point core");
     sub.add_flag("--check-board", o->check_board,
                  "Compare with the on-board pose columns (board_x_q8, board_y_q8, board_heading_bam32) bit for bit; "
-                 "exit 1 on any difference");
+                 "exit 1 on a difference (one after a gap in seq is counted, not an error)");
     sub.add_option("--calib", o->calib,
                    "Apply this calibration (docs/calibration.md) and run the slip detector: x_in,y_in become the turning "
                    "point's in calibrated inches, and a flags column (slip/lift, degraded mode) follows status");

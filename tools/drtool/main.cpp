@@ -27,6 +27,10 @@ void Progress::finish() {
     if (enabled_ && last_ != 0) std::cerr << '\r' << label_ << ": " << last_ << " rows, done\n";
 }
 
+void Progress::break_line() {
+    if (enabled_ && last_ != 0) std::cerr << '\n';
+}
+
 }  // namespace drtool
 
 int main(int argc, char** argv) {

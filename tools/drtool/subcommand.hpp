@@ -97,6 +97,8 @@ class Progress {
     explicit Progress(std::string label);
     void update(unsigned long long done);  // cheap: prints at most every 2^16 calls
     void finish();
+    // Before another message on stderr: ends a progress line that is showing (the next update starts a new one).
+    void break_line();
 
   private:
     std::string label_;
