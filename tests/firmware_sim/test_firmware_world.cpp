@@ -265,6 +265,15 @@ TEST(FirmwareInTheLoop, AResetUnderHeavyLoadStillStartsTheNewSegmentWithItsHeade
     EXPECT_GT(same, 0u) << out;
     EXPECT_GT(after, 0u) << out;
     EXPECT_EQ(same + after, compared) << out;
+    // the replay's count of missing samples is the firmware's count of dropped lines, but for those after the
+    // last line that got out (no later seq shows them)
+    unsigned long long breaks = 0, missing = 0;
+    const std::size_t sb = out.find("; seq breaks ");
+    ASSERT_NE(sb, std::string::npos) << out;
+    ASSERT_EQ(std::sscanf(out.c_str() + sb, "; seq breaks %llu (%llu samples missing)", &breaks, &missing), 2) << out;
+    EXPECT_GT(missing, 0u) << out;
+    EXPECT_LE(missing, w.stats().log_lines_dropped) << out;
+    EXPECT_GT(breaks, 0u);
 }
 
 TEST(FirmwareInTheLoop, AtThePs2PacketLimitCountsAreLostOnlyWhenFlagged) {

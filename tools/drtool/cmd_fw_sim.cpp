@@ -123,9 +123,11 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
     const auto lcd = w.lcd_now();
     const drsim::Pose2 truth = w.robot().true_pose();
     const auto st = w.stats();
-    std::printf("fw-sim: %.2f s of robot time, %llu main-loop passes, %llu samples (%llu late), longest HAL call %.1f us (%s)\n",
+    std::printf("fw-sim: %.2f s of robot time, %llu main-loop passes, %llu samples (%llu late, %llu log lines dropped), longest HAL "
+                "call %.1f us (%s)\n",
                 static_cast<double>(w.now_us()) / kUs, static_cast<unsigned long long>(st.passes), static_cast<unsigned long long>(st.samples),
-                static_cast<unsigned long long>(st.late_samples), static_cast<double>(st.max_hal_call_ns) / 1000.0, st.max_hal_call_name.c_str());
+                static_cast<unsigned long long>(st.late_samples), static_cast<unsigned long long>(st.log_lines_dropped),
+                static_cast<double>(st.max_hal_call_ns) / 1000.0, st.max_hal_call_name.c_str());
     std::printf("LCD:  |%s|\n      |%s|\n", lcd.line0.c_str(), lcd.line1.c_str());
     double th = std::fmod(truth.theta_rad * 180.0 / drsim::kPi, 360.0);
     if (th < 0) th += 360.0;

@@ -251,6 +251,7 @@ bool FirmwareWorld::path_running() const { return impl_->app.path.state == stati
 WorldStats FirmwareWorld::stats() const {
     WorldStats s = impl_->stats;
     s.late_samples = impl_->app.late_samples;
+    s.log_lines_dropped = impl_->app.log.lines_dropped;
     s.uart_overruns = hal_host::uart_overruns();
     s.lcd_violations = impl_->expander.violations().size();
     return s;

@@ -73,6 +73,7 @@ struct WorldStats {
     std::uint64_t max_sample_gap_us = 0;    // between consecutive samples taken (nominal: the period)
     std::uint64_t samples = 0;
     std::uint64_t late_samples = 0;         // the firmware's own count of missed periods
+    std::uint64_t log_lines_dropped = 0;    // sample lines the firmware's log dropped (seq shows the gaps)
     std::uint64_t uart_overruns = 0;        // bytes written while the UART was busy (a firmware bug)
     std::uint64_t lcd_violations = 0;       // timing or protocol violations seen by the LCD model
 };
