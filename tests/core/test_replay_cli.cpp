@@ -251,6 +251,49 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
     EXPECT_EQ(a.out.substr(a.out.find("replay (")), c.out.substr(c.out.find("replay (")));
 }
 
+TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
+    // A capture from a noisy serial line, started in the middle of a line: a partial row before the header, a
+    // garbled count, a garbled metadata value, a short row, a garbled repeated header, a bad seq.
+    const std::string hdr = "seq,left_dx,left_dy,right_dx,right_dy";
+    const std::string text = "1,0,3,0,3\n# format=dr_trace_v1\n# baseline_counts=1600\n" + hdr +
+                             "\n0,0,10,0,10\n1,0,10,0,1\xff" "0\n2,0,10,0,10\n# baseline_counts=3200\n3,0,10\n"
+                             "seq,left_dx,lef_dy,right_dx,right_dy\n4,0,10,0,10\nx5,0,10,0,10\n6,0,10,0,10\n";
+    const auto t = write("noisy.csv", text);
+    Result r = run("replay " + t);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(t + ":1: expected a header row before the data"), std::string::npos) << r.out;
+
+    const auto out = path("o.csv");
+    r = run("replay --skip-bad-lines " + t + " -o " + out);
+    EXPECT_EQ(r.code, 0) << r.out;
+    const std::string w = "drtool: warning: skipped " + t;
+    for (const std::string& e : {w + ":1: expected a header row before the data", w + ":6: right_dy is not an integer ('1\\xFF0')",
+                                 w + ":8: baseline_counts = 3200 differs from the 1600 the trace started with",
+                                 w + ":9: expected 5 fields, found 3: '3,0,10'",
+                                 w + ":10: header row lacks the required column 'left_dy'"})
+        EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
+    EXPECT_NE(r.out.find("drtool: warning: 1 more malformed lines skipped (not shown)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(t + ":7: seq goes from 0 to 2: 1 sample is missing before this row (the malformed lines skipped "
+                             "before it, or lines the logger dropped)"),
+              std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("4 samples; final x=0.000 y=40.000 counts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; seq breaks 3 (3 samples missing); 6 malformed lines skipped\n"), std::string::npos) << r.out;
+    const auto l = lines(out);
+    ASSERT_EQ(l.size(), 5u);
+    EXPECT_EQ(split(l.back()).back(), "6");  // the rows of the good lines, their seq carried through
+    // the same from a pipe
+    const Result p = drtest::run_command("cat " + t + " | " + std::string(DRTOOL_PATH) + " replay --skip-bad-lines - 2>&1");
+    EXPECT_EQ(p.code, 0) << p.out;
+    EXPECT_NE(p.out.find("4 samples; final x=0.000 y=40.000 counts"), std::string::npos) << p.out;
+
+    // nothing but malformed lines: no header row, and it says how many were skipped
+    r = run("replay --skip-bad-lines " + write("junk.csv", "1,2\n\x01\x02\n#x=1\n"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("junk.csv: no header row (empty file, or only comments, or 2 lines skipped as malformed)"), std::string::npos)
+        << r.out;
+}
+
 TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {
     const auto lf = write("lf.csv", big_trace(70000));  // about 1.3 MB: more than one block
     std::string crlf_text = big_trace(70000, "\r\n");

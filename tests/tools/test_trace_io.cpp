@@ -182,6 +182,12 @@ TEST_F(TraceIo, ErrorMessagesShowControlBytesEscapedAndLongTextCut) {
     }
     EXPECT_EQ(drtool::shown("a\tb\r\x1b[0m"), "a\\x09b\\x0D\\x1B[0m");
     EXPECT_EQ(drtool::shown("abcdef", 3), "abc...");
+    // bytes that are not UTF-8 (a noisy serial line) are escaped too; well-formed UTF-8 is kept
+    EXPECT_EQ(drtool::shown("1\xff" "0,\xc2\xb0" "C,\xe2\x82\xac"), "1\\xFF0,\xc2\xb0" "C,\xe2\x82\xac");
+    EXPECT_EQ(drtool::shown("\xe2\x82"), "\\xE2\\x82");                  // a cut sequence
+    EXPECT_EQ(drtool::shown("\xc0\xaf|\xed\xa0\x80|\xf4\x90\x80\x80"),  // overlong, surrogate, > U+10FFFF
+              "\\xC0\\xAF|\\xED\\xA0\\x80|\\xF4\\x90\\x80\\x80");
+    EXPECT_EQ(drtool::shown("\xf0\x9f\x98\x80" "a\x80"), "\xf0\x9f\x98\x80" "a\\x80");  // U+1F600, a stray continuation
 }
 
 struct Row {
@@ -363,6 +369,37 @@ TEST_F(TraceIo, SeqIsReadByBothPathsAndOneThatIsNotACounterStopsAtItsLine) {
     const auto [rows, err] = read_all(none, LineSource::kDefaultBlockBytes);
     ASSERT_EQ(rows.size(), 1u);
     EXPECT_FALSE(rows[0].seq.has_value());
+}
+
+TEST_F(TraceIo, SkippingBadLinesKeepsTheColumnsAndMetadataOfTheGoodOnes) {
+    const std::string text = "garbage\n# baseline_counts=1600\n# cpi=400\nseq,note,left_dx,left_dy,right_dx,right_dy\n"
+                             "0,a,1,2,3,4\n# baseline_counts=3200\n# cpi=x\nseq,note,left_dx,lef_dy,right_dx,right_dy\n"
+                             "seq,left_dx,left_dy,right_dx,right_dy,note\n1,b,5,6,7,8\n2,c,9\n3,d,1,2,3,4\n";
+    const std::string path = write("skip.csv", text);
+    EXPECT_THROW(TraceReader r(path), InputError);  // line 1 is no header row
+    for (const std::size_t b : kBlockSizes) {
+        SCOPED_TRACE("block " + std::to_string(b));
+        TraceReader r(path, b, true);
+        std::vector<Row> rows;
+        TraceSample smp;
+        while (r.next(smp))
+            rows.push_back({smp.left_dx, smp.left_dy, smp.right_dx, smp.right_dy, smp.line, smp.segment_start,
+                            std::vector<std::string>(smp.fields.begin(), smp.fields.end()), smp.seq});
+        const std::vector<Row> want = {{1, 2, 3, 4, 5, false, {"0", "a", "1", "2", "3", "4"}, 0u},
+                                       {5, 6, 7, 8, 10, false, {"1", "b", "5", "6", "7", "8"}, 1u},
+                                       {1, 2, 3, 4, 12, false, {"3", "d", "1", "2", "3", "4"}, 3u}};
+        EXPECT_EQ(rows, want);
+        EXPECT_EQ(r.lines_skipped(), 6u);
+        ASSERT_EQ(r.skip_notes().size(), TraceReader::kMaxSkipNotes);
+        EXPECT_EQ(r.skip_notes()[0], path + ":1: header row lacks the required column 'left_dx': 'garbage'");
+        EXPECT_EQ(r.skip_notes()[2], path + ":7: cpi must be a positive number: '# cpi=x'");
+        EXPECT_EQ(r.skip_notes()[4], path + ":9: a repeated header row must name the same columns as the first: "
+                                            "'seq,left_dx,left_dy,right_dx,right_dy,note'");
+        EXPECT_EQ(r.metadata().baseline_counts, std::optional<std::uint16_t>(1600));  // the refused lines changed nothing
+        EXPECT_EQ(r.metadata().cpi, std::optional<double>(400.0));
+        EXPECT_EQ(r.metadata().values.at("cpi"), "400");
+        EXPECT_EQ(r.columns()[2], "left_dx");
+    }
 }
 
 TEST(SeqStep, JudgesTheNextRowGapsTheUint16WrapRepeatsStepsBackAndRestarts) {

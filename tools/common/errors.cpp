@@ -5,19 +5,39 @@
 
 namespace drtool {
 
+namespace {
+// Length of the well-formed UTF-8 sequence at t[i] (2..4 bytes), or 0 if there is none (a stray byte of a noisy
+// serial line, a cut sequence).
+std::size_t utf8_length(std::string_view t, std::size_t i) {
+    const auto c = static_cast<unsigned char>(t[i]);
+    const std::size_t n = (c >= 0xC2 && c <= 0xDF) ? 2 : (c >= 0xE0 && c <= 0xEF) ? 3 : (c >= 0xF0 && c <= 0xF4) ? 4 : 0;
+    if (n == 0 || i + n > t.size()) return 0;
+    for (std::size_t k = 1; k < n; ++k)
+        if ((static_cast<unsigned char>(t[i + k]) & 0xC0u) != 0x80u) return 0;
+    const auto c1 = static_cast<unsigned char>(t[i + 1]);
+    if ((c == 0xE0 && c1 < 0xA0) || (c == 0xED && c1 > 0x9F) || (c == 0xF0 && c1 < 0x90) || (c == 0xF4 && c1 > 0x8F))
+        return 0;  // overlong, a surrogate, or above U+10FFFF
+    return n;
+}
+}  // namespace
+
 std::string shown(std::string_view text, std::size_t max_bytes) {
     const bool cut = text.size() > max_bytes;
     if (cut) text = text.substr(0, max_bytes);
     std::string out;
     out.reserve(text.size() + 8);
-    for (const char ch : text) {
-        const auto c = static_cast<unsigned char>(ch);
-        if (c < 0x20 || c == 0x7F) {  // NUL, tabs, escapes...: visible, and a NUL does not end the message
+    for (std::size_t i = 0; i < text.size();) {
+        const auto c = static_cast<unsigned char>(text[i]);
+        std::size_t n = 1;
+        if (c >= 0x80) n = utf8_length(text, i);
+        if (c < 0x20 || c == 0x7F || n == 0) {  // NUL, tabs, escapes, bytes that are not UTF-8: visible as \xNN
             char esc[8];
             std::snprintf(esc, sizeof esc, "\\x%02X", static_cast<unsigned>(c));
             out += esc;
+            ++i;
         } else {
-            out += ch;
+            out.append(text.substr(i, n));
+            i += n;
         }
     }
     if (cut) out += "...";

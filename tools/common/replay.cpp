@@ -278,6 +278,8 @@ void Replayer::write_row(const TraceReader& reader, unsigned long long sample, c
 }
 
 void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
+    const bool skipped_now = s.lines_skipped != skipped_at_prev_;  // lines skipped since the previous row
+    skipped_at_prev_ = s.lines_skipped;
     const std::uint64_t prev = prev_seq_;
     const bool had = have_seq_;
     have_seq_ = true;
@@ -294,8 +296,10 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
     switch (st.kind) {
     case SeqStep::kGap:
         what = "seq goes from " + a + " to " + b + ": " + std::to_string(st.missing) +
-               (st.missing == 1 ? " sample is" : " samples are") +
-               " missing before this row (lines the logger dropped); the replayed pose lacks their motion";
+               (st.missing == 1 ? " sample is" : " samples are") + " missing before this row (" +
+               (skipped_now ? "the malformed lines skipped before it, or lines the logger dropped"
+                            : "lines the logger dropped") +
+               "); the replayed pose lacks their motion";
         break;
     case SeqStep::kRepeat:
         what = "seq " + b + " repeats the previous row's: a repeated line, replayed as a sample of its own";
@@ -321,6 +325,7 @@ void Replayer::step(const TraceReader& reader, const TraceSample& s, std::FILE* 
     if (s.has_seq) {
         if (have_seq_ && s.seq == prev_seq_ + 1 && s.seq != 0 && !s.segment_start) {
             prev_seq_ = s.seq;  // the next sample (the common case, inline)
+            skipped_at_prev_ = s.lines_skipped;
         } else {
             check_seq(reader, s);
         }
@@ -417,7 +422,9 @@ std::string Replayer::summary(const TraceReader& reader) const {
             s += " (" + std::to_string(board_after_break_) +
                  " differ after a seq break: the board stepped the samples the trace lacks)";
     }
-    (void)reader;
+    if (reader.lines_skipped() > 0)
+        s += "; " + std::to_string(reader.lines_skipped()) + (reader.lines_skipped() == 1 ? " malformed line" : " malformed lines") +
+             " skipped";
     return s;
 }
 

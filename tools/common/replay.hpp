@@ -163,6 +163,7 @@ class Replayer {
     // seq continuity
     bool have_seq_ = false;
     std::uint64_t prev_seq_ = 0;
+    unsigned long long skipped_at_prev_ = 0;  // the reader's skipped lines at the previous row
     unsigned long long seq_breaks_ = 0;
     unsigned long long seq_missing_ = 0;
     std::vector<std::string> seq_notes_;

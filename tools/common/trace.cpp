@@ -129,20 +129,32 @@ bool parse_double(std::string_view s, double& out) {
     return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
 }
 
-TraceReader::TraceReader(const std::string& path, std::size_t block_bytes) : src_(path, block_bytes) {
+TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool skip_bad_lines)
+    : src_(path, block_bytes), skip_bad_(skip_bad_lines) {
     std::string_view line;
     while (src_.next(line)) {
         std::string_view v = trim(line);
         if (v.empty()) continue;
-        if (v.front() == '#') {
-            parse_comment(v);
-            continue;
+        try {
+            if (v.front() == '#') {
+                parse_comment(v);
+                continue;
+            }
+            parse_header(v);
+            return;
+        } catch (const InputError& e) {
+            if (!skip_bad_) throw;
+            skip(e.what());
         }
-        parse_header(v);
-        return;
     }
-    throw InputError(src_.name() + ": no header row (empty file, or only comments): a trace needs a row naming "
-                     "the columns left_dx,left_dy,right_dx,right_dy");
+    throw InputError(src_.name() + ": no header row (empty file, or only comments" +
+                     (skipped_ != 0 ? ", or " + std::to_string(skipped_) + " lines skipped as malformed" : std::string()) +
+                     "): a trace needs a row naming the columns left_dx,left_dy,right_dx,right_dy");
+}
+
+void TraceReader::skip(const char* what) {
+    ++skipped_;
+    if (skip_notes_.size() < kMaxSkipNotes) skip_notes_.emplace_back(what);
 }
 
 bool split_metadata(std::string_view comment, std::string_view& key, std::string_view& value) {
@@ -179,7 +191,9 @@ void TraceReader::parse_comment(std::string_view line) {
     if (!split_metadata(line, key, value)) return;
     const std::optional<std::uint16_t> d0 = meta_.baseline_counts;
     const std::optional<double> cpi0 = meta_.cpi;
-    apply_metadata(meta_, key, value, src_.name(), src_.line_number(), line);
+    // Applied to a copy, kept only if every check passes: a line that is refused (or skipped) changes nothing.
+    TraceMetadata m = meta_;
+    apply_metadata(m, key, value, src_.name(), src_.line_number(), line);
     // The values the replay is set up with are set once: given again, they must be the same (the firmware prints its
     // block again after a reset), and after the first header row they may not appear for the first time.
     auto changed = [&](const char* name, const std::string& was, const std::string& now) {
@@ -193,19 +207,37 @@ void TraceReader::parse_comment(std::string_view line) {
                                          "as a trace of its own",
                                std::string(line)));
     };
-    if (meta_.baseline_counts != d0 && (d0 || !columns_.empty()))
-        changed("baseline_counts", d0 ? std::to_string(*d0) : std::string(), std::to_string(*meta_.baseline_counts));
-    if (meta_.cpi != cpi0 && (cpi0 || !columns_.empty()))
+    if (m.baseline_counts != d0 && (d0 || !columns_.empty()))
+        changed("baseline_counts", d0 ? std::to_string(*d0) : std::string(), std::to_string(*m.baseline_counts));
+    if (m.cpi != cpi0 && (cpi0 || !columns_.empty()))
         changed("cpi", cpi0 ? number_text(*cpi0) : std::string(), std::string(value));
+    meta_ = std::move(m);
 }
 
 void TraceReader::parse_header(std::string_view line) {
+    std::vector<std::string> cols = header_columns(line);
+    columns_ = std::move(cols);
+    int idx[4] = {-1, -1, -1, -1};
+    for (std::size_t i = 0; i < columns_.size(); ++i)
+        for (int k = 0; k < 4; ++k)
+            if (columns_[i] == kCountColumns[k]) idx[k] = static_cast<int>(i);
+    kind_.assign(columns_.size(), -1);
+    for (int k = 0; k < 4; ++k) {
+        idx_[k] = idx[k];
+        kind_[static_cast<std::size_t>(idx[k])] = static_cast<signed char>(k);
+    }
+    seq_idx_ = column_index("seq");
+    if (seq_idx_ >= 0) kind_[static_cast<std::size_t>(seq_idx_)] = kSeqKind;
+}
+
+std::vector<std::string> TraceReader::header_columns(std::string_view line) const {
     std::vector<std::string_view> f;
     split_csv(line, f);
     long long first = 0;
     if (!f.empty() && parse_i64(f[0], first))
         throw InputError(where(src_.name(), src_.line_number(),
-                               "expected a header row before the data (columns left_dx,left_dy,right_dx,right_dy)",
+                               "expected a header row before the data (columns left_dx,left_dy,right_dx,right_dy; a capture "
+                               "started after the board printed it lacks it: reset the board while capturing)",
                                std::string(line)));
     std::vector<std::string> cols(f.begin(), f.end());
     int idx[4] = {-1, -1, -1, -1};
@@ -224,14 +256,7 @@ void TraceReader::parse_header(std::string_view line) {
                                    std::string("header row lacks the required column '") + kCountColumns[k] + "'",
                                    std::string(line)));
     }
-    columns_ = std::move(cols);
-    kind_.assign(columns_.size(), -1);
-    for (int k = 0; k < 4; ++k) {
-        idx_[k] = idx[k];
-        kind_[static_cast<std::size_t>(idx[k])] = static_cast<signed char>(k);
-    }
-    seq_idx_ = column_index("seq");
-    if (seq_idx_ >= 0) kind_[static_cast<std::size_t>(seq_idx_)] = kSeqKind;
+    return cols;
 }
 
 int TraceReader::column_index(std::string_view name) const {
@@ -405,45 +430,54 @@ std::int16_t parse_count_field(int k, std::string_view fld, const std::string& f
     return static_cast<std::int16_t>(n);
 }
 
+bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
+    split_csv(v, s.fields);
+    bool is_header = false;
+    for (const std::string_view f : s.fields)
+        if (f == kCountColumns[0]) is_header = true;
+    if (is_header) {
+        // A repeated header row (after a firmware reset) starts a new segment. It is checked before anything
+        // changes, so that a skipped one leaves the columns as they were.
+        if (header_columns(v) != columns_)
+            throw InputError(where(src_.name(), src_.line_number(), "a repeated header row must name the same columns as the first",
+                                   std::string(v)));
+        pending_segment_ = true;
+        return true;
+    }
+    if (s.fields.size() != columns_.size())
+        throw InputError(where(src_.name(), src_.line_number(),
+                               "expected " + std::to_string(columns_.size()) + " fields, found " + std::to_string(s.fields.size()),
+                               std::string(v)));
+    std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
+    for (int k = 0; k < 4; ++k)
+        *dst[k] = parse_count_field(k, s.fields[static_cast<std::size_t>(idx_[k])], src_.name(), src_.line_number(), v);
+    if (seq_idx_ >= 0) {
+        s.seq = parse_seq_field(s.fields[static_cast<std::size_t>(seq_idx_)], src_.name(), src_.line_number(), v);
+        ++seq_parsed_;
+    }
+    return false;
+}
+
 bool TraceReader::next(TraceSample& s) {
     std::string_view line;
     while (src_.next(line)) {
         std::string_view v = line;
         if (!v.empty() && (is_blank(v.front()) || is_blank(v.back()))) v = trim(v);
         if (v.empty()) continue;
-        if (v.front() == '#') {
-            parse_comment(v);
-            continue;
-        }
-        if (!parse_row_fast(v, s)) {
-            // The general path: any row the fast parse declined (blanks to trim, long or signed-plus numbers, a
-            // repeated header, a bad row), with the reason of a bad one.
-            split_csv(v, s.fields);
-            bool is_header = false;
-            for (const std::string_view f : s.fields)
-                if (f == kCountColumns[0]) is_header = true;
-            if (is_header) {
-                // A repeated header row (after a firmware reset) starts a new segment.
-                std::vector<std::string> old = columns_;
-                parse_header(v);
-                if (columns_ != old)
-                    throw InputError(where(src_.name(), src_.line_number(),
-                                           "a repeated header row must name the same columns as the first",
-                                           std::string(v)));
-                pending_segment_ = true;
+        const bool comment = v.front() == '#';
+        if (comment || !parse_row_fast(v, s)) {
+            // A comment, or the general path: any row the fast parse declined (blanks to trim, long or signed-plus
+            // numbers, a repeated header, a bad row), with the reason of a bad one.
+            try {
+                if (comment) {
+                    parse_comment(v);
+                    continue;
+                }
+                if (parse_row_general(v, s)) continue;
+            } catch (const InputError& e) {
+                if (!skip_bad_) throw;
+                skip(e.what());
                 continue;
-            }
-            if (s.fields.size() != columns_.size())
-                throw InputError(where(src_.name(), src_.line_number(),
-                                       "expected " + std::to_string(columns_.size()) + " fields, found " +
-                                           std::to_string(s.fields.size()),
-                                       std::string(v)));
-            std::int16_t* dst[4] = {&s.left_dx, &s.left_dy, &s.right_dx, &s.right_dy};
-            for (int k = 0; k < 4; ++k)
-                *dst[k] = parse_count_field(k, s.fields[static_cast<std::size_t>(idx_[k])], src_.name(), src_.line_number(), v);
-            if (seq_idx_ >= 0) {
-                s.seq = parse_seq_field(s.fields[static_cast<std::size_t>(seq_idx_)], src_.name(), src_.line_number(), v);
-                ++seq_parsed_;
             }
         }
         s.has_seq = seq_idx_ >= 0;
@@ -453,6 +487,7 @@ bool TraceReader::next(TraceSample& s) {
             s.seq = 0;
         }
         s.line = src_.line_number();
+        s.lines_skipped = skipped_;
         s.segment_start = pending_segment_;
         pending_segment_ = false;
         ++rows_;

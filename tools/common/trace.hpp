@@ -42,6 +42,7 @@ struct TraceSample {
     bool segment_start = false;         // first row after a (repeated) header
     bool has_seq = false;               // the trace has a `seq` column (the firmware's sample counter)
     std::uint64_t seq = 0;              // ... and this row's value of it
+    unsigned long long lines_skipped = 0;  // malformed lines the reader skipped so far (skip_bad_lines)
     std::vector<std::string_view> fields;  // all fields of the row, in header order (valid until next())
 };
 
@@ -133,10 +134,19 @@ class TraceReader {
   public:
     // Opens the trace and reads up to and including the first header row. Throws InputError (file:line)
     // on a missing file, an empty file, a header without the required columns, bad metadata.
-    explicit TraceReader(const std::string& path, std::size_t block_bytes = LineSource::kDefaultBlockBytes);
+    // skip_bad_lines: a malformed line (a data row, a metadata value, a header row, a line before the first header
+    // row that is not one) is skipped instead: counted, the first kMaxSkipNotes kept as "file:line: reason: 'text'"
+    // (a capture from a noisy serial line, or one started in the middle of the log). A line over kMaxLineBytes, a
+    // read error and a file without any header row still throw.
+    explicit TraceReader(const std::string& path, std::size_t block_bytes = LineSource::kDefaultBlockBytes,
+                         bool skip_bad_lines = false);
 
     // Next data row; false at the end. Throws InputError with file:line, the text and the reason.
     bool next(TraceSample& sample);
+
+    static constexpr std::size_t kMaxSkipNotes = 5;
+    unsigned long long lines_skipped() const { return skipped_; }
+    const std::vector<std::string>& skip_notes() const { return skip_notes_; }
 
     const TraceMetadata& metadata() const { return meta_; }
     const std::vector<std::string>& columns() const { return columns_; }
@@ -154,6 +164,12 @@ class TraceReader {
   private:
     void parse_comment(std::string_view line);
     void parse_header(std::string_view line);
+    // The columns of a header row, checked (names, duplicates, the required four); throws InputError otherwise.
+    std::vector<std::string> header_columns(std::string_view line) const;
+    // A data row the fast parse declined: a repeated header (true: a new segment begins), or the row's fields and
+    // counts into s (false). Throws InputError for a malformed one.
+    bool parse_row_general(std::string_view v, TraceSample& s);
+    void skip(const char* what);  // counts a skipped line and keeps its note
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
@@ -175,6 +191,9 @@ class TraceReader {
     mutable unsigned long long seq_parsed_ = 0;
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
+    bool skip_bad_ = false;
+    unsigned long long skipped_ = 0;
+    std::vector<std::string> skip_notes_;
 };
 
 }  // namespace drtool

@@ -29,6 +29,7 @@ struct ReplayOptions {
     bool reference = false;
     bool check_board = false;
     bool quiet = false;
+    bool skip_bad_lines = false;
     std::string calib;
 };
 
@@ -39,7 +40,7 @@ ExitCode run_replay(const ReplayOptions& o) {
     // Opened before the trace is read, so an output that cannot be written stops the replay before it starts.
     // A large buffer: the output can be as long as the input.
     const std::unique_ptr<OutputFile> out = open_output("-o", o.output, std::size_t{1} << 16);
-    TraceReader reader(o.trace);
+    TraceReader reader(o.trace, LineSource::kDefaultBlockBytes, o.skip_bad_lines);
     ReplaySettings settings;
     settings.reference = o.reference;
     settings.check_board = o.check_board;
@@ -72,26 +73,35 @@ ExitCode run_replay(const ReplayOptions& o) {
     // When step() needs only the counts and the input is a file, a second thread reads and parses the rows
     // while this one steps the core (in order). A pipe is read here, so a live capture replays as it arrives.
     replayer.prepare(reader, !o.output.empty());
-    const bool read_ahead = !replayer.needs_fields() && reader.is_regular_file();
+    // (Skipping bad lines, the reader's notes are shown as it makes them: one thread.)
+    const bool read_ahead = !replayer.needs_fields() && reader.is_regular_file() && !o.skip_bad_lines;
     if (out) replayer.write_header(out->get());
     // The summary line goes to stdout, or to stderr when the trajectory does (-o -), so the CSV stays a CSV.
     std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
 
     // A seq break (a dropped, repeated or out-of-order line) is not a malformed row: the replay goes on, and says
     // where on stderr as it meets the first ones (a live capture shows them at once), and how many more at the end.
+    // So is a malformed line skipped with --skip-bad-lines.
     Progress progress("replay");
-    std::size_t notes_shown = 0;
-    auto show_seq_notes = [&replayer, &notes_shown, &progress] {
-        if (notes_shown < replayer.seq_notes().size()) progress.break_line();
-        for (; notes_shown < replayer.seq_notes().size(); ++notes_shown)
-            std::cerr << "drtool: warning: " << replayer.seq_notes()[notes_shown] << std::endl;
+    std::size_t notes_shown = 0, skips_shown = 0;
+    auto show_notes = [&](const std::vector<std::string>& notes, std::size_t& shown, const char* what) {
+        if (shown < notes.size()) progress.break_line();
+        for (; shown < notes.size(); ++shown) std::cerr << "drtool: warning: " << what << notes[shown] << std::endl;
     };
-    auto warn_seq = [&replayer, &show_seq_notes] {
-        show_seq_notes();
+    auto show_new_notes = [&] {
+        show_notes(reader.skip_notes(), skips_shown, "skipped ");
+        show_notes(replayer.seq_notes(), notes_shown, "");
+    };
+    auto warn_seq = [&] {
+        show_new_notes();
+        if (reader.lines_skipped() > reader.skip_notes().size())
+            std::cerr << "drtool: warning: " << (reader.lines_skipped() - reader.skip_notes().size())
+                      << " more malformed lines skipped (not shown)\n";
         if (replayer.seq_breaks() > replayer.seq_notes().size())
             std::cerr << "drtool: warning: " << (replayer.seq_breaks() - replayer.seq_notes().size())
                       << " more seq breaks (not shown)\n";
     };
+    show_new_notes();  // lines skipped before the first header row
 
     TraceSample s;
     unsigned long long rows = 0;
@@ -100,7 +110,7 @@ ExitCode run_replay(const ReplayOptions& o) {
         if (read_ahead) ahead.emplace(reader);
         while (ahead ? ahead->next(s) : reader.next(s)) {
             replayer.step(reader, s, out ? out->get() : nullptr);
-            if (replayer.seq_notes().size() != notes_shown) show_seq_notes();
+            if (replayer.seq_notes().size() != notes_shown || reader.skip_notes().size() != skips_shown) show_new_notes();
             progress.update(++rows);
         }
     } catch (const InputError&) {
@@ -138,6 +148,9 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--calib", o->calib,
                    "Apply this calibration (docs/calibration.md) and run the slip detector: x_in,y_in become the turning "
                    "point's in calibrated inches, and a flags column (slip/lift, degraded mode) follows status");
+    sub.add_flag("--skip-bad-lines", o->skip_bad_lines,
+                 "Skip a malformed line (a capture from a noisy serial line) instead of stopping: warn with file:line and "
+                 "the reason, count it in the summary; with a seq column the sample it held shows as missing");
     sub.add_flag("-q,--quiet", o->quiet, "Do not print the summary line");
     run = [o] { return run_replay(*o); };
 }
