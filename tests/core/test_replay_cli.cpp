@@ -253,7 +253,8 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
 
 TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     // A capture from a noisy serial line, started in the middle of a line: a partial row before the header, a
-    // garbled count, a garbled metadata value, a short row, a garbled repeated header, a bad seq.
+    // garbled count, a garbled metadata value, a short row, a garbled repeated header (a reset: the firmware's seq
+    // goes on), a bad seq.
     const std::string hdr = "seq,left_dx,left_dy,right_dx,right_dy";
     const std::string text = "1,0,3,0,3\n# format=dr_trace_v1\n# baseline_counts=1600\n" + hdr +
                              "\n0,0,10,0,10\n1,0,10,0,1\xff" "0\n2,0,10,0,10\n# baseline_counts=3200\n3,0,10\n"
@@ -267,31 +268,62 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     r = run("replay --skip-bad-lines " + t + " -o " + out);
     EXPECT_EQ(r.code, 0) << r.out;
     const std::string w = "drtool: warning: skipped " + t;
-    for (const std::string& e : {w + ":1: expected a header row before the data", w + ":6: right_dy is not an integer ('1\\xFF0')",
+    for (const std::string& e : {w + ":1: 1 line before the first header row (a capture started after the board printed its header)\n",
+                                 w + ":6: right_dy is not an integer ('1\\xFF0')",
                                  w + ":8: baseline_counts = 3200 differs from the 1600 the trace started with",
                                  w + ":9: expected 5 fields, found 3: '3,0,10'",
-                                 w + ":10: header row lacks the required column 'left_dy'"})
+                                 w + ":10: header row lacks the required column 'left_dy'",
+                                 std::string("drtool: warning: 1 more line skipped (not shown)\n")})
         EXPECT_NE(r.out.find(e), std::string::npos) << e << "\n" << r.out;
-    EXPECT_NE(r.out.find("drtool: warning: 1 more malformed lines skipped (not shown)"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find(t + ":7: seq goes from 0 to 2: 1 sample is missing before this row (the malformed lines skipped "
                              "before it, or lines the logger dropped)"),
               std::string::npos)
         << r.out;
-    EXPECT_NE(r.out.find("4 samples; final x=0.000 y=40.000 counts"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("; seq breaks 3 (3 samples missing); 6 malformed lines skipped\n"), std::string::npos) << r.out;
+    // the garbled header still starts a segment (the board reset its pose there): 2 rows after it
+    EXPECT_NE(r.out.find("4 samples, 2 segments (last shown); final x=0.000 y=20.000 counts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; seq breaks 3 (3 samples missing); 6 lines skipped\n"), std::string::npos) << r.out;
     const auto l = lines(out);
     ASSERT_EQ(l.size(), 5u);
     EXPECT_EQ(split(l.back()).back(), "6");  // the rows of the good lines, their seq carried through
     // the same from a pipe
     const Result p = drtest::run_command("cat " + t + " | " + std::string(DRTOOL_PATH) + " replay --skip-bad-lines - 2>&1");
     EXPECT_EQ(p.code, 0) << p.out;
-    EXPECT_NE(p.out.find("4 samples; final x=0.000 y=40.000 counts"), std::string::npos) << p.out;
+    EXPECT_NE(p.out.find("4 samples, 2 segments (last shown); final x=0.000 y=20.000 counts"), std::string::npos) << p.out;
 
-    // nothing but malformed lines: no header row, and it says how many were skipped
+    // nothing but malformed lines: no header row, with the number skipped and the first one's note
     r = run("replay --skip-bad-lines " + write("junk.csv", "1,2\n\x01\x02\n#x=1\n"));
     EXPECT_EQ(r.code, 1) << r.out;
-    EXPECT_NE(r.out.find("junk.csv: no header row (empty file, or only comments, or 2 lines skipped as malformed)"), std::string::npos)
+    EXPECT_NE(r.out.find("junk.csv: no header row (empty file, or only comments, or 2 lines skipped; the first: " + path("junk.csv") +
+                         ":1-2: 2 lines before the first header row"),
+              std::string::npos)
         << r.out;
+    // a header but no row that could be read: nothing replayed is an error
+    r = run("replay --skip-bad-lines " + write("none.csv", "# baseline_counts=1600\n" + hdr + "\n1,2\n3,4,5\n"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("none.csv: nothing replayed: no data row was read, and 2 lines were skipped"), std::string::npos) << r.out;
+    // notes of lines skipped before an error that comes before any row are shown
+    r = run("replay --skip-bad-lines " + write("nod.csv", "# baseline_counts=16O0\n" + hdr + "\n0,0,1,0,1\n"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("skipped " + path("nod.csv") + ":1: baseline_counts must be an integer"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("no '# baseline_counts=' metadata in the trace"), std::string::npos) << r.out;
+}
+
+TEST_F(ReplayCli, SkipBadLinesTakesTheWholeHeaderOfACaptureThatBeganInsideItButNotAnotherTracesHeader) {
+    // The capture began inside the header row: its rest names fewer columns. Before any row, the next whole header
+    // replaces it.
+    const std::string hdr = "seq,t_us,left_dx,left_dy,right_dx,right_dy";
+    const std::string cut = "t_us,left_dx,left_dy,right_dx,right_dy\n0,10000,0,10,0,10\n1,20000,0,10,0,10\n";
+    const std::string whole = "# format=dr_trace_v1\n# baseline_counts=1600\n" + hdr + "\n2,30000,0,10,0,10\n3,40000,0,10,0,10\n";
+    const auto t = write("cut.csv", cut + whole);
+    Result r = run("replay --baseline-counts 1600 --skip-bad-lines " + t);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("skipped " + t + ":1: a header row that the one at line 6 replaces"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("2 samples; final x=0.000 y=20.000 counts"), std::string::npos) << r.out;
+    // After a row, another trace's header (other columns, all well formed) is not noise: it stops the replay.
+    const auto u = write("two.csv", "# baseline_counts=1600\n" + hdr + "\n0,0,0,10,0,10\nseq,t_us,right_dx,right_dy,left_dx,left_dy\n");
+    r = run("replay --skip-bad-lines " + u);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(u + ":4: a repeated header row must name the same columns as the first"), std::string::npos) << r.out;
 }
 
 TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {

@@ -188,6 +188,13 @@ TEST_F(TraceIo, ErrorMessagesShowControlBytesEscapedAndLongTextCut) {
     EXPECT_EQ(drtool::shown("\xc0\xaf|\xed\xa0\x80|\xf4\x90\x80\x80"),  // overlong, surrogate, > U+10FFFF
               "\\xC0\\xAF|\\xED\\xA0\\x80|\\xF4\\x90\\x80\\x80");
     EXPECT_EQ(drtool::shown("\xf0\x9f\x98\x80" "a\x80"), "\xf0\x9f\x98\x80" "a\\x80");  // U+1F600, a stray continuation
+    // the first and last code points each lead byte takes are kept
+    for (const std::string ok : {"\xc2\xa0", "\xdf\xbf", "\xe0\xa0\x80", "\xed\x9f\xbf", "\xee\x80\x80", "\xf0\x90\x80\x80",
+                                 "\xf4\x8f\xbf\xbf"})
+        EXPECT_EQ(drtool::shown(ok), ok);
+    EXPECT_EQ(drtool::shown("\xc2\x80|\xc2\x9b"), "\\xC2\\x80|\\xC2\\x9B");  // C1 controls (8-bit CSI) are escaped
+    EXPECT_EQ(drtool::shown("ab\xe2\x82\xac", 4), "ab...");                // a cut falls before a character, not inside it
+    EXPECT_EQ(drtool::shown("ab\xe2\x82\xac", 5), "ab\xe2\x82\xac");
 }
 
 struct Row {
@@ -372,33 +379,40 @@ TEST_F(TraceIo, SeqIsReadByBothPathsAndOneThatIsNotACounterStopsAtItsLine) {
 }
 
 TEST_F(TraceIo, SkippingBadLinesKeepsTheColumnsAndMetadataOfTheGoodOnes) {
+    // A garbled repeated header is skipped but still starts a segment (the firmware prints one only after a reset).
     const std::string text = "garbage\n# baseline_counts=1600\n# cpi=400\nseq,note,left_dx,left_dy,right_dx,right_dy\n"
                              "0,a,1,2,3,4\n# baseline_counts=3200\n# cpi=x\nseq,note,left_dx,lef_dy,right_dx,right_dy\n"
-                             "seq,left_dx,left_dy,right_dx,right_dy,note\n1,b,5,6,7,8\n2,c,9\n3,d,1,2,3,4\n";
+                             "1,b,5,6,7,8\n2,c,9\n3,d,1,2,3,4\n";
     const std::string path = write("skip.csv", text);
     EXPECT_THROW(TraceReader r(path), InputError);  // line 1 is no header row
     for (const std::size_t b : kBlockSizes) {
         SCOPED_TRACE("block " + std::to_string(b));
         TraceReader r(path, b, true);
+        std::vector<std::string> heard;
+        r.set_skip_listener([&heard](const std::string& n) { heard.push_back(n); });
         std::vector<Row> rows;
         TraceSample smp;
         while (r.next(smp))
             rows.push_back({smp.left_dx, smp.left_dy, smp.right_dx, smp.right_dy, smp.line, smp.segment_start,
                             std::vector<std::string>(smp.fields.begin(), smp.fields.end()), smp.seq});
         const std::vector<Row> want = {{1, 2, 3, 4, 5, false, {"0", "a", "1", "2", "3", "4"}, 0u},
-                                       {5, 6, 7, 8, 10, false, {"1", "b", "5", "6", "7", "8"}, 1u},
-                                       {1, 2, 3, 4, 12, false, {"3", "d", "1", "2", "3", "4"}, 3u}};
+                                       {5, 6, 7, 8, 9, true, {"1", "b", "5", "6", "7", "8"}, 1u},
+                                       {1, 2, 3, 4, 11, false, {"3", "d", "1", "2", "3", "4"}, 3u}};
         EXPECT_EQ(rows, want);
-        EXPECT_EQ(r.lines_skipped(), 6u);
-        ASSERT_EQ(r.skip_notes().size(), TraceReader::kMaxSkipNotes);
-        EXPECT_EQ(r.skip_notes()[0], path + ":1: header row lacks the required column 'left_dx': 'garbage'");
-        EXPECT_EQ(r.skip_notes()[2], path + ":7: cpi must be a positive number: '# cpi=x'");
-        EXPECT_EQ(r.skip_notes()[4], path + ":9: a repeated header row must name the same columns as the first: "
-                                            "'seq,left_dx,left_dy,right_dx,right_dy,note'");
+        EXPECT_EQ(r.lines_skipped(), 5u);
+        const std::vector<std::string> notes = {
+            path + ":1: 1 line before the first header row (a capture started after the board printed its header)",
+            path + ":6: baseline_counts = 3200 differs from the 1600 the trace started with; the replay sets it once: replay "
+                   "each part as a trace of its own: '# baseline_counts=3200'",
+            path + ":7: cpi must be a positive number: '# cpi=x'",
+            path + ":8: header row lacks the required column 'left_dy': 'seq,note,left_dx,lef_dy,right_dx,right_dy'",
+            path + ":10: expected 6 fields, found 3: '2,c,9'"};
+        EXPECT_EQ(r.skip_notes(), notes);
+        EXPECT_EQ(heard, std::vector<std::string>(notes.begin() + 1, notes.end()));  // those after the constructor, as made
         EXPECT_EQ(r.metadata().baseline_counts, std::optional<std::uint16_t>(1600));  // the refused lines changed nothing
         EXPECT_EQ(r.metadata().cpi, std::optional<double>(400.0));
         EXPECT_EQ(r.metadata().values.at("cpi"), "400");
-        EXPECT_EQ(r.columns()[2], "left_dx");
+        EXPECT_EQ(r.columns(), (std::vector<std::string>{"seq", "note", "left_dx", "left_dy", "right_dx", "right_dy"}));
     }
 }
 

@@ -23,13 +23,20 @@ std::size_t utf8_length(std::string_view t, std::size_t i) {
 
 std::string shown(std::string_view text, std::size_t max_bytes) {
     const bool cut = text.size() > max_bytes;
-    if (cut) text = text.substr(0, max_bytes);
+    if (cut) {
+        // cut before a character that would not fit whole (a UTF-8 sequence is at most 4 bytes)
+        std::size_t n = max_bytes;
+        for (int back = 0; back < 3 && n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0u) == 0x80u; ++back) --n;
+        if ((static_cast<unsigned char>(text[n]) & 0xC0u) == 0x80u) n = max_bytes;  // not UTF-8 there anyway
+        text = text.substr(0, n);
+    }
     std::string out;
     out.reserve(text.size() + 8);
     for (std::size_t i = 0; i < text.size();) {
         const auto c = static_cast<unsigned char>(text[i]);
         std::size_t n = 1;
         if (c >= 0x80) n = utf8_length(text, i);
+        if (n == 2 && c == 0xC2 && static_cast<unsigned char>(text[i + 1]) < 0xA0) n = 0;  // C1 controls U+0080..U+009F
         if (c < 0x20 || c == 0x7F || n == 0) {  // NUL, tabs, escapes, bytes that are not UTF-8: visible as \xNN
             char esc[8];
             std::snprintf(esc, sizeof esc, "\\x%02X", static_cast<unsigned>(c));

@@ -423,8 +423,7 @@ std::string Replayer::summary(const TraceReader& reader) const {
                  " differ after a seq break: the board stepped the samples the trace lacks)";
     }
     if (reader.lines_skipped() > 0)
-        s += "; " + std::to_string(reader.lines_skipped()) + (reader.lines_skipped() == 1 ? " malformed line" : " malformed lines") +
-             " skipped";
+        s += "; " + std::to_string(reader.lines_skipped()) + (reader.lines_skipped() == 1 ? " line" : " lines") + " skipped";
     return s;
 }
 

@@ -129,9 +129,27 @@ bool parse_double(std::string_view s, double& out) {
     return ec == std::errc() && p == s.data() + s.size() && std::isfinite(out);
 }
 
+namespace {
+// An error that --skip-bad-lines does not skip: the input is not a damaged copy of one trace (another trace's header).
+class NotSkippable : public InputError {
+  public:
+    using InputError::InputError;
+};
+}  // namespace
+
 TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool skip_bad_lines)
     : src_(path, block_bytes), skip_bad_(skip_bad_lines) {
     std::string_view line;
+    unsigned long before_first = 0, before_last = 0, before_n = 0;  // lines before the first header row (skipping)
+    auto note_before = [&] {
+        if (before_n == 0) return;
+        skipped_ += before_n - 1;  // skip() counts one
+        skip(src_.name() + ":" + std::to_string(before_first) +
+             (before_last != before_first ? "-" + std::to_string(before_last) : std::string()) + ": " +
+             std::to_string(before_n) + (before_n == 1 ? " line" : " lines") +
+             " before the first header row (a capture started after the board printed its header)");
+        before_n = 0;
+    };
     while (src_.next(line)) {
         std::string_view v = trim(line);
         if (v.empty()) continue;
@@ -141,20 +159,32 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
                 continue;
             }
             parse_header(v);
+            header_line_ = src_.line_number();
+            note_before();
             return;
         } catch (const InputError& e) {
             if (!skip_bad_) throw;
-            skip(e.what());
+            if (v.front() == '#') {
+                skip(e.what());
+            } else {
+                if (before_n++ == 0) before_first = src_.line_number();
+                before_last = src_.line_number();
+            }
         }
     }
+    note_before();
     throw InputError(src_.name() + ": no header row (empty file, or only comments" +
-                     (skipped_ != 0 ? ", or " + std::to_string(skipped_) + " lines skipped as malformed" : std::string()) +
+                     (skipped_ != 0 ? ", or " + std::to_string(skipped_) + (skipped_ == 1 ? " line" : " lines") +
+                                          " skipped; the first: " + skip_notes_.front()
+                                    : std::string()) +
                      "): a trace needs a row naming the columns left_dx,left_dy,right_dx,right_dy");
 }
 
-void TraceReader::skip(const char* what) {
+void TraceReader::skip(const std::string& what) {
     ++skipped_;
-    if (skip_notes_.size() < kMaxSkipNotes) skip_notes_.emplace_back(what);
+    if (skip_notes_.size() >= kMaxSkipNotes) return;
+    skip_notes_.push_back(what);
+    if (on_skip_) on_skip_(skip_notes_.back());
 }
 
 bool split_metadata(std::string_view comment, std::string_view& key, std::string_view& value) {
@@ -215,7 +245,7 @@ void TraceReader::parse_comment(std::string_view line) {
 }
 
 void TraceReader::parse_header(std::string_view line) {
-    std::vector<std::string> cols = header_columns(line);
+    std::vector<std::string> cols = header_columns(line, columns_.empty());
     columns_ = std::move(cols);
     int idx[4] = {-1, -1, -1, -1};
     for (std::size_t i = 0; i < columns_.size(); ++i)
@@ -230,14 +260,16 @@ void TraceReader::parse_header(std::string_view line) {
     if (seq_idx_ >= 0) kind_[static_cast<std::size_t>(seq_idx_)] = kSeqKind;
 }
 
-std::vector<std::string> TraceReader::header_columns(std::string_view line) const {
+std::vector<std::string> TraceReader::header_columns(std::string_view line, bool first_header) const {
     std::vector<std::string_view> f;
     split_csv(line, f);
-    long long first = 0;
-    if (!f.empty() && parse_i64(f[0], first))
+    long long number = 0;
+    if (!f.empty() && parse_i64(f[0], number))
         throw InputError(where(src_.name(), src_.line_number(),
-                               "expected a header row before the data (columns left_dx,left_dy,right_dx,right_dy; a capture "
-                               "started after the board printed it lacks it: reset the board while capturing)",
+                               first_header ? "expected a header row before the data (columns left_dx,left_dy,right_dx,right_dy; "
+                                              "a capture started after the board printed its header lacks it: docs/firmware.md, "
+                                              "\"Capturing the serial log\")"
+                                            : "a header row cannot start with a number",
                                std::string(line)));
     std::vector<std::string> cols(f.begin(), f.end());
     int idx[4] = {-1, -1, -1, -1};
@@ -432,15 +464,36 @@ std::int16_t parse_count_field(int k, std::string_view fld, const std::string& f
 
 bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
     split_csv(v, s.fields);
-    bool is_header = false;
+    bool is_header = false;  // a field names a count column (or seq): no data row does
     for (const std::string_view f : s.fields)
-        if (f == kCountColumns[0]) is_header = true;
+        for (const char* name : {kCountColumns[0], kCountColumns[1], kCountColumns[2], kCountColumns[3], "seq"})
+            if (f == name) is_header = true;
     if (is_header) {
         // A repeated header row (after a firmware reset) starts a new segment. It is checked before anything
-        // changes, so that a skipped one leaves the columns as they were.
-        if (header_columns(v) != columns_)
-            throw InputError(where(src_.name(), src_.line_number(), "a repeated header row must name the same columns as the first",
-                                   std::string(v)));
+        // changes, so that a skipped one leaves the columns as they were; skipped, it still starts the segment (the
+        // firmware prints a header only at boot and after a reset).
+        std::vector<std::string> cols;
+        try {
+            cols = header_columns(v, false);
+        } catch (const InputError&) {
+            if (skip_bad_) pending_segment_ = true;
+            throw;
+        }
+        if (cols != columns_) {
+            if (skip_bad_ && rows_ == 0) {
+                // No data row yet: the first header row was a cut one (a capture that began inside it). This one
+                // replaces it.
+                const unsigned long first = header_line_;
+                parse_header(v);
+                header_line_ = src_.line_number();
+                skip(where(src_.name(), first, "a header row that the one at line " + std::to_string(header_line_) +
+                                                   " replaces (no data row came between: a capture started inside it?)",
+                           std::string()));
+                return true;
+            }
+            throw NotSkippable(where(src_.name(), src_.line_number(),
+                                     "a repeated header row must name the same columns as the first", std::string(v)));
+        }
         pending_segment_ = true;
         return true;
     }
@@ -474,6 +527,8 @@ bool TraceReader::next(TraceSample& s) {
                     continue;
                 }
                 if (parse_row_general(v, s)) continue;
+            } catch (const NotSkippable&) {
+                throw;
             } catch (const InputError& e) {
                 if (!skip_bad_) throw;
                 skip(e.what());

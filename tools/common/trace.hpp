@@ -18,6 +18,7 @@
 #include <charconv>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -147,6 +148,9 @@ class TraceReader {
     static constexpr std::size_t kMaxSkipNotes = 5;
     unsigned long long lines_skipped() const { return skipped_; }
     const std::vector<std::string>& skip_notes() const { return skip_notes_; }
+    // Called with each note as it is kept (after the constructor: it keeps the notes of the lines before the first
+    // header row itself), so that a caller can show it at once.
+    void set_skip_listener(std::function<void(const std::string&)> f) { on_skip_ = std::move(f); }
 
     const TraceMetadata& metadata() const { return meta_; }
     const std::vector<std::string>& columns() const { return columns_; }
@@ -165,11 +169,12 @@ class TraceReader {
     void parse_comment(std::string_view line);
     void parse_header(std::string_view line);
     // The columns of a header row, checked (names, duplicates, the required four); throws InputError otherwise.
-    std::vector<std::string> header_columns(std::string_view line) const;
+    // first: the trace's first header row (a data row there gets the hint for a capture that started late).
+    std::vector<std::string> header_columns(std::string_view line, bool first) const;
     // A data row the fast parse declined: a repeated header (true: a new segment begins), or the row's fields and
     // counts into s (false). Throws InputError for a malformed one.
     bool parse_row_general(std::string_view v, TraceSample& s);
-    void skip(const char* what);  // counts a skipped line and keeps its note
+    void skip(const std::string& what);  // counts a skipped line and keeps its note
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
@@ -191,9 +196,11 @@ class TraceReader {
     mutable unsigned long long seq_parsed_ = 0;
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
+    unsigned long header_line_ = 0;  // line of the (first) header row
     bool skip_bad_ = false;
     unsigned long long skipped_ = 0;
     std::vector<std::string> skip_notes_;
+    std::function<void(const std::string&)> on_skip_;
 };
 
 }  // namespace drtool

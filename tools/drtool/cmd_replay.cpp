@@ -40,7 +40,16 @@ ExitCode run_replay(const ReplayOptions& o) {
     // Opened before the trace is read, so an output that cannot be written stops the replay before it starts.
     // A large buffer: the output can be as long as the input.
     const std::unique_ptr<OutputFile> out = open_output("-o", o.output, std::size_t{1} << 16);
+    // Warnings (a malformed line skipped, a seq break) go to stderr as the replay meets them: a live capture
+    // shows them at once. The first few of each kind, then how many more at the end.
+    Progress progress("replay");
+    auto warn = [&progress](const std::string& what) {
+        progress.break_line();
+        std::cerr << "drtool: warning: " << what << std::endl;
+    };
     TraceReader reader(o.trace, LineSource::kDefaultBlockBytes, o.skip_bad_lines);
+    for (const std::string& n : reader.skip_notes()) warn("skipped " + n);  // lines before the first header row
+    reader.set_skip_listener([&warn](const std::string& n) { warn("skipped " + n); });
     ReplaySettings settings;
     settings.reference = o.reference;
     settings.check_board = o.check_board;
@@ -80,28 +89,22 @@ ExitCode run_replay(const ReplayOptions& o) {
     std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
 
     // A seq break (a dropped, repeated or out-of-order line) is not a malformed row: the replay goes on, and says
-    // where on stderr as it meets the first ones (a live capture shows them at once), and how many more at the end.
-    // So is a malformed line skipped with --skip-bad-lines.
-    Progress progress("replay");
-    std::size_t notes_shown = 0, skips_shown = 0;
-    auto show_notes = [&](const std::vector<std::string>& notes, std::size_t& shown, const char* what) {
-        if (shown < notes.size()) progress.break_line();
-        for (; shown < notes.size(); ++shown) std::cerr << "drtool: warning: " << what << notes[shown] << std::endl;
+    // where.
+    std::size_t notes_shown = 0;
+    auto show_seq_notes = [&] {
+        for (; notes_shown < replayer.seq_notes().size(); ++notes_shown) warn(replayer.seq_notes()[notes_shown]);
     };
-    auto show_new_notes = [&] {
-        show_notes(reader.skip_notes(), skips_shown, "skipped ");
-        show_notes(replayer.seq_notes(), notes_shown, "");
+    auto plural = [](unsigned long long n, const char* one, const char* many) {
+        return std::to_string(n) + " " + (n == 1 ? one : many);
     };
     auto warn_seq = [&] {
-        show_new_notes();
+        show_seq_notes();
         if (reader.lines_skipped() > reader.skip_notes().size())
-            std::cerr << "drtool: warning: " << (reader.lines_skipped() - reader.skip_notes().size())
-                      << " more malformed lines skipped (not shown)\n";
+            warn(plural(reader.lines_skipped() - reader.skip_notes().size(), "more line skipped", "more lines skipped") +
+                 " (not shown)");
         if (replayer.seq_breaks() > replayer.seq_notes().size())
-            std::cerr << "drtool: warning: " << (replayer.seq_breaks() - replayer.seq_notes().size())
-                      << " more seq breaks (not shown)\n";
+            warn(plural(replayer.seq_breaks() - replayer.seq_notes().size(), "more seq break", "more seq breaks") + " (not shown)");
     };
-    show_new_notes();  // lines skipped before the first header row
 
     TraceSample s;
     unsigned long long rows = 0;
@@ -110,7 +113,7 @@ ExitCode run_replay(const ReplayOptions& o) {
         if (read_ahead) ahead.emplace(reader);
         while (ahead ? ahead->next(s) : reader.next(s)) {
             replayer.step(reader, s, out ? out->get() : nullptr);
-            if (replayer.seq_notes().size() != notes_shown || reader.skip_notes().size() != skips_shown) show_new_notes();
+            if (replayer.seq_notes().size() != notes_shown) show_seq_notes();
             progress.update(++rows);
         }
     } catch (const InputError&) {
@@ -126,6 +129,11 @@ ExitCode run_replay(const ReplayOptions& o) {
     if (out) out->close();
     warn_seq();
     if (!o.quiet) summary_out << replayer.summary(reader) << '\n';
+    if (replayer.samples() == 0 && reader.lines_skipped() > 0) {
+        std::cerr << "drtool: error: " << reader.name() << ": nothing replayed: no data row was read, and "
+                  << plural(reader.lines_skipped(), "line was", "lines were") << " skipped\n";
+        return ExitCode::kBadInput;
+    }
     if (o.check_board && replayer.board_mismatches() > 0) {
         std::cerr << "drtool: error: " << replayer.board_mismatch_text() << '\n';
         return ExitCode::kBadInput;
