@@ -268,7 +268,8 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     r = run("replay --skip-bad-lines " + t + " -o " + out);
     EXPECT_EQ(r.code, 0) << r.out;
     const std::string w = "drtool: warning: skipped " + t;
-    for (const std::string& e : {w + ":1: 1 line before the first header row (a capture started after the board printed its header)\n",
+    for (const std::string& e : {w + ":1: 1 line before the first header row (a capture started after the board printed its "
+                                     "header?); the first: " + t + ":1: expected a header row before the data",
                                  w + ":6: right_dy is not an integer ('1\\xFF0')",
                                  w + ":8: baseline_counts = 3200 differs from the 1600 the trace started with",
                                  w + ":9: expected 5 fields, found 3: '3,0,10'",
@@ -297,6 +298,15 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
                          ":1-2: 2 lines before the first header row"),
               std::string::npos)
         << r.out;
+    // a long run of lines before the header is one warning, and no "more lines" are left unshown
+    std::string late;
+    for (int i = 0; i < 100; ++i) late += std::to_string(i) + ",0,1,0,1\n";
+    r = run("replay --skip-bad-lines " + write("late.csv", late + "# baseline_counts=1600\n" + hdr + "\n100,0,1,0,1\n"));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("late.csv:1-100: 100 lines before the first header row"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("more line"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 samples; final x=0.000 y=1.000 counts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; 100 lines skipped\n"), std::string::npos) << r.out;
     // a header but no row that could be read: nothing replayed is an error
     r = run("replay --skip-bad-lines " + write("none.csv", "# baseline_counts=1600\n" + hdr + "\n1,2\n3,4,5\n"));
     EXPECT_EQ(r.code, 1) << r.out;
@@ -308,22 +318,33 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     EXPECT_NE(r.out.find("no '# baseline_counts=' metadata in the trace"), std::string::npos) << r.out;
 }
 
-TEST_F(ReplayCli, SkipBadLinesTakesTheWholeHeaderOfACaptureThatBeganInsideItButNotAnotherTracesHeader) {
-    // The capture began inside the header row: its rest names fewer columns. Before any row, the next whole header
-    // replaces it.
+TEST_F(ReplayCli, SkipBadLinesStopsAtAHeaderOfOtherColumnsAndSaysWhenTheFirstMayBeCut) {
+    // The capture began inside the header row: its rest names other columns. Its rows are skipped (6 fields for 5),
+    // and the whole header at the reset is not noise: the replay stops there, and says to replay from that line.
     const std::string hdr = "seq,t_us,left_dx,left_dy,right_dx,right_dy";
     const std::string cut = "t_us,left_dx,left_dy,right_dx,right_dy\n0,10000,0,10,0,10\n1,20000,0,10,0,10\n";
     const std::string whole = "# format=dr_trace_v1\n# baseline_counts=1600\n" + hdr + "\n2,30000,0,10,0,10\n3,40000,0,10,0,10\n";
     const auto t = write("cut.csv", cut + whole);
-    Result r = run("replay --baseline-counts 1600 --skip-bad-lines " + t);
-    EXPECT_EQ(r.code, 0) << r.out;
-    EXPECT_NE(r.out.find("skipped " + t + ":1: a header row that the one at line 6 replaces"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("2 samples; final x=0.000 y=20.000 counts"), std::string::npos) << r.out;
-    // After a row, another trace's header (other columns, all well formed) is not noise: it stops the replay.
+    Result r = run("replay --baseline-counts 1600 --skip-bad-lines " + t + " -o " + path("cut_out.csv"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(t + ":6: a repeated header row must name the same columns as the first (no data row came between: if "
+                             "the one at line 1 is cut, a capture that began inside it, replay from this line)"),
+              std::string::npos)
+        << r.out;
+    // After a row, another trace's header (other columns, all well formed) stops the replay too.
     const auto u = write("two.csv", "# baseline_counts=1600\n" + hdr + "\n0,0,0,10,0,10\nseq,t_us,right_dx,right_dy,left_dx,left_dy\n");
     r = run("replay --skip-bad-lines " + u);
     EXPECT_EQ(r.code, 1) << r.out;
-    EXPECT_NE(r.out.find(u + ":4: a repeated header row must name the same columns as the first"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(u + ":4: a repeated header row must name the same columns as the first: "), std::string::npos) << r.out;
+    // A data row whose text column holds a column name is a data row, in either mode and either parse path.
+    const auto n = write("names.csv", "# baseline_counts=1600\nseq,note,left_dx,left_dy,right_dx,right_dy\n0,seq,0,1,0,1\n"
+                                      "1, seq,0,1,0,1\n2,right_dy ,0,1,0,1\n");
+    for (const std::string mode : {"", "--skip-bad-lines "}) {
+        r = run("replay " + mode + n);
+        EXPECT_EQ(r.code, 0) << r.out;
+        EXPECT_NE(r.out.find("3 samples; final x=0.000 y=3.000 counts"), std::string::npos) << mode << r.out;
+        EXPECT_EQ(r.out.find("segments"), std::string::npos) << r.out;
+    }
 }
 
 TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {

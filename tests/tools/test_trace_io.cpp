@@ -195,6 +195,8 @@ TEST_F(TraceIo, ErrorMessagesShowControlBytesEscapedAndLongTextCut) {
     EXPECT_EQ(drtool::shown("\xc2\x80|\xc2\x9b"), "\\xC2\\x80|\\xC2\\x9B");  // C1 controls (8-bit CSI) are escaped
     EXPECT_EQ(drtool::shown("ab\xe2\x82\xac", 4), "ab...");                // a cut falls before a character, not inside it
     EXPECT_EQ(drtool::shown("ab\xe2\x82\xac", 5), "ab\xe2\x82\xac");
+    EXPECT_EQ(drtool::shown("ab\x80\x80\x80\x80", 3), "ab\\x80...");  // stray continuation bytes: no character to keep whole
+    EXPECT_EQ(drtool::shown("abc", 0), "...");
 }
 
 struct Row {
@@ -401,7 +403,8 @@ TEST_F(TraceIo, SkippingBadLinesKeepsTheColumnsAndMetadataOfTheGoodOnes) {
         EXPECT_EQ(rows, want);
         EXPECT_EQ(r.lines_skipped(), 5u);
         const std::vector<std::string> notes = {
-            path + ":1: 1 line before the first header row (a capture started after the board printed its header)",
+            path + ":1: 1 line before the first header row (a capture started after the board printed its header?); the first: " +
+                path + ":1: header row lacks the required column 'left_dx': 'garbage'",
             path + ":6: baseline_counts = 3200 differs from the 1600 the trace started with; the replay sets it once: replay "
                    "each part as a trace of its own: '# baseline_counts=3200'",
             path + ":7: cpi must be a positive number: '# cpi=x'",

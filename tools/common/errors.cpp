@@ -27,7 +27,7 @@ std::string shown(std::string_view text, std::size_t max_bytes) {
         // cut before a character that would not fit whole (a UTF-8 sequence is at most 4 bytes)
         std::size_t n = max_bytes;
         for (int back = 0; back < 3 && n > 0 && (static_cast<unsigned char>(text[n]) & 0xC0u) == 0x80u; ++back) --n;
-        if ((static_cast<unsigned char>(text[n]) & 0xC0u) == 0x80u) n = max_bytes;  // not UTF-8 there anyway
+        if (static_cast<unsigned char>(text[n]) < 0xC0u) n = max_bytes;  // no lead byte there: not a character to keep whole
         text = text.substr(0, n);
     }
     std::string out;

@@ -141,13 +141,15 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
     : src_(path, block_bytes), skip_bad_(skip_bad_lines) {
     std::string_view line;
     unsigned long before_first = 0, before_last = 0, before_n = 0;  // lines before the first header row (skipping)
+    std::string before_why;                                           // the first one's error
     auto note_before = [&] {
         if (before_n == 0) return;
-        skipped_ += before_n - 1;  // skip() counts one
         skip(src_.name() + ":" + std::to_string(before_first) +
-             (before_last != before_first ? "-" + std::to_string(before_last) : std::string()) + ": " +
-             std::to_string(before_n) + (before_n == 1 ? " line" : " lines") +
-             " before the first header row (a capture started after the board printed its header)");
+                 (before_last != before_first ? "-" + std::to_string(before_last) : std::string()) + ": " +
+                 std::to_string(before_n) + (before_n == 1 ? " line" : " lines") +
+                 " before the first header row (a capture started after the board printed its header?); the first: " +
+                 before_why,
+             before_n);
         before_n = 0;
     };
     while (src_.next(line)) {
@@ -167,7 +169,10 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
             if (v.front() == '#') {
                 skip(e.what());
             } else {
-                if (before_n++ == 0) before_first = src_.line_number();
+                if (before_n++ == 0) {
+                    before_first = src_.line_number();
+                    before_why = e.what();
+                }
                 before_last = src_.line_number();
             }
         }
@@ -180,10 +185,11 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
                      "): a trace needs a row naming the columns left_dx,left_dy,right_dx,right_dy");
 }
 
-void TraceReader::skip(const std::string& what) {
-    ++skipped_;
+void TraceReader::skip(const std::string& what, unsigned long long lines) {
+    skipped_ += lines;
     if (skip_notes_.size() >= kMaxSkipNotes) return;
     skip_notes_.push_back(what);
+    noted_ += lines;
     if (on_skip_) on_skip_(skip_notes_.back());
 }
 
@@ -464,10 +470,18 @@ std::int16_t parse_count_field(int k, std::string_view fld, const std::string& f
 
 bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
     split_csv(v, s.fields);
-    bool is_header = false;  // a field names a count column (or seq): no data row does
-    for (const std::string_view f : s.fields)
-        for (const char* name : {kCountColumns[0], kCountColumns[1], kCountColumns[2], kCountColumns[3], "seq"})
-            if (f == name) is_header = true;
+    // A header row: a field is left_dx. Skipping, a garbled one must still be known as a header (it starts a
+    // segment), so any of the count columns or seq will do there, if the first field is not a number (a data row's
+    // first field, whatever its column, is not a column name then).
+    bool is_header = false;
+    long long number = 0;
+    const bool wide = skip_bad_ && !s.fields.empty() && !parse_i64(s.fields[0], number);
+    for (const std::string_view f : s.fields) {
+        if (f == kCountColumns[0]) is_header = true;
+        if (wide)
+            for (const char* name : {kCountColumns[1], kCountColumns[2], kCountColumns[3], "seq"})
+                if (f == name) is_header = true;
+    }
     if (is_header) {
         // A repeated header row (after a firmware reset) starts a new segment. It is checked before anything
         // changes, so that a skipped one leaves the columns as they were; skipped, it still starts the segment (the
@@ -480,19 +494,14 @@ bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
             throw;
         }
         if (cols != columns_) {
-            if (skip_bad_ && rows_ == 0) {
-                // No data row yet: the first header row was a cut one (a capture that began inside it). This one
-                // replaces it.
-                const unsigned long first = header_line_;
-                parse_header(v);
-                header_line_ = src_.line_number();
-                skip(where(src_.name(), first, "a header row that the one at line " + std::to_string(header_line_) +
-                                                   " replaces (no data row came between: a capture started inside it?)",
-                           std::string()));
-                return true;
-            }
+            // Not noise: another trace's header, or the first one was cut (a capture that began inside it).
             throw NotSkippable(where(src_.name(), src_.line_number(),
-                                     "a repeated header row must name the same columns as the first", std::string(v)));
+                                     "a repeated header row must name the same columns as the first" +
+                                         (rows_ == 0 ? " (no data row came between: if the one at line " +
+                                                           std::to_string(header_line_) +
+                                                           " is cut, a capture that began inside it, replay from this line)"
+                                                     : std::string()),
+                                     std::string(v)));
         }
         pending_segment_ = true;
         return true;

@@ -148,6 +148,7 @@ class TraceReader {
     static constexpr std::size_t kMaxSkipNotes = 5;
     unsigned long long lines_skipped() const { return skipped_; }
     const std::vector<std::string>& skip_notes() const { return skip_notes_; }
+    unsigned long long lines_in_skip_notes() const { return noted_; }  // the skipped lines the kept notes tell of
     // Called with each note as it is kept (after the constructor: it keeps the notes of the lines before the first
     // header row itself), so that a caller can show it at once.
     void set_skip_listener(std::function<void(const std::string&)> f) { on_skip_ = std::move(f); }
@@ -174,7 +175,7 @@ class TraceReader {
     // A data row the fast parse declined: a repeated header (true: a new segment begins), or the row's fields and
     // counts into s (false). Throws InputError for a malformed one.
     bool parse_row_general(std::string_view v, TraceSample& s);
-    void skip(const std::string& what);  // counts a skipped line and keeps its note
+    void skip(const std::string& what, unsigned long long lines = 1);  // counts skipped lines and keeps their note
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s) const;
@@ -199,6 +200,7 @@ class TraceReader {
     unsigned long header_line_ = 0;  // line of the (first) header row
     bool skip_bad_ = false;
     unsigned long long skipped_ = 0;
+    unsigned long long noted_ = 0;
     std::vector<std::string> skip_notes_;
     std::function<void(const std::string&)> on_skip_;
 };

@@ -99,8 +99,8 @@ ExitCode run_replay(const ReplayOptions& o) {
     };
     auto warn_seq = [&] {
         show_seq_notes();
-        if (reader.lines_skipped() > reader.skip_notes().size())
-            warn(plural(reader.lines_skipped() - reader.skip_notes().size(), "more line skipped", "more lines skipped") +
+        if (reader.lines_skipped() > reader.lines_in_skip_notes())
+            warn(plural(reader.lines_skipped() - reader.lines_in_skip_notes(), "more line skipped", "more lines skipped") +
                  " (not shown)");
         if (replayer.seq_breaks() > replayer.seq_notes().size())
             warn(plural(replayer.seq_breaks() - replayer.seq_notes().size(), "more seq break", "more seq breaks") + " (not shown)");
