@@ -298,6 +298,14 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
                          ":1-2: 2 lines before the first header row"),
               std::string::npos)
         << r.out;
+    // a reset's metadata block starts a segment even when its header row is garbled past knowing
+    const std::string blk = "# format=dr_trace_v1\n# baseline_counts=1600\n";
+    r = run("replay --skip-bad-lines " + write("reset.csv", blk + hdr + "\n0,0,10,0,10\n1,0,10,0,10\n" + blk +
+                                                            "zzz,yyy,xxx,www,vvv\n2,0,10,0,10\n"));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("3 samples, 2 segments (last shown); final x=0.000 y=10.000 counts"), std::string::npos) << r.out;
+    r = run("replay --skip-bad-lines " + write("noreset.csv", blk + hdr + "\n0,0,10,0,10\n# note\n1,0,10,0,10\n"));
+    EXPECT_NE(r.out.find("2 samples; final x=0.000 y=20.000 counts"), std::string::npos) << r.out;  // other comments do not
     // a long run of lines before the header is one warning, and no "more lines" are left unshown
     std::string late;
     for (int i = 0; i < 100; ++i) late += std::to_string(i) + ",0,1,0,1\n";

@@ -532,6 +532,11 @@ bool TraceReader::next(TraceSample& s) {
             // numbers, a repeated header, a bad row), with the reason of a bad one.
             try {
                 if (comment) {
+                    // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints
+                    // only after a reset: it starts a segment even if the header row after it is garbled beyond
+                    // recognition.
+                    std::string_view key, value;
+                    if (skip_bad_ && rows_ > 0 && split_metadata(v, key, value) && key == "format") pending_segment_ = true;
                     parse_comment(v);
                     continue;
                 }
