@@ -225,6 +225,9 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
 void TraceReader::parse_comment(std::string_view line) {
     std::string_view key, value;
     if (!split_metadata(line, key, value)) return;
+    // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints only after a
+    // reset: it starts a segment even if the header row after it is garbled beyond recognition.
+    if (skip_bad_ && rows_ > 0 && key == "format") pending_segment_ = true;
     const std::optional<std::uint16_t> d0 = meta_.baseline_counts;
     const std::optional<double> cpi0 = meta_.cpi;
     // Applied to a copy, kept only if every check passes: a line that is refused (or skipped) changes nothing.
@@ -251,16 +254,11 @@ void TraceReader::parse_comment(std::string_view line) {
 }
 
 void TraceReader::parse_header(std::string_view line) {
-    std::vector<std::string> cols = header_columns(line, columns_.empty());
-    columns_ = std::move(cols);
-    int idx[4] = {-1, -1, -1, -1};
-    for (std::size_t i = 0; i < columns_.size(); ++i)
-        for (int k = 0; k < 4; ++k)
-            if (columns_[i] == kCountColumns[k]) idx[k] = static_cast<int>(i);
+    columns_ = header_columns(line, columns_.empty());  // checked: the four count columns are there
     kind_.assign(columns_.size(), -1);
     for (int k = 0; k < 4; ++k) {
-        idx_[k] = idx[k];
-        kind_[static_cast<std::size_t>(idx[k])] = static_cast<signed char>(k);
+        idx_[k] = column_index(kCountColumns[k]);
+        kind_[static_cast<std::size_t>(idx_[k])] = static_cast<signed char>(k);
     }
     seq_idx_ = column_index("seq");
     if (seq_idx_ >= 0) kind_[static_cast<std::size_t>(seq_idx_)] = kSeqKind;
@@ -316,7 +314,7 @@ inline bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
 }  // namespace
 
-bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) const {
+bool TraceReader::parse_row_fast(std::string_view v, TraceSample& s) {
     const std::size_t n = columns_.size();
     s.fields.resize(n);
     const char* p = v.data();
@@ -532,11 +530,6 @@ bool TraceReader::next(TraceSample& s) {
             // numbers, a repeated header, a bad row), with the reason of a bad one.
             try {
                 if (comment) {
-                    // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints
-                    // only after a reset: it starts a segment even if the header row after it is garbled beyond
-                    // recognition.
-                    std::string_view key, value;
-                    if (skip_bad_ && rows_ > 0 && split_metadata(v, key, value) && key == "format") pending_segment_ = true;
                     parse_comment(v);
                     continue;
                 }

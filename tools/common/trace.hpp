@@ -178,7 +178,7 @@ class TraceReader {
     void skip(const std::string& what, unsigned long long lines = 1);  // counts skipped lines and keeps their note
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
-    bool parse_row_fast(std::string_view v, TraceSample& s) const;
+    bool parse_row_fast(std::string_view v, TraceSample& s);
     // The seq after `seq`, as text (seq_next_text_) and value: a row whose seq field is that text needs no digit
     // parse (the common case: one increment per row, the carry seldom goes past the last digit).
     void expect_seq_after(std::uint64_t seq);
@@ -194,7 +194,7 @@ class TraceReader {
     char seq_next_text_[24] = {};  // decimal digits of seq_next_ (no leading zeros), seq_next_len_ of them
     std::size_t seq_next_len_ = 0;    // 0: no expectation yet
     std::uint64_t seq_next_ = 0;
-    mutable unsigned long long seq_parsed_ = 0;
+    unsigned long long seq_parsed_ = 0;
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
     unsigned long header_line_ = 0;  // line of the (first) header row
