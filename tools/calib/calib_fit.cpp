@@ -563,8 +563,8 @@ UmbmarkResult umbmark(const std::vector<std::string>& cw, const std::vector<std:
         }
         rp.finish(&reader, nullptr);
         if (rp.seq_breaks() > 0)
-            throw InputError(rp.seq_notes().front() + "; a square run must be whole (" + std::to_string(rp.seq_breaks()) +
-                             (rp.seq_breaks() == 1 ? " seq break" : " seq breaks") + "): capture it again");
+            throw InputError(rp.seq_notes().front() + "; a square run must be whole (" +
+                             drtool::count_text(rp.seq_breaks(), "seq break", "seq breaks") + "): capture it again");
         SquareError e;
         e.name = reader.name();
         e.cw = is_cw;

@@ -51,6 +51,10 @@ std::string shown(std::string_view text, std::size_t max_bytes) {
     return out;
 }
 
+std::string count_text(unsigned long long n, const char* one, const char* many) {
+    return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
 std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", v);

@@ -24,9 +24,12 @@ class UsageError : public std::runtime_error {
     using std::runtime_error::runtime_error;
 };
 
-// Text from an input file as an error message shows it: at most max_bytes of it (then "..."), control bytes
-// (NUL, CR, ESC, ...) written as \xNN, so that a message stays one readable line whatever the input holds.
+// Text from an input file as an error message shows it: at most max_bytes of it (then "...", cut between
+// characters), control bytes (NUL, CR, ESC, C1, ...) and bytes that are not UTF-8 written as \xNN, so that a message stays one readable line whatever the input holds.
 std::string shown(std::string_view text, std::size_t max_bytes = 120);
+
+// "1 line", "2 lines": n and the word that goes with it, for messages.
+std::string count_text(unsigned long long n, const char* one, const char* many);
 
 // A number from the input as a message states it: up to 10 significant digits, no trailing zeros (1e-09, 400).
 std::string number_text(double v);

@@ -295,8 +295,8 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
     std::string what;
     switch (st.kind) {
     case SeqStep::kGap:
-        what = "seq goes from " + a + " to " + b + ": " + std::to_string(st.missing) +
-               (st.missing == 1 ? " sample is" : " samples are") + " missing before this row (" +
+        what = "seq goes from " + a + " to " + b + ": " + count_text(st.missing, "sample is", "samples are") +
+               " missing before this row (" +
                (skipped_now ? "the malformed lines skipped before it, or lines the logger dropped"
                             : "lines the logger dropped") +
                "); the replayed pose lacks their motion";
@@ -412,8 +412,7 @@ std::string Replayer::summary(const TraceReader& reader) const {
         s += buf;
     }
     if (seq_breaks_ > 0) {
-        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + std::to_string(seq_missing_) +
-             (seq_missing_ == 1 ? " sample missing)" : " samples missing)");
+        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + count_text(seq_missing_, "sample", "samples") + " missing)";
     }
     if (settings_.check_board && !settings_.reference) {
         s += "; board pose " + std::to_string(board_checked_ - board_mismatches_ - board_after_break_) + "/" +
@@ -423,7 +422,7 @@ std::string Replayer::summary(const TraceReader& reader) const {
                  " differ after a seq break: the board stepped the samples the trace lacks)";
     }
     if (reader.lines_skipped() > 0)
-        s += "; " + std::to_string(reader.lines_skipped()) + (reader.lines_skipped() == 1 ? " line" : " lines") + " skipped";
+        s += "; " + count_text(reader.lines_skipped(), "line", "lines") + " skipped";
     return s;
 }
 

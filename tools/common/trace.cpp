@@ -146,8 +146,7 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
         if (before_n == 0) return;
         skip(src_.name() + ":" + std::to_string(before_first) +
                  (before_last != before_first ? "-" + std::to_string(before_last) : std::string()) + ": " +
-                 std::to_string(before_n) + (before_n == 1 ? " line" : " lines") +
-                 " before the first header row (a capture started after the board printed its header?); the first: " +
+                 count_text(before_n, "line", "lines") + " before the first header row (a capture started after the board printed its header?); the first: " +
                  before_why,
              before_n);
         before_n = 0;
@@ -179,8 +178,8 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
     }
     note_before();
     throw InputError(src_.name() + ": no header row (empty file, or only comments" +
-                     (skipped_ != 0 ? ", or " + std::to_string(skipped_) + (skipped_ == 1 ? " line" : " lines") +
-                                          " skipped; the first: " + skip_notes_.front()
+                     (skipped_ != 0 ? ", or " + count_text(skipped_, "line", "lines") + " skipped; the first: " +
+                                          skip_notes_.front()
                                     : std::string()) +
                      "): a trace needs a row naming the columns left_dx,left_dy,right_dx,right_dy");
 }

@@ -10,6 +10,7 @@
 #include "calib_file.hpp"
 #include "dead_reckoning.h"
 #include "dr_oracle.hpp"
+#include "errors.hpp"
 #include "replay.hpp"
 #include "subcommand.hpp"
 #include "trace.hpp"
@@ -94,16 +95,13 @@ ExitCode run_replay(const ReplayOptions& o) {
     auto show_seq_notes = [&] {
         for (; notes_shown < replayer.seq_notes().size(); ++notes_shown) warn(replayer.seq_notes()[notes_shown]);
     };
-    auto plural = [](unsigned long long n, const char* one, const char* many) {
-        return std::to_string(n) + " " + (n == 1 ? one : many);
-    };
     auto warn_seq = [&] {
         show_seq_notes();
         if (reader.lines_skipped() > reader.lines_in_skip_notes())
-            warn(plural(reader.lines_skipped() - reader.lines_in_skip_notes(), "more line skipped", "more lines skipped") +
+            warn(count_text(reader.lines_skipped() - reader.lines_in_skip_notes(), "more line skipped", "more lines skipped") +
                  " (not shown)");
         if (replayer.seq_breaks() > replayer.seq_notes().size())
-            warn(plural(replayer.seq_breaks() - replayer.seq_notes().size(), "more seq break", "more seq breaks") + " (not shown)");
+            warn(count_text(replayer.seq_breaks() - replayer.seq_notes().size(), "more seq break", "more seq breaks") + " (not shown)");
     };
 
     TraceSample s;
@@ -131,7 +129,7 @@ ExitCode run_replay(const ReplayOptions& o) {
     if (!o.quiet) summary_out << replayer.summary(reader) << '\n';
     if (replayer.samples() == 0 && reader.lines_skipped() > 0) {
         std::cerr << "drtool: error: " << reader.name() << ": nothing replayed: no data row was read, and "
-                  << plural(reader.lines_skipped(), "line was", "lines were") << " skipped\n";
+                  << count_text(reader.lines_skipped(), "line was", "lines were") << " skipped\n";
         return ExitCode::kBadInput;
     }
     if (o.check_board && replayer.board_mismatches() > 0) {
