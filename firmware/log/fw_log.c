@@ -116,6 +116,10 @@ fw_log_status_t fw_log_header(fw_log_t *log, const fw_log_meta_t *meta) {
     return FW_LOG_OK;
 }
 
+void fw_log_drop_sample(fw_log_t *log) {
+    if (log->lines_dropped != 0xFFFFu) ++log->lines_dropped;
+}
+
 fw_log_status_t fw_log_sample(fw_log_t *log, const fw_log_sample_t *s) {
     char line[FW_LOG_LINE_MAX];
     uint8_t n = 0u;
@@ -140,16 +144,12 @@ fw_log_status_t fw_log_sample(fw_log_t *log, const fw_log_sample_t *s) {
     n = (uint8_t)(n + fw_log_format_u32(&line[n], s->board_heading_bam32));
     line[n++] = '\n';
     if ((uint16_t)n > ring_free(log)) {
-        if (log->lines_dropped != 0xFFFFu) ++log->lines_dropped;
+        fw_log_drop_sample(log);
         return FW_LOG_DROPPED;
     }
     ring_put(log, line, n);
     ++log->lines_queued;
     return FW_LOG_OK;
-}
-
-void fw_log_drop_sample(fw_log_t *log) {
-    if (log->lines_dropped != 0xFFFFu) ++log->lines_dropped;
 }
 
 uint8_t fw_log_drain(fw_log_t *log) {
