@@ -3,11 +3,15 @@
 // (format v1, default 10,000,000 rows, ~200 MB) to a temporary file, then times on it, best of R runs each
 // after one warm-up read (page cache):
 //   wc -l FILE,  drtool replay FILE,  drtool replay FILE -o /dev/null
-// and prints replay_s, replay_devnull_s, wc_l_s and their ratios (target: replay within 3x of wc -l).
+// and prints replay_s, replay_devnull_s, wc_l_s and their ratios (target: replay within 3x of wc -l). Two floors
+// under replay_s are timed too: dr_step alone over the same rows in memory, and a plain scalar parse of the file's
+// integers (no checks, no core, no output) on one thread and on every core.
 //
 //   bench_replay DRTOOL [--rows N] [--repeat R] [--file PATH] [--keep]
 #include <fcntl.h>
 #include <spawn.h>
+#include <sys/mman.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +23,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "dead_reckoning.h"
@@ -85,8 +90,22 @@ double core_only_s(std::size_t rows, dr_pose_t& pose) {
     return total;
 }
 
+// What a parse of the trace's data rows must find: checks that the parse floor below really read every field.
+struct RowSums {
+    std::uint64_t rows = 0;
+    std::uint64_t seq = 0;     // sum of the seq column
+    std::int64_t counts = 0;   // sum of (k + 1) * count for the four count columns k = 0..3 (catches a swap)
+    RowSums& operator+=(const RowSums& o) {
+        rows += o.rows;
+        seq += o.seq;
+        counts += o.counts;
+        return *this;
+    }
+    bool operator==(const RowSums&) const = default;
+};
+
 // Writes the trace: a curvy drive (the 8-bit benchmark's generator) at D = 1600, 400 cpi, 100 Hz.
-bool write_trace(const std::string& path, std::size_t rows) {
+bool write_trace(const std::string& path, std::size_t rows, RowSums& sums) {
     std::FILE* f = std::fopen(path.c_str(), "wb");
     if (f == nullptr) return false;
     std::fputs("# format=dr_trace_v1\n# baseline_counts=1600\n# cpi=400\n# sample_hz=100\n"
@@ -114,6 +133,9 @@ bool write_trace(const std::string& path, std::size_t rows) {
             put(s.left_dy, ',');
             put(s.right_dx, ',');
             put(s.right_dy, '\n');
+            sums.rows += 1;
+            sums.seq += base + i;
+            sums.counts += s.left_dx + 2 * s.left_dy + 3 * s.right_dx + 4 * s.right_dy;
         }
         if (std::fwrite(buf.data(), 1, buf.size(), f) != buf.size()) {
             std::fclose(f);
@@ -121,6 +143,82 @@ bool write_trace(const std::string& path, std::size_t rows) {
         }
     }
     return std::fclose(f) == 0;
+}
+
+
+// The data rows in [p, end) (seq,left_dx,left_dy,right_dx,right_dy, as write_trace writes them), parsed with the
+// simplest scalar loop: digits until the separator, no range check, no error path.
+RowSums parse_rows_plain(const char* p, const char* end) {
+    RowSums r;
+    while (p < end) {
+        std::uint64_t seq = 0;
+        while (*p != ',') seq = seq * 10 + static_cast<unsigned>(*p++ - '0');
+        ++p;
+        r.seq += seq;
+        for (int k = 1; k <= 4; ++k) {
+            const bool neg = *p == '-';
+            p += neg;
+            std::int64_t v = 0;
+            while (static_cast<unsigned>(*p - '0') < 10u) v = v * 10 + (*p++ - '0');
+            ++p;  // ',' or '\n'
+            r.counts += k * (neg ? -v : v);
+        }
+        ++r.rows;
+    }
+    return r;
+}
+
+// A floor under any replay that parses the text: the file mapped (page cache) and its data rows parsed by
+// parse_rows_plain on `threads` threads, each from a line boundary. Returns the wall time; `sums` gets what it read.
+double plain_parse_s(const std::string& path, unsigned threads, RowSums& sums) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+    struct stat st {};
+    if (fd < 0 || ::fstat(fd, &st) != 0) return -1.0;
+    const auto n = static_cast<std::size_t>(st.st_size);
+    void* map = ::mmap(nullptr, n, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
+    ::close(fd);
+    if (map == MAP_FAILED) return -1.0;
+    const char* const base = static_cast<const char*>(map);
+    const char* const file_end = base + n;
+    static constexpr char kHeader[] = "right_dy\n";
+    const char* body = std::search(base, file_end, kHeader, kHeader + sizeof kHeader - 1);
+    if (body == file_end || file_end[-1] != '\n') {
+        ::munmap(map, n);
+        return -1.0;
+    }
+    body += sizeof kHeader - 1;
+    std::vector<const char*> cut(threads + 1, file_end);
+    cut[0] = body;
+    for (unsigned t = 1; t < threads; ++t) {
+        const char* q = body + (file_end - body) * static_cast<std::ptrdiff_t>(t) / static_cast<std::ptrdiff_t>(threads);
+        q = std::find(q, file_end, '\n');
+        cut[t] = q == file_end ? file_end : q + 1;
+    }
+    std::vector<RowSums> part(threads);
+    std::vector<std::thread> pool;
+    for (unsigned t = 1; t < threads; ++t) pool.emplace_back([&, t] { part[t] = parse_rows_plain(cut[t], cut[t + 1]); });
+    part[0] = parse_rows_plain(cut[0], cut[1]);
+    for (auto& th : pool) th.join();
+    ::munmap(map, n);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    sums = RowSums{};
+    for (const auto& p : part) sums += p;
+    return s;
+}
+
+double best_plain_parse_s(const std::string& path, unsigned threads, int repeat, const RowSums& want) {
+    double best = 1e300;
+    for (int i = 0; i < repeat; ++i) {
+        RowSums got;
+        const double t = plain_parse_s(path, threads, got);
+        if (t < 0 || !(got == want)) {
+            std::fprintf(stderr, "bench_replay: the plain parse on %u thread(s) did not read the rows that were written\n", threads);
+            std::exit(1);
+        }
+        best = std::min(best, t);
+    }
+    return best;
 }
 
 }  // namespace
@@ -154,7 +252,8 @@ int main(int argc, char** argv) {
         }
     }
     const auto t0 = std::chrono::steady_clock::now();
-    if (!write_trace(path, rows)) {
+    RowSums written;
+    if (!write_trace(path, rows, written)) {
         std::fprintf(stderr, "bench_replay: %s: cannot write the trace\n", path.c_str());
         return 1;
     }
@@ -177,6 +276,15 @@ int main(int argc, char** argv) {
     for (int i = 0; i < repeat; ++i) core = std::min(core, core_only_s(rows, pose));
     std::printf("# dr_step alone on the same rows in memory: %.3f s (%.1f ns per row; final x=%ld y=%ld counts)\n", core,
                 core * 1e9 / static_cast<double>(rows), static_cast<long>(pose.x.counts), static_cast<long>(pose.y.counts));
+    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+    const double parse1 = best_plain_parse_s(path, 1, repeat, written);
+    const double parse_all = best_plain_parse_s(path, cores, repeat, written);
+    std::printf("parse_floor_1t_s=%.3f\n", parse1);
+    std::printf("parse_floor_s=%.3f\n", parse_all);
+    std::printf("ratio_parse_floor=%.2f\n", parse_all / wc);
+    std::printf("# plain scalar parse of the same file's integers (mapped from the page cache; no checks, no core, no output):"
+                " 1 thread %.3f s, %u threads %.3f s (%.1f ns per row per thread)\n",
+                parse1, cores, parse_all, parse_all * 1e9 * cores / static_cast<double>(rows));
     std::printf("# rows/s: replay %.2f M, replay -o /dev/null %.2f M, wc -l %.2f M; target ratio <= 3: %s\n",
                 static_cast<double>(rows) / replay / 1e6, static_cast<double>(rows) / replay_devnull / 1e6,
                 static_cast<double>(rows) / wc / 1e6, (replay / wc <= 3.0) ? "met" : "MISSED");
