@@ -336,7 +336,26 @@ TEST_F(ReplayCli, SkipBadLinesStopsAtAHeaderOfOtherColumnsAndSaysWhenTheFirstMay
     Result r = run("replay --baseline-counts 1600 --skip-bad-lines " + t + " -o " + path("cut_out.csv"));
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find(t + ":6: a repeated header row must name the same columns as the first (no data row came between: if "
-                             "the one at line 1 is cut, a capture that began inside it, replay from this line)"),
+                             "the one at line 1 is cut, a capture that began inside it, replay from line 4: tail -n +4)"),
+              std::string::npos)
+        << r.out;
+    // The line it names is the reset's metadata block: replayed from there, the log has its baseline (as told, with no
+    // --baseline-counts), and the block starts at the first comment line before the header, not at the header.
+    r = drtest::run_command("tail -n +4 " + t + " | " + std::string(DRTOOL_PATH) + " replay - 2>&1");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("2 samples; final x=0.000 y=20.000 counts"), std::string::npos) << r.out;
+    // Without --baseline-counts the cut capture stops first for the missing metadata, and says why a capture lacks it.
+    r = run("replay --skip-bad-lines " + t);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(t + ": no '# baseline_counts=' metadata in the trace; give --baseline-counts N (a capture that began "
+                             "after the board printed its metadata block lacks it"),
+              std::string::npos)
+        << r.out;
+    // A blank line inside the block does not end it.
+    const auto b = write("cutb.csv", cut + "# format=dr_trace_v1\n\n# baseline_counts=1600\n" + hdr + "\n2,30000,0,10,0,10\n");
+    r = run("replay --baseline-counts 1600 --skip-bad-lines " + b);
+    EXPECT_NE(r.out.find(b + ":7: a repeated header row must name the same columns as the first (no data row came between: "
+                             "if the one at line 1 is cut, a capture that began inside it, replay from line 4: tail -n +4)"),
               std::string::npos)
         << r.out;
     // After a row, another trace's header (other columns, all well formed) stops the replay too.

@@ -67,4 +67,10 @@ std::string where(const std::string& file, unsigned long line, const std::string
     return msg;
 }
 
+std::string no_baseline_text(const std::string& file) {
+    return file + ": no '# baseline_counts=' metadata in the trace; give --baseline-counts N (a capture that began after the "
+                  "board printed its metadata block lacks it: the board prints the block again after a reset, and a replay "
+                  "from that block's first line has it; docs/firmware.md, \"Capturing the serial log\")";
+}
+
 }  // namespace drtool

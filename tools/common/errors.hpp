@@ -34,6 +34,10 @@ std::string count_text(unsigned long long n, const char* one, const char* many);
 // A number from the input as a message states it: up to 10 significant digits, no trailing zeros (1e-09, 400).
 std::string number_text(double v);
 
+// The error for a trace without `# baseline_counts=` (and no --baseline-counts), with the reason a board capture may
+// lack it.
+std::string no_baseline_text(const std::string& file);
+
 // "file:line: reason: 'text'" with the offending text as shown() shows it.
 std::string where(const std::string& file, unsigned long line, const std::string& reason,
                   const std::string& text = std::string());

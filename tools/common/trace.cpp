@@ -496,7 +496,9 @@ bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
                                      "a repeated header row must name the same columns as the first" +
                                          (rows_ == 0 ? " (no data row came between: if the one at line " +
                                                            std::to_string(header_line_) +
-                                                           " is cut, a capture that began inside it, replay from this line)"
+                                                           " is cut, a capture that began inside it, replay from line " +
+                                                           std::to_string(block_first_line()) + ": tail -n +" +
+                                                           std::to_string(block_first_line()) + ")"
                                                      : std::string()),
                                      std::string(v)));
         }
@@ -524,6 +526,7 @@ bool TraceReader::next(TraceSample& s) {
         if (!v.empty() && (is_blank(v.front()) || is_blank(v.back()))) v = trim(v);
         if (v.empty()) continue;
         const bool comment = v.front() == '#';
+        if (comment && comments_from_ == 0) comments_from_ = src_.line_number();
         if (comment || !parse_row_fast(v, s)) {
             // A comment, or the general path: any row the fast parse declined (blanks to trim, long or signed-plus
             // numbers, a repeated header, a bad row), with the reason of a bad one.
@@ -532,15 +535,19 @@ bool TraceReader::next(TraceSample& s) {
                     parse_comment(v);
                     continue;
                 }
-                if (parse_row_general(v, s)) continue;
+                const bool header = parse_row_general(v, s);
+                comments_from_ = 0;
+                if (header) continue;
             } catch (const NotSkippable&) {
                 throw;
             } catch (const InputError& e) {
+                if (!comment) comments_from_ = 0;
                 if (!skip_bad_) throw;
                 skip(e.what());
                 continue;
             }
         }
+        comments_from_ = 0;
         s.has_seq = seq_idx_ >= 0;
         if (s.has_seq) {
             expect_seq_after(s.seq);

@@ -198,6 +198,10 @@ class TraceReader {
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
     unsigned long header_line_ = 0;  // line of the (first) header row
+    // First line of the comment lines just before the current line (its metadata block), 0 if the line before it is
+    // not a comment: a reset's block starts there, so a replay of the log from that block on has its metadata.
+    unsigned long comments_from_ = 0;
+    unsigned long block_first_line() const { return comments_from_ != 0 ? comments_from_ : src_.line_number(); }
     bool skip_bad_ = false;
     unsigned long long skipped_ = 0;
     unsigned long long noted_ = 0;

@@ -59,7 +59,7 @@ ExitCode run_replay(const ReplayOptions& o) {
     } else if (reader.metadata().baseline_counts) {
         settings.baseline_counts = *reader.metadata().baseline_counts;
     } else {
-        throw InputError(reader.name() + ": no '# baseline_counts=' metadata in the trace; give --baseline-counts N");
+        throw InputError(no_baseline_text(reader.name()));
     }
     if (o.cpi) {
         settings.cpi = *o.cpi;
