@@ -207,6 +207,15 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
     r = run("replay --check-board " + still);
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("; seq breaks 1 (5 samples missing); board pose 3/3 bit-identical\n"), std::string::npos) << r.out;
+    // A repeated line (the capture's glitch): the trace has a sample the board stepped once, and the summary says so.
+    const auto rep = write("rep.csv", hdr + "0,0,10,0,10,0,2560,0\n1,0,10,0,10,0,5120,0\n1,0,10,0,10,0,5120,0\n"
+                                            "2,0,10,0,10,0,7680,0\n");
+    r = run("replay --check-board " + rep);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("; seq breaks 1 (0 samples missing, 1 repeated); board pose 2/4 bit-identical (2 differ after a seq "
+                         "break: the trace repeats or reorders samples the board stepped once)"),
+              std::string::npos)
+        << r.out;
     // A counter that goes back at a new header is named as such.
     const auto back = write("back.csv", hdr + "40,0,10,0,10,0,2560,0\n" + hdr + "3,0,10,0,10,0,2560,0\n");
     r = run("replay --check-board " + back);
@@ -245,7 +254,7 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
         EXPECT_NE(x->out.find(":12: seq goes from 10 to 20: 9 samples"), std::string::npos) << x->out;
         EXPECT_NE(x->out.find("drtool: warning: 2 more seq breaks (not shown)\n"), std::string::npos) << x->out;
         EXPECT_NE(x->out.find("13 samples; final x=0.000 y=130.000 counts"), std::string::npos) << x->out;
-        EXPECT_NE(x->out.find("; seq breaks 7 (35 samples missing)\n"), std::string::npos) << x->out;
+        EXPECT_NE(x->out.find("; seq breaks 7 (35 samples missing, 1 repeated)\n"), std::string::npos) << x->out;
         EXPECT_EQ(x->out.find("65535"), std::string::npos) << x->out;  // the wrap is the counter's next value
     }
     EXPECT_EQ(a.out.substr(a.out.find("replay (")), c.out.substr(c.out.find("replay (")));

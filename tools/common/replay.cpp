@@ -200,8 +200,9 @@ void Replayer::check_board(const TraceReader& reader, unsigned long line, const 
                                static_cast<long long>(core_pose_.heading_bam32)};
     ++board_checked_;
     if (mine[0] != v[0] || mine[1] != v[1] || mine[2] != v[2]) {
-        if (board_unsynced_) {  // the board went on through samples that are not here
+        if (board_unsynced_) {  // the board and the trace stepped different samples since the break
             ++board_after_break_;
+            board_break_kinds_ |= board_break_kind_;
             return;
         }
         if (board_mismatches_ == 0) {
@@ -289,7 +290,9 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
     if (st.kind == SeqStep::kNext) return;
     ++seq_breaks_;
     seq_missing_ = (st.missing > ~seq_missing_) ? ~0ull : seq_missing_ + st.missing;  // saturates (wide counters)
-    board_unsynced_ = true;  // from here the board's pose may include samples that are not here
+    board_unsynced_ = true;  // from here the board's pose may include samples that are not here, or lack some that are
+    if (st.kind == SeqStep::kRepeat) ++seq_repeats_;
+    board_break_kind_ |= st.kind == SeqStep::kGap ? 1u : 2u;
     if (seq_notes_.size() >= kMaxSeqNotes) return;
     const std::string a = std::to_string(prev), b = std::to_string(s.seq);
     std::string what;
@@ -321,6 +324,7 @@ void Replayer::step(const TraceReader& reader, const TraceSample& s, std::FILE* 
         reset();
         ++segments_;
         board_unsynced_ = false;  // the board started this segment from the start pose too
+        board_break_kind_ = 0;
     }
     if (s.has_seq) {
         if (have_seq_ && s.seq == prev_seq_ + 1 && s.seq != 0 && !s.segment_start) {
@@ -412,14 +416,18 @@ std::string Replayer::summary(const TraceReader& reader) const {
         s += buf;
     }
     if (seq_breaks_ > 0) {
-        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + count_text(seq_missing_, "sample", "samples") + " missing)";
+        s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + count_text(seq_missing_, "sample", "samples") + " missing" +
+             (seq_repeats_ > 0 ? ", " + std::to_string(seq_repeats_) + " repeated" : std::string()) + ")";
     }
     if (settings_.check_board && !settings_.reference) {
         s += "; board pose " + std::to_string(board_checked_ - board_mismatches_ - board_after_break_) + "/" +
              std::to_string(board_checked_) + " bit-identical";
         if (board_after_break_ > 0)
-            s += " (" + std::to_string(board_after_break_) +
-                 " differ after a seq break: the board stepped the samples the trace lacks)";
+            s += " (" + std::to_string(board_after_break_) + " differ after a seq break: " +
+                 (board_break_kinds_ == 1u   ? "the board stepped the samples the trace lacks)"
+                  : board_break_kinds_ == 2u ? "the trace repeats or reorders samples the board stepped once)"
+                                             : "the board stepped samples the trace lacks, and the trace repeats or "
+                                               "reorders others)");
     }
     if (reader.lines_skipped() > 0)
         s += "; " + count_text(reader.lines_skipped(), "line", "lines") + " skipped";
