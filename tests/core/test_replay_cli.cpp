@@ -183,6 +183,39 @@ std::string slurp(const std::string& path) {
     return ss.str();
 }
 
+TEST_F(ReplayCli, TheBoardPipelineCountsTheSamplesTheFirmwareTrackedFromOneMouse) {
+    // A board log with the left mouse unplugged for 2 s: the firmware gives its missing reading the right one's and sets
+    // DEGRADED. The replay of the board's pipeline applies the same rule and counts those samples as degraded, as many
+    // as the log's lines with DEGRADED (the slip detector flags none here), and stays bit-identical.
+    const auto log = path("unplugged.csv");
+    Result r = run("fw-sim --duration 12 --unplug 0:4:6 --log " + log);
+    ASSERT_EQ(r.code, 0) << r.out;
+    std::istringstream in(slurp(log));
+    int flags_col = -1;
+    unsigned long long degraded = 0, slip = 0;
+    for (std::string l; std::getline(in, l);) {
+        if (l.empty() || l[0] == '#') continue;
+        std::vector<std::string> f;
+        std::istringstream ls(l);
+        for (std::string x; std::getline(ls, x, ',');) f.push_back(x);
+        if (flags_col < 0) {
+            flags_col = static_cast<int>(std::find(f.begin(), f.end(), "flags") - f.begin());
+            ASSERT_LT(flags_col, static_cast<int>(f.size())) << l;
+            continue;
+        }
+        const unsigned long v = std::stoul(f[static_cast<std::size_t>(flags_col)]);
+        if ((v & 0x20u) != 0) ++degraded;  // FW_FLAG_DEGRADED
+        if ((v & 0x10u) != 0) ++slip;      // FW_FLAG_SLIP
+    }
+    ASSERT_GT(degraded, 100u);
+    ASSERT_EQ(slip, 0u);
+    r = run("replay --check-board " + log);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("slip/lift flags on 0 samples, degraded (one mouse) " + std::to_string(degraded) + ","), std::string::npos)
+        << r.out;
+    EXPECT_NE(r.out.find("bit-identical\n"), std::string::npos) << r.out;
+}
+
 TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDifferAfterIt) {
     // A board log whose line seq 2 was dropped: the board stepped that sample, the trace lacks it, so the rows after
     // the gap differ, as expected. The next segment (after a reset: a new header, the counter goes on) starts from

@@ -69,7 +69,7 @@ void Replayer::reset() {
     dr_cal_state_reset(&cal_state_);
     dr_slip_state_reset(&slip_state_);
     pending_.clear();
-    residuals_.clear();
+    held_.clear();
     tp_x_in_ = tp_y_in_ = 0.0;
 }
 
@@ -99,15 +99,21 @@ bool Replayer::do_step(std::int16_t ldx, std::int16_t ldy, std::int16_t rdx, std
     if (settings_.calib) {
         dr_mouse_counts_t cl, cr;
         if (dr_cal_apply(&cal_, &cal_state_, &l, &r, &cl, &cr) != DR_CAL_APPLY_OK) ++cal_saturated_;
-        if (settings_.firmware_flags) (void)fw_flags_substitute_incomplete(row_fw_flags_, &cl, &cr);
-        residuals_.push_back(static_cast<std::int32_t>(cr.dx_counts) - cl.dx_counts);
+        bool substituted = false;
+        if (settings_.firmware_flags) {
+            // the row's DEGRADED bit (the board's verdict) taken out, so that the result tells whether the rule applied
+            const auto in = static_cast<std::uint16_t>(row_fw_flags_ & ~FW_FLAG_DEGRADED);
+            substituted = (fw_flags_substitute_incomplete(in, &cl, &cr) & FW_FLAG_DEGRADED) != 0;
+        }
+        held_.push_back({static_cast<std::int32_t>(cr.dx_counts) - cl.dx_counts, substituted});
         const dr_slip_flags_t f = dr_slip_step(&settings_.calib->slip, &slip_state_, &cl, &cr, &l, &r);
         if ((f & DR_SLIP_PRIMING) != 0) return false;
-        residual_ = residuals_.front();
-        residuals_.pop_front();
+        const Held h = held_.front();
+        held_.pop_front();
+        residual_ = h.residual;
         flags_ = f;
         if (f != 0) ++flagged_;
-        if ((f & (DR_SLIP_DEGRADED_LEFT_ONLY | DR_SLIP_DEGRADED_RIGHT_ONLY)) != 0) ++degraded_;
+        if ((f & (DR_SLIP_DEGRADED_LEFT_ONLY | DR_SLIP_DEGRADED_RIGHT_ONLY)) != 0 || h.substituted) ++degraded_;
     } else {
         residual_ = static_cast<std::int32_t>(rdx) - ldx;
     }
@@ -370,6 +376,7 @@ void Replayer::finish(const TraceReader* reader, std::FILE* out) {
     if (!settings_.calib) return;
     const unsigned n = (1u << settings_.calib->slip.window_log2) - 1u;
     const unsigned long long counted = samples_;
+    row_fw_flags_ = 0;  // the flush's zero samples have both mice
     for (unsigned k = 0; k < n; ++k) {
         if (!do_step(0, 0, 0, 0) || pending_.empty()) continue;
         const Pending row = std::move(pending_.front());
@@ -377,7 +384,7 @@ void Replayer::finish(const TraceReader* reader, std::FILE* out) {
         if (reader != nullptr && out != nullptr) write_row(*reader, row.sample, views(row.fields), out);
     }
     samples_ = counted;  // the flush's zero samples are not input samples
-    residuals_.clear();
+    held_.clear();
     pending_.clear();
     dr_slip_state_reset(&slip_state_);
 }

@@ -87,7 +87,8 @@ class Replayer {
     // With a calibration: the last emitted sample's dr_slip_flags_t, and counts over the replay.
     unsigned flags() const { return flags_; }
     unsigned long long flagged_samples() const { return flagged_; }      // any detector flag
-    unsigned long long degraded_samples() const { return degraded_; }    // tracked from one mouse
+    // tracked from one mouse: by the slip detector's one-mouse mode, or by the firmware's rule for a missing mouse
+    unsigned long long degraded_samples() const { return degraded_; }
     unsigned long long cal_saturated_samples() const { return cal_saturated_; }
     // Turning point in the robot frame at the start, inches (calibrated replay), or nullopt.
     std::optional<std::pair<double, double>> turning_point_in() const;
@@ -143,7 +144,11 @@ class Replayer {
     dr_cal_state_t cal_state_{};
     dr_slip_state_t slip_state_{};
     std::deque<Pending> pending_;
-    std::deque<std::int32_t> residuals_;  // calibrated residuals of the samples the detector holds
+    struct Held {
+        std::int32_t residual;  // calibrated residual
+        bool substituted;       // the firmware's rule for a missing mouse gave it the other's reading
+    };
+    std::deque<Held> held_;  // the samples the detector holds, oldest first
     std::uint16_t row_fw_flags_ = 0;      // the firmware flags of the row being stepped
     int fw_flags_idx_ = -2;               // index of the `flags` column (-1: none, -2: not looked up)
     double tp_x_in_ = 0.0, tp_y_in_ = 0.0;
