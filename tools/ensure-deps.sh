@@ -26,7 +26,13 @@ if [ "$(id -u)" -eq 0 ]; then
   apt-get update -qq
   apt-get install -y -qq --no-install-recommends "${missing[@]}" >&2
 else
-  echo "ensure-deps: missing Debian packages. Run:" >&2
-  echo "  sudo apt-get install -y ${missing[*]}" >&2
+  # The one line to run: with sudo where it is installed, else as root through su (a minimal Debian has no sudo).
+  if command -v sudo >/dev/null 2>&1; then
+    cmd="sudo apt-get install -y ${missing[*]}"
+  else
+    cmd="su -c 'apt-get install -y ${missing[*]}'"
+  fi
+  echo "ensure-deps: missing Debian packages; run this line, then the same command again:" >&2
+  echo "  $cmd" >&2
   exit 1
 fi
