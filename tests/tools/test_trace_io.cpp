@@ -130,7 +130,8 @@ TEST_F(TraceIo, ALineLongerThanTheLimitIsAnErrorAtItsLineWhateverTheBlockSize) {
                     ADD_FAILURE() << "no error";
                 } catch (const InputError& e) {
                     EXPECT_EQ(std::string(e.what()), path + ":2: line longer than " + std::to_string(max) +
-                                                         " bytes (not a text file of this project's formats?)");
+                                                         " bytes (not a text file of this project's formats?): '" +
+                                                         std::string(120, 'n') + "...'");
                 }
             }
         }
@@ -193,6 +194,11 @@ TEST_F(TraceIo, ErrorMessagesShowControlBytesEscapedAndLongTextCut) {
                                  "\xf4\x8f\xbf\xbf"})
         EXPECT_EQ(drtool::shown(ok), ok);
     EXPECT_EQ(drtool::shown("\xc2\x80|\xc2\x9b"), "\\xC2\\x80|\\xC2\\x9B");  // C1 controls (8-bit CSI) are escaped
+    // characters that show as nothing or reorder the text: a second byte-order mark, a zero-width space, a right-to-left
+    // override, an isolate; their neighbours (U+2010 hyphen, U+2030 per mille, U+2065 unassigned) are kept
+    EXPECT_EQ(drtool::shown("\xef\xbb\xbf# a|\xe2\x80\x8b|\xe2\x80\xae|\xe2\x81\xa6"),
+              "\\xEF\\xBB\\xBF# a|\\xE2\\x80\\x8B|\\xE2\\x80\\xAE|\\xE2\\x81\\xA6");
+    EXPECT_EQ(drtool::shown("\xe2\x80\x90\xe2\x80\xb0\xe2\x81\xa5\xef\xbb\xbe"), "\xe2\x80\x90\xe2\x80\xb0\xe2\x81\xa5\xef\xbb\xbe");
     EXPECT_EQ(drtool::shown("ab\xe2\x82\xac", 4), "ab...");                // a cut falls before a character, not inside it
     EXPECT_EQ(drtool::shown("ab\xe2\x82\xac", 5), "ab\xe2\x82\xac");
     EXPECT_EQ(drtool::shown("ab\x80\x80\x80\x80", 3), "ab\\x80...");  // stray continuation bytes: no character to keep whole

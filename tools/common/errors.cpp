@@ -19,6 +19,19 @@ std::size_t utf8_length(std::string_view t, std::size_t i) {
         return 0;  // overlong, a surrogate, or above U+10FFFF
     return n;
 }
+
+// The 3-byte sequence at t[i] is a character that shows as nothing, or reorders what follows: the byte-order mark /
+// zero-width no-break space U+FEFF, zero-width spaces and joiners U+200B..U+200F, the line and paragraph separators
+// U+2028..U+2029, the bidirectional controls U+202A..U+202E and U+2066..U+2069, and U+2060..U+2064.
+bool invisible3(std::string_view t, std::size_t i) {
+    const auto c0 = static_cast<unsigned char>(t[i]), c1 = static_cast<unsigned char>(t[i + 1]),
+               c2 = static_cast<unsigned char>(t[i + 2]);
+    if (c0 == 0xEF) return c1 == 0xBB && c2 == 0xBF;
+    if (c0 != 0xE2) return false;
+    if (c1 == 0x80) return (c2 >= 0x8B && c2 <= 0x8F) || (c2 >= 0xA8 && c2 <= 0xAE);
+    if (c1 == 0x81) return (c2 >= 0xA0 && c2 <= 0xA4) || (c2 >= 0xA6 && c2 <= 0xA9);
+    return false;
+}
 }  // namespace
 
 std::string shown(std::string_view text, std::size_t max_bytes) {
@@ -37,6 +50,7 @@ std::string shown(std::string_view text, std::size_t max_bytes) {
         std::size_t n = 1;
         if (c >= 0x80) n = utf8_length(text, i);
         if (n == 2 && c == 0xC2 && static_cast<unsigned char>(text[i + 1]) < 0xA0) n = 0;  // C1 controls U+0080..U+009F
+        if (n == 3 && invisible3(text, i)) n = 0;  // shown as its bytes, so that a message does not hide it
         if (c < 0x20 || c == 0x7F || n == 0) {  // NUL, tabs, escapes, bytes that are not UTF-8: visible as \xNN
             char esc[8];
             std::snprintf(esc, sizeof esc, "\\x%02X", static_cast<unsigned>(c));

@@ -54,8 +54,10 @@ bool LineSource::refill() {
     // block is never larger, so this is the only place a line can be too long, with or without a '\n'.
     if (end_ == buf_.size()) {
         if (end_ > kMaxLineBytes)
-            throw InputError(name_ + ":" + std::to_string(line_ + 1) + ": line longer than " +
-                             std::to_string(kMaxLineBytes) + " bytes (not a text file of this project's formats?)");
+            throw InputError(where(name_, line_ + 1,
+                                   "line longer than " + std::to_string(kMaxLineBytes) +
+                                       " bytes (not a text file of this project's formats?)",
+                                   std::string(buf_.data() + begin_, std::min<std::size_t>(end_ - begin_, 256))));
         buf_.resize(std::min(buf_.size() * 2, kMaxLineBytes + 1));
     }
     for (;;) {
