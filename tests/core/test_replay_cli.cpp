@@ -257,6 +257,13 @@ TEST_F(ReplayCli, ASeqBreakIsAWarningAtItsLineAndExplainsTheBoardPosesThatDiffer
                                 "rows missing, or another run\n"),
               std::string::npos)
         << r.out;
+    // A 16-bit counter that jumps up by more than half its range went back: the warning says modulo what.
+    const auto half = write("half.csv", hdr + "0,0,10,0,10,0,2560,0\n1,0,10,0,10,0,5120,0\n32771,0,10,0,10,0,7680,0\n");
+    r = run("replay --check-board " + half);
+    EXPECT_NE(r.out.find(half + ":5: seq goes back from 1 to 32771 (back modulo 2^16, as the board's 16-bit counter counts) "
+                                "without a new header"),
+              std::string::npos)
+        << r.out;
     // A row that differs before any break is still an error.
     const auto bad = write("bad.csv", hdr + "0,0,10,0,10,0,2561,0\n2,0,10,0,10,0,5120,0\n");
     r = run("replay --check-board " + bad);
@@ -355,7 +362,7 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("late.csv:1-100: 100 lines before the first header row"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("more line"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("1 samples; final x=0.000 y=1.000 counts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 sample; final x=0.000 y=1.000 counts"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("; 100 lines skipped\n"), std::string::npos) << r.out;
     // a header but no row that could be read: nothing replayed is an error
     r = run("replay --skip-bad-lines " + write("none.csv", "# baseline_counts=1600\n" + hdr + "\n1,2\n3,4,5\n"));
@@ -529,6 +536,11 @@ TEST_F(ReplayCli, TheSummaryShowsThetaInTheHalfOpenRangeAfterRounding) {
     Result r = run("replay " + t);
     EXPECT_EQ(r.code, 0) << r.out;
     EXPECT_NE(r.out.find("theta=180.0000 deg"), std::string::npos) << r.out;
+    // x = -0.00047 counts (the -o row says so) prints as 0.000, not -0.000; one sample is "1 sample"
+    const auto z = write("z.csv", "# baseline_counts=1600\n# cpi=400\nleft_dx,left_dy,right_dx,right_dy\n0,1,0,2\n");
+    r = run("replay " + z + " -o -");
+    EXPECT_NE(r.out.find("\n0,-0.00047,1.50000,"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(": 1 sample; final x=0.000 y=1.500 counts (0.000, 0.004 in), theta=0.0358 deg"), std::string::npos) << r.out;
 }
 
 TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {

@@ -69,6 +69,14 @@ std::string count_text(unsigned long long n, const char* one, const char* many) 
     return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
+std::string fixed_text(double v, int decimals) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+    std::string t = buf;
+    if (t.size() > 1 && t[0] == '-' && t.find_first_not_of("0.", 1) == std::string::npos) t.erase(0, 1);
+    return t;
+}
+
 std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%.10g", v);

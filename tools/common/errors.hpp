@@ -31,6 +31,10 @@ std::string shown(std::string_view text, std::size_t max_bytes = 120);
 // "1 line", "2 lines": n and the word that goes with it, for messages.
 std::string count_text(unsigned long long n, const char* one, const char* many);
 
+// v with `decimals` decimals (printf's %.Nf) for a summary, without the sign of a value that prints as zero
+// ("0.000", not "-0.000").
+std::string fixed_text(double v, int decimals);
+
 // A number from the input as a message states it: up to 10 significant digits, no trailing zeros (1e-09, 400).
 std::string number_text(double v);
 

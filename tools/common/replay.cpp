@@ -314,6 +314,8 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
         what = "seq " + b + " repeats the previous row's: a repeated line, replayed as a sample of its own";
         break;
     default:
+        // a 16-bit counter that went up by more than half its range went back, modulo 2^16
+        if (s.seq > prev) b += " (back modulo 2^16, as the board's 16-bit counter counts)";
         what = s.segment_start ? "seq goes back from " + a + " to " + b +
                                      " at a new header: a counter that started again with its first rows missing, "
                                      "or another run"
@@ -395,32 +397,26 @@ std::string Replayer::board_mismatch_text() const {
 }
 
 std::string Replayer::summary(const TraceReader& reader) const {
-    char buf[512];
     const std::string core = settings_.reference ? std::string("float64 reference")
                              : settings_.calib    ? std::string("fixed-point core, ") + settings_.calib->label
                                                   : std::string("fixed-point core");
-    std::snprintf(buf, sizeof buf, "replay (%s, D=%u counts): %llu samples%s; final x=%.3f y=%.3f counts", core.c_str(),
-                  settings_.baseline_counts, samples_,
-                  segments_ > 1 ? (", " + std::to_string(segments_) + " segments (last shown)").c_str() : "",
-                  pose_.x_counts, pose_.y_counts);
-    std::string s = buf;
+    std::string s = "replay (" + core + ", D=" + std::to_string(settings_.baseline_counts) +
+                    " counts): " + count_text(samples_, "sample", "samples") +
+                    (segments_ > 1 ? ", " + std::to_string(segments_) + " segments (last shown)" : std::string()) +
+                    "; final x=" + fixed_text(pose_.x_counts, 3) + " y=" + fixed_text(pose_.y_counts, 3) + " counts";
     if (settings_.calib) {
-        std::snprintf(buf, sizeof buf, " (turning point %.3f, %.3f in)", tp_x_in_, tp_y_in_);
-        s += buf;
+        s += " (turning point " + fixed_text(tp_x_in_, 3) + ", " + fixed_text(tp_y_in_, 3) + " in)";
     } else if (settings_.cpi) {
-        std::snprintf(buf, sizeof buf, " (%.3f, %.3f in)", pose_.x_counts / *settings_.cpi, pose_.y_counts / *settings_.cpi);
-        s += buf;
+        s += " (" + fixed_text(pose_.x_counts / *settings_.cpi, 3) + ", " + fixed_text(pose_.y_counts / *settings_.cpi, 3) + " in)";
     }
     // theta in (-180, 180] as printed: -179.99996 rounds to -180.0000, shown as 180.0000
     double theta_shown = std::round(pose_.theta_deg * 1e4) / 1e4;
     if (theta_shown <= -180.0) theta_shown += 360.0;
-    std::snprintf(buf, sizeof buf, ", theta=%.4f deg; saturated steps %llu; max |x_r-x_l| %d counts", theta_shown,
-                  saturated_, static_cast<int>(max_abs_residual_));
-    s += buf;
+    s += ", theta=" + fixed_text(theta_shown, 4) + " deg; saturated steps " + std::to_string(saturated_) +
+         "; max |x_r-x_l| " + std::to_string(max_abs_residual_) + " counts";
     if (settings_.calib) {
-        std::snprintf(buf, sizeof buf, "; slip/lift flags on %llu samples, degraded (one mouse) %llu, calibration saturated %llu",
-                      flagged_, degraded_, cal_saturated_);
-        s += buf;
+        s += "; slip/lift flags on " + count_text(flagged_, "sample", "samples") + ", degraded (one mouse) " +
+             std::to_string(degraded_) + ", calibration saturated " + std::to_string(cal_saturated_);
     }
     if (seq_breaks_ > 0) {
         s += "; seq breaks " + std::to_string(seq_breaks_) + " (" + count_text(seq_missing_, "sample", "samples") + " missing" +
