@@ -300,7 +300,8 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
     if (st.kind == SeqStep::kRepeat) ++seq_repeats_;
     board_break_kind_ |= st.kind == SeqStep::kGap ? 1u : 2u;
     if (seq_notes_.size() >= kMaxSeqNotes) return;
-    const std::string a = std::to_string(prev), b = std::to_string(s.seq);
+    const std::string a = std::to_string(prev);
+    std::string b = std::to_string(s.seq);
     std::string what;
     switch (st.kind) {
     case SeqStep::kGap:
