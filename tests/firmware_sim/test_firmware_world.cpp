@@ -3,6 +3,7 @@
 // bit-level PS/2 mouse emulators and the LCD model (tools/sim/world), in virtual time.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -12,6 +13,7 @@
 
 #include "firmware_world.hpp"
 #include "run_command.hpp"
+#include "units.hpp"
 
 extern "C" {
 #include "fw_app.h"
@@ -49,11 +51,43 @@ std::vector<Row> parse_log(const std::string& log, int* headers = nullptr) {
     return rows;
 }
 
-double wrap_deg(double d) {
-    d = std::fmod(d, 360.0);
-    if (d <= -180) d += 360;
-    if (d > 180) d -= 360;
-    return d;
+using drtool::wrap_deg;  // the wrap drtool simulate and fw-sim write true_theta_deg with
+
+// The numeric columns of a CSV's data rows (after its header row `first_column,...`), and that header's fields.
+struct Csv {
+    std::vector<std::string> header;
+    std::vector<std::vector<double>> rows;
+    int col(const std::string& name) const {
+        for (std::size_t i = 0; i < header.size(); ++i)
+            if (header[i] == name) return static_cast<int>(i);
+        ADD_FAILURE() << "no column " << name;
+        return 0;
+    }
+};
+Csv parse_csv(const std::string& text, const std::string& first_column) {
+    Csv c;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) {
+        if (line.empty() || line[0] == '#') continue;
+        std::vector<std::string> f;
+        std::istringstream ls(line);
+        for (std::string v; std::getline(ls, v, ',');) f.push_back(v);
+        if (c.header.empty()) {
+            if (!f.empty() && f[0] == first_column) c.header = f;
+            continue;
+        }
+        std::vector<double> r;
+        for (const auto& v : f) r.push_back(std::stod(v));
+        c.rows.push_back(r);
+    }
+    return c;
+}
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path);
+    std::ostringstream s;
+    s << in.rdbuf();
+    return s.str();
 }
 
 // Parses the LCD's pose screen: "X -12.34Y   5.67" / "T 123.4°..." -> inches and degrees.
@@ -385,6 +419,73 @@ TEST(FirmwareInTheLoop, AMouseUnpluggedAndRepluggedMidRunShowsAndTrackingResumes
         << out;
     std::printf("[hotplug] during: '%s'; after: '%s'; %lld samples flagged missing\n", during.line1.c_str(),
                 after.line1.c_str(), missing);
+}
+
+// The truth the world appends to the serial log has its headings in (-180, 180] (docs/tools.md), wrapped from the
+// robot's continuous heading at each sample: a run that turns past -180 degrees (before: written unwrapped, down
+// to -229 here) keeps every true_theta_deg in range and equal to the wrapped truth of its sample.
+TEST(FirmwareInTheLoop, TheTruthInTheLogIsWrappedToPlusMinus180AfterTurningPastIt) {
+    fwsim::WorldConfig cfg;
+    cfg.drive_from_pwm = false;
+    fwsim::FirmwareWorld w(cfg);
+    ASSERT_TRUE(w.run_until_mice_ready());
+    w.robot().set_body_velocity(2.0, -1.0);  // clockwise, 1 rad/s: -229 degrees after 4 s
+    w.run_until_us(w.now_us() + 4 * kSecond);
+    const double end_deg = w.robot().true_pose().theta_rad * 180 / kPi;
+    ASSERT_LT(end_deg, -200.0);
+    const Csv log = parse_csv(w.serial_log_with_truth(), "seq");
+    ASSERT_GT(log.rows.size(), 400u);
+    const int th = log.col("true_theta_deg");
+    for (std::size_t k = 0; k < log.rows.size(); ++k) {
+        const double v = log.rows[k][static_cast<std::size_t>(th)];
+        ASSERT_GT(v, -180.0) << "sample " << k;
+        ASSERT_LE(v, 180.0) << "sample " << k;
+        EXPECT_NEAR(v, wrap_deg(w.truth_at_samples()[k].pose.theta_rad * 180 / kPi), 1e-6) << "sample " << k;  // %.6f
+    }
+    const double last = log.rows.back()[static_cast<std::size_t>(th)];
+    EXPECT_NEAR(last, wrap_deg(w.truth_at_samples()[log.rows.size() - 1].pose.theta_rad * 180 / kPi), 1e-6);
+    EXPECT_GT(last, 100.0);  // -229 + 360 = 131 at the last sample
+    EXPECT_EQ(fwsim::truth_theta_deg(w.robot().true_pose()), wrap_deg(end_deg));
+}
+
+// `drtool fw-sim` on the Table II path turns the robot once round clockwise (ending near -360 degrees): the truth
+// it writes (-o, --trajectory) and prints stays in (-180, 180], as simulate's does (before: -360.08 at the end,
+// 1447 rows below -180, and "theta=359.92" printed).
+TEST(FirmwareInTheLoop, FwSimWritesAndPrintsTruthHeadingsInPlusMinus180) {
+    const std::string dir = ::testing::TempDir();
+    const std::string trace = dir + "fw_wrap_truth.csv", traj = dir + "fw_wrap_traj.csv";
+    const drtest::CommandResult r =
+        drtest::run_command(std::string(DRTOOL_PATH) + " fw-sim -o " + trace + " --trajectory " + traj + " 2>&1");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const Csv t = parse_csv(read_text(trace), "seq");
+    const Csv j = parse_csv(read_text(traj), "t_us");
+    ASSERT_GT(t.rows.size(), 2500u);
+    ASSERT_GT(j.rows.size(), 2500u);
+    const int tc = t.col("true_theta_deg"), jc = j.col("true_theta_deg");
+    // The heading, unwrapped from the trajectory's 10 ms steps (each well under 180 degrees), really went round.
+    double continuous = 0.0, lowest = 0.0;
+    for (std::size_t k = 0; k < j.rows.size(); ++k) {
+        const double v = j.rows[k][static_cast<std::size_t>(jc)];
+        ASSERT_GT(v, -180.0) << "trajectory row " << k;
+        ASSERT_LE(v, 180.0) << "trajectory row " << k;
+        if (k > 0) continuous += wrap_deg(v - j.rows[k - 1][static_cast<std::size_t>(jc)]);
+        lowest = std::min(lowest, continuous);
+    }
+    EXPECT_LT(lowest, -300.0);
+    for (std::size_t k = 0; k < t.rows.size(); ++k) {
+        const double v = t.rows[k][static_cast<std::size_t>(tc)];
+        ASSERT_GT(v, -180.0) << "trace row " << k;
+        ASSERT_LE(v, 180.0) << "trace row " << k;
+    }
+    // The final truth is the wrapped value of the continuous heading, in the files and in what fw-sim prints.
+    const double last_traj = j.rows.back()[static_cast<std::size_t>(jc)], last_trace = t.rows.back()[static_cast<std::size_t>(tc)];
+    EXPECT_NEAR(last_traj, wrap_deg(continuous), 1e-3);  // the trajectory is printed to 6 significant digits
+    EXPECT_NEAR(last_trace, last_traj, 0.01);             // stopped since before the last sample
+    const std::size_t at = r.out.find("true pose: ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    double x = 0, y = 0, printed = 0;
+    ASSERT_EQ(std::sscanf(r.out.c_str() + at, "true pose: x=%lf in, y=%lf in, theta=%lf deg", &x, &y, &printed), 3) << r.out;
+    EXPECT_NEAR(printed, last_traj, 0.006) << r.out;  // %.2f
 }
 
 }  // namespace

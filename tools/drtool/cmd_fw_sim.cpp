@@ -14,6 +14,7 @@
 #include "output_file.hpp"
 #include "subcommand.hpp"
 #include "svg.hpp"
+#include "units.hpp"
 
 extern "C" {
 #include "hal_buttons.h"
@@ -52,7 +53,7 @@ Unplug parse_unplug(const std::string& s) {
     return u;
 }
 
-// The on-board pose of each log line (board_x_q8, board_y_q8, heading), for the plot.
+// The on-board pose of each log line (board_x_q8, board_y_q8, heading in (-180, 180]), for the plot.
 struct BoardPoint {
     double x_in, y_in, theta_deg;
 };
@@ -65,7 +66,8 @@ std::vector<BoardPoint> board_points(const std::string& log, double cpi) {
         if (std::sscanf(line.c_str(), "%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld", &v[0], &v[1], &v[2], &v[3], &v[4],
                         &v[5], &v[6], &v[7], &v[8], &v[9]) != 10)
             continue;
-        pts.push_back({static_cast<double>(v[7]) / 256.0 / cpi, static_cast<double>(v[8]) / 256.0 / cpi, static_cast<double>(static_cast<std::uint32_t>(v[9])) * 360.0 / 4294967296.0});
+        pts.push_back({static_cast<double>(v[7]) / 256.0 / cpi, static_cast<double>(v[8]) / 256.0 / cpi,
+                       bam32_to_deg(static_cast<std::uint32_t>(v[9]))});
     }
     return pts;
 }
@@ -129,10 +131,8 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
                 static_cast<unsigned long long>(st.late_samples), static_cast<unsigned long long>(st.log_lines_dropped),
                 static_cast<double>(st.max_hal_call_ns) / 1000.0, st.max_hal_call_name.c_str());
     std::printf("LCD:  |%s|\n      |%s|\n", lcd.line0.c_str(), lcd.line1.c_str());
-    double th = std::fmod(truth.theta_rad * 180.0 / drsim::kPi, 360.0);
-    if (th < 0) th += 360.0;
-    std::printf("true pose: x=%.3f in, y=%.3f in, theta=%.2f deg; path %.2f in%s\n", truth.x_in, truth.y_in, th,
-                w.robot().distance_in(), w.path_done() ? "" : " (path table not finished)");
+    std::printf("true pose: x=%.3f in, y=%.3f in, theta=%.2f deg; path %.2f in%s\n", truth.x_in, truth.y_in,
+                fwsim::truth_theta_deg(truth), w.robot().distance_in(), w.path_done() ? "" : " (path table not finished)");
     const auto pts = board_points(w.serial_log(), cpi);
     if (!pts.empty()) {
         const double ex = pts.back().x_in - truth.x_in, ey = pts.back().y_in - truth.y_in;
@@ -146,7 +146,7 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
         std::ostringstream t;
         t << "t_us,true_x_in,true_y_in,true_theta_deg,distance_in\n";
         for (const auto& s : w.truth())
-            t << s.t_us << ',' << s.pose.x_in << ',' << s.pose.y_in << ',' << s.pose.theta_rad * 180.0 / drsim::kPi << ','
+            t << s.t_us << ',' << s.pose.x_in << ',' << s.pose.y_in << ',' << fwsim::truth_theta_deg(s.pose) << ','
               << s.distance_in << '\n';
         traj_out->write_and_close(t.str());
     }
@@ -158,7 +158,7 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
         for (const auto& s : w.truth()) {
             tl.x.push_back(s.pose.x_in);
             tl.y.push_back(s.pose.y_in);
-            tl.theta_deg.push_back(s.pose.theta_rad * 180.0 / drsim::kPi);
+            tl.theta_deg.push_back(fwsim::truth_theta_deg(s.pose));
         }
         bl.label = "on-board pose (firmware)";
         bl.color = "#1f77b4";

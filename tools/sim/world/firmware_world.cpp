@@ -9,6 +9,7 @@
 
 #include "hal_host.hpp"
 #include "lcd_model.hpp"
+#include "units.hpp"
 
 extern "C" {
 #include "fw_app.h"
@@ -24,6 +25,8 @@ namespace fwsim {
 std::uint16_t firmware_baseline_counts() { return static_cast<std::uint16_t>(FW_BASELINE_COUNTS); }
 std::uint16_t firmware_cpi() { return static_cast<std::uint16_t>(FW_MOUSE_CPI); }
 std::uint32_t firmware_sample_period_us() { return static_cast<std::uint32_t>(FW_SAMPLE_PERIOD_US); }
+
+double truth_theta_deg(const drsim::Pose2& pose) { return drtool::wrap_deg(pose.theta_rad * 180.0 / drsim::kPi); }
 
 namespace {
 bool g_world_alive = false;
@@ -282,8 +285,7 @@ std::string FirmwareWorld::serial_log_with_truth() const {
         if (sample >= truth_at_samples_.size()) break;  // a line still in the UART ring at the end
         const TruthSample& t = truth_at_samples_[sample];
         char buf[128];
-        std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.6f", t.pose.x_in * cpi, t.pose.y_in * cpi,
-                      t.pose.theta_rad * 180.0 / drsim::kPi);
+        std::snprintf(buf, sizeof buf, ",%.4f,%.4f,%.6f", t.pose.x_in * cpi, t.pose.y_in * cpi, truth_theta_deg(t.pose));
         out << line << buf << '\n';
     }
     return out.str();

@@ -54,6 +54,11 @@ std::uint16_t firmware_baseline_counts();
 std::uint16_t firmware_cpi();
 std::uint32_t firmware_sample_period_us();
 
+// A true heading as fw-sim writes and prints it: degrees in (-180, 180], wrapped as drtool simulate wraps
+// true_theta_deg (docs/tools.md). Pose2::theta_rad stays continuous; a heading error is the wrapped
+// difference (drtool::wrap_deg(a - b)), whichever form a and b are in.
+double truth_theta_deg(const drsim::Pose2& pose);
+
 struct TruthSample {
     std::uint64_t t_us;
     drsim::Pose2 pose;
