@@ -488,4 +488,23 @@ TEST(FirmwareInTheLoop, FwSimWritesAndPrintsTruthHeadingsInPlusMinus180) {
     EXPECT_NEAR(printed, last_traj, 0.006) << r.out;  // %.2f
 }
 
+// fw-sim's final error compares the last log line's board pose with the truth at the sample that pose has
+// stepped (the slip detector delays it 7 samples), not with the truth at the end: stopped at 3 s with the robot
+// at full speed, the difference used to print as "error 0.430 in (4.343% of the path)"; quantization explains
+// hundredths.
+TEST(FirmwareInTheLoop, FwSimFinalErrorComparesTheBoardPoseWithTheTruthOfTheSampleItHasReached) {
+    const drtest::CommandResult r = drtest::run_command(std::string(DRTOOL_PATH) + " fw-sim --duration 3 2>&1");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const std::size_t at = r.out.find("on-board pose: ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    double x = 0, y = 0, theta = 0, err = 0, pct = 0;
+    ASSERT_EQ(std::sscanf(r.out.c_str() + at, "on-board pose: x=%lf in, y=%lf in, theta=%lf deg; error %lf in (%lf%%", &x, &y,
+                          &theta, &err, &pct),
+              5)
+        << r.out;
+    EXPECT_GT(y, 5.0) << r.out;  // it was driving
+    EXPECT_LT(err, 0.02) << r.out;
+    EXPECT_NE(r.out.find("against the truth at sample "), std::string::npos) << r.out;
+}
+
 }  // namespace

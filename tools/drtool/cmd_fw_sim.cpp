@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // drtool fw-sim: the firmware itself (firmware/app) on the simulated robot, in virtual time: prints the
 // LCD as it changes, writes the serial log, the trajectory and its SVG.
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iomanip>
@@ -53,21 +54,28 @@ Unplug parse_unplug(const std::string& s) {
     return u;
 }
 
-// The on-board pose of each log line (board_x_q8, board_y_q8, heading in (-180, 180]), for the plot.
+// The on-board pose of each log line (board_x_q8, board_y_q8, heading in (-180, 180]), for the plot and the
+// final error, with the line's sample number (seq unwrapped, counted from the first line as
+// FirmwareWorld::serial_log_with_truth counts it).
 struct BoardPoint {
     double x_in, y_in, theta_deg;
+    std::uint64_t sample;
 };
 std::vector<BoardPoint> board_points(const std::string& log, double cpi) {
     std::vector<BoardPoint> pts;
     std::istringstream in(log);
+    long long last_seq = -1;
+    std::uint64_t sample = 0;
     for (std::string line; std::getline(in, line);) {
         if (line.empty() || line[0] == '#' || line.rfind("seq,", 0) == 0) continue;
         long long v[10];
         if (std::sscanf(line.c_str(), "%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld,%lld", &v[0], &v[1], &v[2], &v[3], &v[4],
                         &v[5], &v[6], &v[7], &v[8], &v[9]) != 10)
             continue;
+        if (last_seq >= 0) sample += static_cast<std::uint64_t>((v[0] - last_seq + 65536) % 65536);
+        last_seq = v[0];
         pts.push_back({static_cast<double>(v[7]) / 256.0 / cpi, static_cast<double>(v[8]) / 256.0 / cpi,
-                       bam32_to_deg(static_cast<std::uint32_t>(v[9]))});
+                       bam32_to_deg(static_cast<std::uint32_t>(v[9])), sample});
     }
     return pts;
 }
@@ -134,11 +142,21 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
     std::printf("true pose: x=%.3f in, y=%.3f in, theta=%.2f deg; path %.2f in%s\n", truth.x_in, truth.y_in,
                 fwsim::truth_theta_deg(truth), w.robot().distance_in(), w.path_done() ? "" : " (path table not finished)");
     const auto pts = board_points(w.serial_log(), cpi);
-    if (!pts.empty()) {
-        const double ex = pts.back().x_in - truth.x_in, ey = pts.back().y_in - truth.y_in;
-        std::printf("on-board pose: x=%.3f in, y=%.3f in, theta=%.2f deg; error %.3f in (%.3f%% of the path)\n", pts.back().x_in,
-                    pts.back().y_in, pts.back().theta_deg, std::hypot(ex, ey),
-                    w.robot().distance_in() > 0 ? 100.0 * std::hypot(ex, ey) / w.robot().distance_in() : 0.0);
+    // The last line's board pose has stepped the samples up to `lag` before its own (the slip detector's delay
+    // line), so it is compared with the truth at that sample: against the truth at the end, a run stopped while
+    // the robot moves would count the 70 ms it has not stepped yet as error.
+    const std::uint64_t lag = w.board_pose_lag_samples();
+    if (!pts.empty() && !w.truth_at_samples().empty()) {
+        const BoardPoint& b = pts.back();
+        const std::uint64_t k = std::min<std::uint64_t>(b.sample > lag ? b.sample - lag : 0, w.truth_at_samples().size() - 1);
+        const fwsim::TruthSample& t = w.truth_at_samples()[k];
+        const double e = std::hypot(b.x_in - t.pose.x_in, b.y_in - t.pose.y_in);
+        // the heading error as a wrapped difference, from the continuous truth heading
+        const double eh = wrap_deg(b.theta_deg - t.pose.theta_rad * 180.0 / drsim::kPi);
+        std::printf("on-board pose: x=%.3f in, y=%.3f in, theta=%.2f deg; error %.3f in (%.3f%% of the path), heading error "
+                    "%.3f deg, against the truth at sample %llu (the slip detector delays the board pose %llu samples)\n",
+                    b.x_in, b.y_in, b.theta_deg, e, t.distance_in > 0 ? 100.0 * e / t.distance_in : 0.0, eh,
+                    static_cast<unsigned long long>(k), static_cast<unsigned long long>(lag));
     }
     if (log_out) log_out->write_and_close(w.serial_log());
     if (trace_out) trace_out->write_and_close(w.serial_log_with_truth());

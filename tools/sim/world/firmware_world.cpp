@@ -249,6 +249,8 @@ bool FirmwareWorld::run_until_mice_ready(std::uint64_t limit_us) {
     return mice_ready();
 }
 
+std::uint32_t FirmwareWorld::board_pose_lag_samples() const { return (1u << impl_->app.slip_cfg.window_log2) - 1u; }
+
 bool FirmwareWorld::path_running() const { return impl_->app.path.state == static_cast<std::uint8_t>(FW_PATH_RUNNING); }
 
 WorldStats FirmwareWorld::stats() const {

@@ -108,6 +108,9 @@ class FirmwareWorld {
     const std::vector<TruthSample>& truth() const { return truth_; }
     // Truth at each sample the firmware took, indexed by the firmware's sample number (0, 1, ...).
     const std::vector<TruthSample>& truth_at_samples() const { return truth_at_samples_; }
+    // How many samples the on-board pose lags its log line: the slip detector is a delay line, so the pose in
+    // the line of sample k is the one after the step with sample k - lag (2^window_log2 - 1; 7 by default).
+    std::uint32_t board_pose_lag_samples() const;
     std::uint16_t pwm_permille(int channel) const;
     bool path_done() const;   // the path table ran to its end
     bool mice_ready() const;  // both PS/2 ports initialised (the driver's status is OK or COUNTS_LOST)
