@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 // drsim, linked directly: the mouse motion is exact (body-frame integral), the integer counts carry their
-// remainder, slip and lift-off episodes, mounting yaw and cpi per axis, noise, the motor model.
+// remainder, slip and lift-off episodes, mounting yaw and cpi per axis, noise, the motor model. Then drtool
+// simulate's option checks, and the usage errors and help texts that every drtool subcommand shares.
 #include <numeric>
 
 #include "drsim.hpp"
@@ -132,6 +133,99 @@ TEST(Drsim, RejectsNonPhysicalParameters) {
     auto mice = drsim::default_mice(1600, 400);
     mice[1].cpi_y = -1;
     EXPECT_THROW(Robot(RobotParams{}, mice, 1), std::invalid_argument);
+}
+
+class SimulateCli : public TempDirTest {
+  protected:
+    const std::string table_ = std::string(DR_SOURCE_DIR) + "/tools/examples/table2_path.csv";
+};
+
+// docs/tools.md: a value that is not finite, or outside the option's bounds, is a usage error naming the
+// option, before anything runs (no trace is written).
+TEST_F(SimulateCli, NonFiniteOrMeaninglessOptionValuesAreUsageErrors) {
+    const struct {
+        std::string args, option;
+    } cases[] = {
+        {"--left-yaw-deg nan", "--left-yaw-deg"},     {"--left-yaw-deg inf", "--left-yaw-deg"},
+        {"--right-yaw-deg 1e300", "--right-yaw-deg"}, {"--max-speed-in-s 1e308", "--max-speed-in-s"},
+        {"--max-speed-in-s 1001", "--max-speed-in-s"}, {"--sample-hz 1e9", "--sample-hz"},
+        {"--sample-hz 1000001", "--sample-hz"},       {"--sample-hz 1e-300", "--sample-hz"},
+        {"--cpi 1e300", "--cpi"},                     {"--noise-counts 1e300", "--noise-counts"},
+        {"--motor-tau-s 1e300", "--motor-tau-s"},     {"--left-cpi 400,1e300", "--left-cpi"},
+        {"--right-cpi inf", "--right-cpi"},           {"--left-offset-in 1,1e300", "--left-offset-in"},
+        {"--slip left,0,1e300,0.5", "--slip"},        {"--slip left,0,1,1e300", "--slip"},
+        {"--lift right,-inf,1", "--lift"},            {"--track-width-in 1e-300", "--max-speed-in-s 9 with --track-width-in 1e-300"},
+        {"--max-speed-in-s 1000 --track-width-in 1", "--max-speed-in-s 1000 with --track-width-in 1"},
+    };
+    for (const auto& c : cases) {
+        const Result r = run("simulate --path-table " + table_ + " " + c.args + " -o " + path("x.csv"));
+        EXPECT_EQ(r.code, 2) << c.args << "\n" << r.err << r.out;
+        EXPECT_EQ(r.err.rfind("drtool: usage error: " + c.option, 0), 0u) << c.args << "\n" << r.err;
+        EXPECT_FALSE(fs::exists(path("x.csv"))) << c.args;
+    }
+    // At the bounds the trace is finite: the fastest wheels a path table may have, the fastest sample rate.
+    Result r = run("simulate -q --path-table " + table_ + " --max-speed-in-s 1000 -o " + path("fast.csv"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Csv fast = read_csv(path("fast.csv"));
+    ASSERT_FALSE(fast.rows.empty());
+    for (const char* col : {"true_x_counts", "true_y_counts", "true_theta_deg"})
+        EXPECT_TRUE(std::isfinite(fast.num(fast.rows.size() - 1, col))) << col;
+    const std::string seg = write("seg.csv", "duration_s,speed_in_s,turn_rate_deg_s\n0.002,5,90\n");
+    r = run("simulate -q --segments " + seg + " --sample-hz 1000000 -o " + path("mhz.csv"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const Csv mhz = read_csv(path("mhz.csv"));
+    ASSERT_EQ(mhz.rows.size(), 2000u);
+    for (std::size_t k = 1; k < mhz.rows.size(); ++k) ASSERT_GT(mhz.num(k, "t_us"), mhz.num(k - 1, "t_us")) << "row " << k;
+}
+
+// As fw-sim's --seed: a negative seed is refused, not taken as 2^64 - 1.
+TEST_F(SimulateCli, NegativeSeedIsAUsageError) {
+    for (const std::string& args : {"simulate --path-table " + table_ + " --seed -1", std::string("fw-sim --seed -5")}) {
+        const Result r = run(args + " -o " + path("x.csv"));
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+        EXPECT_NE(r.err.find("--seed"), std::string::npos) << args << "\n" << r.err;
+    }
+    EXPECT_EQ(run("simulate -q --path-table " + table_ + " --seed 18446744073709551615 -o " + path("x.csv")).code, 0);
+}
+
+// The summary: "1 sample", and no "-0.000" for a value that rounds to zero.
+TEST_F(SimulateCli, SummaryIsSingularForOneSampleAndHasNoNegativeZero) {
+    // 10 ms straight on, turning 0.001 deg/s: x ends at about -4e-9 in.
+    const std::string seg = write("one.csv", "duration_s,speed_in_s,turn_rate_deg_s\n0.01,5,0.001\n");
+    const Result r = run("simulate --segments " + seg + " -o " + path("x.csv"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find(": 1 sample at 100 Hz"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("x=0.000 "), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("-0.000"), std::string::npos) << r.out;
+}
+
+// Every usage error, CLI11's own included, reads "drtool: usage error: ..." on stderr and exits 2.
+TEST_F(SimulateCli, EveryUsageErrorHasTheDrtoolPrefix) {
+    const std::string seg = write("seg.csv", "duration_s,speed_in_s,turn_rate_deg_s\n1,5,0\n");
+    for (const std::string& args : {std::string("simulate --segments ") + seg + " --bogus", "simulate --segments " + seg + " --cpi 0",
+                                    std::string("simulate"), std::string("fw-sim --seed -5"), std::string("frob"), std::string(""),
+                                    "simulate --segments " + seg + " --path-table " + seg, std::string("eval")}) {
+        const Result r = run(args);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.err;
+        EXPECT_EQ(r.err.rfind("drtool: usage error: ", 0), 0u) << args << "\n" << r.err;
+    }
+}
+
+// The help names an option's value N (or its shape), not CLI11's type tags ("INT:INT", "FLOAT:NUMBER").
+TEST_F(SimulateCli, HelpShowsReadableValueNames) {
+    const Result plot = run("plot --help");
+    ASSERT_EQ(plot.code, 0) << plot.err;
+    EXPECT_NE(plot.out.find("--baseline-counts N "), std::string::npos) << plot.out;
+    EXPECT_NE(plot.out.find("--cpi N "), std::string::npos) << plot.out;
+    const Result sim = run("simulate --help");
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    EXPECT_NE(sim.out.find("--left-cpi X[,Y] "), std::string::npos) << sim.out;
+    for (const char* sub : {"simulate", "replay", "eval", "plot", "stats", "export", "fw-sim", "calibrate", "ps2-decode"}) {
+        const Result h = run(std::string(sub) + " --help");
+        ASSERT_EQ(h.code, 0) << sub << "\n" << h.err;
+        for (const char* tag : {"INT", "UINT", "FLOAT", ":NUMBER"})
+            EXPECT_EQ(h.out.find(tag), std::string::npos) << sub << ": " << tag << "\n" << h.out;
+    }
 }
 
 }  // namespace

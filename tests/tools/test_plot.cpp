@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: MIT
 // drtool plot: the Table II SVG parses as XML, has the parts a reader needs (grid, axis labels with units,
 // trajectories, start and end markers, heading ticks, legend) with equal axis scales, and renders with
-// rsvg-convert; the error-against-distance plot too.
+// rsvg-convert; the error-against-distance plot too. plot's and eval's option checks, and eval's wording.
 #include <fstream>
 #include <regex>
 #include <sstream>
@@ -169,6 +169,71 @@ TEST_F(Plot, ErrorPlotNeedsGroundTruth) {
     const Result r = run("plot " + t + " --kind error -o " + path("x.svg"));
     EXPECT_EQ(r.code, 1);
     EXPECT_NE(r.err.find("no ground truth"), std::string::npos) << r.err;
+}
+
+// CLI11 would take -1 as 2^64 - 1 ("every 18446744073709551615 samples").
+TEST_F(Plot, HeadingEveryMustNotBeNegative) {
+    const std::string seg = std::string(DR_SOURCE_DIR) + "/tools/examples/segments_figure8.csv";
+    ASSERT_EQ(run("simulate -q --segments " + seg + " -o " + path("t.csv")).code, 0);
+    const Result bad = run("plot " + path("t.csv") + " --heading-every -1 -o " + path("bad.svg"));
+    EXPECT_EQ(bad.code, 2) << bad.err;
+    EXPECT_EQ(bad.err.rfind("drtool: usage error: --heading-every", 0), 0u) << bad.err;
+    EXPECT_FALSE(fs::exists(path("bad.svg")));
+    const Result none = run("plot " + path("t.csv") + " --heading-every 0 -o " + path("none.svg"));  // 0 = no ticks
+    ASSERT_EQ(none.code, 0) << none.err;
+    EXPECT_EQ(slurp(path("none.svg")).find("heading-ticks"), std::string::npos);
+}
+
+// A replay CSV has no counts to replay through the float64 equations: --reference is a usage error in plot as
+// in eval (it used to draw no reference, silently).
+TEST_F(Plot, ReferenceOfAReplayCsvIsAUsageErrorAsInEval) {
+    const std::string seg = std::string(DR_SOURCE_DIR) + "/tools/examples/segments_figure8.csv";
+    ASSERT_EQ(run("simulate -q --segments " + seg + " -o " + path("t.csv")).code, 0);
+    ASSERT_EQ(run("replay " + path("t.csv") + " -q -o " + path("r.csv")).code, 0);
+    const std::string message = "drtool: usage error: --reference needs a trace (it replays the counts through the float64 equations); " +
+                                path("r.csv") + " is a replay CSV\n";
+    const Result p = run("plot " + path("t.csv") + " " + path("r.csv") + " --reference -o " + path("p.svg"));
+    EXPECT_EQ(p.code, 2) << p.err;
+    EXPECT_EQ(p.err, message);
+    EXPECT_FALSE(fs::exists(path("p.svg")));
+    const Result e = run("eval " + path("r.csv") + " --reference");
+    EXPECT_EQ(e.code, 2) << e.err;
+    EXPECT_EQ(e.err, message);
+    // and eval does not evaluate REPLAY_CSV when it is asked for the float64 equations of INPUT
+    const Result both = run("eval " + path("t.csv") + " " + path("r.csv") + " --reference");
+    EXPECT_EQ(both.code, 2) << both.err << both.out;
+}
+
+// eval's summary: the estimate's name without nested parentheses, "1 sample", and no "-0.0000".
+TEST_F(Plot, EvalWordingIsPlain) {
+    const std::string seg = std::string(DR_SOURCE_DIR) + "/tools/examples/segments_figure8.csv";
+    ASSERT_EQ(run("simulate -q --segments " + seg + " -o " + path("t.csv")).code, 0);
+    const Result t = run("eval " + path("t.csv"));
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_EQ(t.out.find("(replayed (fixed-point core))"), std::string::npos) << t.out;
+    EXPECT_EQ(t.out.rfind("eval: " + path("t.csv") + ", replayed (fixed-point core), against the ground truth of ", 0), 0u) << t.out;
+    // One row whose pose is a hair below zero: x, theta and the heading error round to 0.
+    const std::string one = write("one.csv", "x_counts,y_counts,theta_deg,true_x_counts,true_y_counts,true_theta_deg\n"
+                                             "-0.00001,10,-0.000001,0,10,0\n");
+    const Result r = run("eval " + one);
+    ASSERT_EQ(r.code, 0) << r.err;
+    EXPECT_NE(r.out.find(", 1 sample\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("final pose      x=0.0000 y=10.0000 counts theta=0.0000 deg"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("heading error final 0.00000 deg"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("-0.0"), std::string::npos) << r.out;
+}
+
+// --cpi overrides are bounded as simulate's cpi is: a cpi of 1e-300 would turn counts into infinite inches.
+TEST_F(Plot, CpiOverridesAreBounded) {
+    const std::string seg = std::string(DR_SOURCE_DIR) + "/tools/examples/segments_figure8.csv";
+    ASSERT_EQ(run("simulate -q --segments " + seg + " -o " + path("t.csv")).code, 0);
+    for (const std::string cmd : {"plot", "eval", "export"}) {
+        for (const std::string v : {"1e-300", "1e300", "nan"}) {
+            const Result r = run(cmd + " " + path("t.csv") + " --cpi " + v + " -o " + path("o.txt"));
+            EXPECT_EQ(r.code, 2) << cmd << " --cpi " << v << "\n" << r.err;
+            EXPECT_EQ(r.err.rfind("drtool: usage error: --cpi: must be a number in 1..100000, not '" + v + "'", 0), 0u) << r.err;
+        }
+    }
 }
 
 }  // namespace

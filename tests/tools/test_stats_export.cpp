@@ -138,5 +138,41 @@ TEST_F(Export, CsvOfTheTruthAndUnits) {
     EXPECT_NE(bad.err.find("--cpi"), std::string::npos) << bad.err;
 }
 
+// "1 trial", and a zero that prints without a sign ("min -0" was printed for a trial at -0).
+TEST_F(Stats, OneTrialIsSingularAndZeroHasNoSign) {
+    const Result t = run("stats " + write("one.csv", "counts\n5\n") + " --cpi 1");
+    ASSERT_EQ(t.code, 0) << t.err;
+    EXPECT_NE(t.out.find("stats (Table I layout): 1 trial from "), std::string::npos) << t.out;
+    EXPECT_NE(t.out.find("at 1 count per inch"), std::string::npos) << t.out;
+    const Result z = run("stats " + write("z.csv", "x_in,y_in\n-0,0\n") + " --target 0,-0");
+    ASSERT_EQ(z.code, 0) << z.err;
+    EXPECT_NE(z.out.find("1 trial from"), std::string::npos) << z.out;
+    EXPECT_NE(z.out.find("x          mean 0 in, sample variance n/a (one trial) (min 0, max 0)"), std::string::npos) << z.out;
+    EXPECT_NE(z.out.find("target (0, 0) in: error of the mean (+0, +0) in"), std::string::npos) << z.out;
+    EXPECT_EQ(z.out.find("-0"), std::string::npos) << z.out;
+}
+
+TEST_F(Stats, TargetIsAFiniteNumberInRange) {
+    const std::string f = write("t3.csv", "x_in,y_in\n1,2\n");
+    for (const std::string v : {"1e300,0", "0,inf", "1,nan"}) {
+        const Result r = run("stats " + f + " --target " + v);
+        EXPECT_EQ(r.code, 2) << v << "\n" << r.err;
+        EXPECT_EQ(r.err.rfind("drtool: usage error: --target: must be X,Y or D, each a number in -1000000..1000000", 0), 0u) << r.err;
+    }
+}
+
+// Timestamps k / sample_hz: finite and, at up to 1 MHz, distinct in the TUM file's microseconds.
+TEST_F(Export, SampleHzIsBounded) {
+    const std::string seg = std::string(DR_SOURCE_DIR) + "/tools/examples/segments_figure8.csv";
+    ASSERT_EQ(run("simulate -q --segments " + seg + " -o " + path("t.csv")).code, 0);
+    for (const std::string v : {"1e-300", "2e6", "inf"}) {
+        const Result r = run("export " + path("t.csv") + " --sample-hz " + v + " -o " + path("t.tum"));
+        EXPECT_EQ(r.code, 2) << v << "\n" << r.err;
+        EXPECT_EQ(r.err.rfind("drtool: usage error: --sample-hz: must be a number in 0.001..1000000, not '" + v + "'", 0), 0u) << r.err;
+        EXPECT_FALSE(fs::exists(path("t.tum")));
+    }
+    EXPECT_EQ(run("export " + path("t.csv") + " --sample-hz 1000000 -o " + path("t.tum")).code, 0);
+}
+
 }  // namespace
 }  // namespace tooltest

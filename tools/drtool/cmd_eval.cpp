@@ -30,6 +30,8 @@ struct EvalOptions {
 ExitCode run_eval(const EvalOptions& o) {
     if (o.input == "-" && o.replay_csv == "-")
         throw UsageError("standard input ('-') can be read once: give it as INPUT or as REPLAY_CSV, not both");
+    if (o.reference && !o.replay_csv.empty())
+        throw UsageError("--reference evaluates INPUT replayed through the float64 equations: give it without REPLAY_CSV");
     OutputFile out(o.output, "-o");  // before the inputs are read: an unwritable output stops eval at once
     drreport::LoadOptions lo;
     lo.reference = o.reference;
@@ -45,14 +47,16 @@ ExitCode run_eval(const EvalOptions& o) {
                                     "trace from drtool simulate or its replay CSV");
     drreport::Series est = o.reference ? (run.reference ? *run.reference : run.estimate) : run.estimate;
     if (o.reference && !run.reference)
-        throw UsageError("--reference needs a trace (it replays the counts through the float64 equations)");
-    std::string est_name = run.name + " (" + est.label + ")";
+        throw UsageError("--reference needs a trace (it replays the counts through the float64 equations); " + run.name +
+                         " is a replay CSV");
+    // "wl.csv, replayed (fixed-point core)": the label may have its own parentheses
+    std::string est_name = run.name + ", " + est.label;
     if (!o.replay_csv.empty()) {
         drreport::LoadOptions lo2 = lo;
         lo2.reference = false;
         drreport::Run second = drreport::load_run(o.replay_csv, lo2);
         est = second.estimate;
-        est_name = second.name + " (" + est.label + ")";
+        est_name = second.name + ", " + est.label;
         if (!run.cpi && second.cpi) run.cpi = second.cpi;
     }
     const drreport::EvalResult r = drreport::evaluate(est, *run.truth, o.replay_csv.empty() ? run.name : o.replay_csv);
@@ -91,7 +95,7 @@ ExitCode run_eval(const EvalOptions& o) {
     } else if (o.format == "text") {
         char b[2048];
         std::snprintf(b, sizeof b,
-                      "eval: %s against the ground truth of %s, %llu samples\n"
+                      "eval: %s, against the ground truth of %s, %s\n"
                       "  final pose      x=%.4f y=%.4f %s theta=%.4f deg\n"
                       "  true final pose x=%.4f y=%.4f %s theta=%.4f deg\n"
                       "  distance travelled %.4f %s\n"
@@ -99,13 +103,16 @@ ExitCode run_eval(const EvalOptions& o) {
                       "  max position error   %.4f %s (sample %llu)\n"
                       "  RMS position error (ATE) %.4f %s\n"
                       "  heading error final %.5f deg, max %.5f deg, RMS %.5f deg\n",
-                      est_name.c_str(), run.name.c_str(), r.samples, r.final_x_counts * k, r.final_y_counts * k, u,
-                      r.final_theta_deg, r.true_x_counts * k, r.true_y_counts * k, u, r.true_theta_deg, r.distance_counts * k,
-                      u, r.final_error_counts * k, u, r.max_error_counts * k, u, r.max_error_sample, r.rms_error_counts * k, u,
-                      r.final_heading_error_deg, r.max_heading_error_deg, r.rms_heading_error_deg);
+                      est_name.c_str(), run.name.c_str(), count_text(r.samples, "sample", "samples").c_str(),
+                      unsigned_zero(r.final_x_counts * k, 4), unsigned_zero(r.final_y_counts * k, 4), u, unsigned_zero(r.final_theta_deg, 4),
+                      unsigned_zero(r.true_x_counts * k, 4), unsigned_zero(r.true_y_counts * k, 4), u, unsigned_zero(r.true_theta_deg, 4),
+                      unsigned_zero(r.distance_counts * k, 4), u, unsigned_zero(r.final_error_counts * k, 4), u,
+                      unsigned_zero(r.max_error_counts * k, 4), u, r.max_error_sample, unsigned_zero(r.rms_error_counts * k, 4), u,
+                      unsigned_zero(r.final_heading_error_deg, 5), unsigned_zero(r.max_heading_error_deg, 5),
+                      unsigned_zero(r.rms_heading_error_deg, 5));
         text = b;
         if (std::isfinite(r.drift_pct)) {
-            std::snprintf(b, sizeof b, "  drift %.4f %% of distance travelled\n", r.drift_pct);
+            std::snprintf(b, sizeof b, "  drift %.4f %% of distance travelled\n", unsigned_zero(r.drift_pct, 4));
             text += b;
         } else {
             text += "  drift n/a (no distance travelled)\n";
@@ -131,7 +138,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_flag("--reference", o->reference, "Evaluate the float64 Equations 1-18 instead of the fixed-point core");
     sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts (overrides the metadata)")
         ->check(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata)")->check(checks::positive());
+    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
     run = [o] { return run_eval(*o); };
 }
 

@@ -95,10 +95,11 @@ void setup(CLI::App& sub, Runner& run) {
         ->capture_default_str();
     sub.add_option("--units", o->units, "csv: lengths in counts, in or mm (default in when the cpi is known)")
         ->check(CLI::IsMember({"counts", "in", "mm"}));
-    sub.add_option("--sample-hz", o->sample_hz, "Sample rate for the timestamps (overrides t_us and the metadata)")->check(checks::positive());
+    sub.add_option("--sample-hz", o->sample_hz, "Sample rate for the timestamps (overrides t_us and the metadata; 0.001..1000000)")
+        ->check(checks::sample_hz());
     sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts (overrides the metadata)")
         ->check(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata)")->check(checks::positive());
+    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
     run = [o] { return run_export(*o); };
 }
 

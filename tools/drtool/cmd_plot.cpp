@@ -50,7 +50,12 @@ ExitCode run_plot(const PlotOptions& o) {
     lo.progress = [](unsigned long long n, void* ctx) { static_cast<Progress*>(ctx)->update(n); };
     lo.progress_ctx = &progress;
     std::vector<drreport::Run> runs;
-    for (const auto& in : o.inputs) runs.push_back(drreport::load_run(in, lo));
+    for (const auto& in : o.inputs) {
+        runs.push_back(drreport::load_run(in, lo));
+        if (o.reference && !runs.back().reference)  // as eval's --reference
+            throw UsageError("--reference needs a trace (it replays the counts through the float64 equations); " + runs.back().name +
+                             " is a replay CSV");
+    }
     progress.finish();
     bool all_cpi = true;
     for (const auto& r : runs) all_cpi = all_cpi && r.cpi.has_value();
@@ -137,10 +142,11 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--title", o->title, "Plot title");
     sub.add_flag("--reference", o->reference, "Also draw the float64 Equations 1-18 (traces only)");
     sub.add_flag("--no-truth", o->no_truth, "Do not draw the ground truth");
-    sub.add_option("--heading-every", o->heading_every, "A heading tick every N samples (default: about 40 per run; 0 = none)");
+    sub.add_option("--heading-every", o->heading_every, "A heading tick every N samples (default: about 40 per run; 0 = none)")
+        ->check(checks::unsigned_integer());
     sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts (overrides the metadata)")
         ->check(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata)")->check(checks::positive());
+    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
     run = [o] { return run_plot(*o); };
 }
 

@@ -7,6 +7,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "dead_reckoning.h"
@@ -39,31 +40,38 @@ struct SimulateOptions {
     bool quiet = false;
 };
 
-std::vector<double> parse_list(const std::string& text, const std::string& option, std::size_t min_n, std::size_t max_n) {
-    std::vector<std::string_view> f;
-    split_csv(text, f);
-    std::vector<double> v;
-    for (auto s : f) {
-        double d = 0.0;
-        if (!parse_double(s, d)) throw UsageError(option + " " + text + ": '" + std::string(s) + "' is not a number");
-        v.push_back(d);
-    }
-    if (v.size() < min_n || v.size() > max_n)
-        throw UsageError(option + " " + text + ": expected " + std::to_string(min_n) +
-                         (max_n != min_n ? ".." + std::to_string(max_n) : std::string()) + " comma-separated numbers");
-    return v;
+// Limits of the options that shape the mice and episodes (docs/tools.md): beyond any real mounting, and small
+// enough that every count and time stays finite.
+constexpr double kMaxYawDeg = 360.0;         // |mounting yaw|
+constexpr double kMaxOffsetIn = 1000.0;      // |true position - nominal| per axis
+constexpr double kMaxNoiseCounts = 100.0;    // standard deviation per sample per axis (as fw-sim's)
+constexpr double kMaxEpisodeS = 2.0 * drsim::kMaxRunS;  // the longest a run can be: motion plus --tail-s
+constexpr double kMaxSlipFactor = 10.0;
+
+// MOUSE,T0_S,T1_S[,FACTOR]: a slip (with FACTOR) or lift-off episode; checked as the other options are.
+CLI::Validator episode(bool lift) {
+    const std::string shape = lift ? "left|right,T0_S,T1_S" : "left|right,T0_S,T1_S,FACTOR";
+    const std::string what = shape + " with times in 0.." + number_text(kMaxEpisodeS) + " s, T1_S after T0_S" +
+                             (lift ? std::string() : ", FACTOR in 0.." + number_text(kMaxSlipFactor));
+    return CLI::Validator(
+        [lift, shape, what](std::string& text) -> std::string {
+            const std::string bad = "must be " + what + ", not '" + text + "'";
+            const auto comma = text.find(',');
+            const std::string who = text.substr(0, comma);
+            if (comma == std::string::npos || (who != "left" && who != "right")) return bad;
+            std::string rest = text.substr(comma + 1);
+            if (!checks::number_list(lift ? 2 : 3, lift ? 2 : 3, 0.0, kMaxEpisodeS, shape)(rest).empty()) return bad;
+            const auto v = checks::split_numbers(rest);
+            if (!(v[1] > v[0]) || (!lift && v[2] > kMaxSlipFactor)) return bad;
+            return std::string();
+        },
+        "");
 }
 
-void add_episode(std::vector<drsim::MouseParams>& mice, const std::string& text, const std::string& option, bool lift) {
+void add_episode(std::vector<drsim::MouseParams>& mice, const std::string& text, bool lift) {
     const auto comma = text.find(',');
-    const std::string who = text.substr(0, comma);
-    if (comma == std::string::npos || (who != "left" && who != "right"))
-        throw UsageError(option + " " + text + ": expected " + (lift ? "left|right,T0_S,T1_S" : "left|right,T0_S,T1_S,FACTOR"));
-    const auto v = parse_list(text.substr(comma + 1), option, lift ? 2 : 3, lift ? 2 : 3);
-    if (!(v[1] > v[0])) throw UsageError(option + " " + text + ": the end time must be after the start time");
-    const double factor = lift ? 0.0 : v[2];
-    if (factor < 0.0) throw UsageError(option + " " + text + ": the factor must be >= 0");
-    mice[who == "left" ? 0 : 1].episodes.push_back({v[0], v[1], factor});
+    const auto v = checks::split_numbers(text.substr(comma + 1));
+    mice[text.substr(0, comma) == "left" ? 0 : 1].episodes.push_back({v[0], v[1], lift ? 0.0 : v[2]});
 }
 
 void progress_cb(unsigned long long n, void* ctx) { static_cast<Progress*>(ctx)->update(n); }
@@ -71,6 +79,14 @@ void progress_cb(unsigned long long n, void* ctx) { static_cast<Progress*>(ctx)-
 ExitCode run_simulate(const SimulateOptions& o) {
     const int given = !o.path_table.empty() + !o.segments.empty() + !o.waypoints.empty();
     if (given != 1) throw UsageError("give exactly one of --path-table, --segments, --waypoints");
+    // A path table turns the robot at up to max speed / track width (one wheel at 100 %, the other stopped):
+    // within the turn rate a segment list may have.
+    const double max_turn_deg_s = o.max_speed_in_s / o.robot.track_width_in * 180.0 / drsim::kPi;
+    if (!o.path_table.empty() && !(max_turn_deg_s <= drsim::kMaxTurnRateDegS)) {
+        throw UsageError("--max-speed-in-s " + number_text(o.max_speed_in_s) + " with --track-width-in " +
+                         number_text(o.robot.track_width_in) + " turns the robot at up to " + number_text(max_turn_deg_s) +
+                         " deg/s with a path table; the limit is " + number_text(drsim::kMaxTurnRateDegS) + " deg/s");
+    }
 
     drsim::RobotParams rp = o.robot;
     for (drsim::MotorParams* m : {&rp.left, &rp.right}) {
@@ -81,17 +97,14 @@ ExitCode run_simulate(const SimulateOptions& o) {
     auto mice = drsim::default_mice(o.baseline_counts, o.cpi);
     const std::string* cpis[2] = {&o.left_cpi, &o.right_cpi};
     const std::string* offs[2] = {&o.left_offset, &o.right_offset};
-    const char* names[2] = {"left", "right"};
-    for (int i = 0; i < 2; ++i) {
+    for (int i = 0; i < 2; ++i) {  // the lists were checked by the options' number_list()
         if (!cpis[i]->empty()) {
-            const auto v = parse_list(*cpis[i], std::string("--") + names[i] + "-cpi", 1, 2);
+            const auto v = checks::split_numbers(*cpis[i]);
             mice[static_cast<std::size_t>(i)].cpi_x = v[0];
             mice[static_cast<std::size_t>(i)].cpi_y = v.size() > 1 ? v[1] : v[0];
-            if (!(v[0] > 0.0) || !(mice[static_cast<std::size_t>(i)].cpi_y > 0.0))
-                throw UsageError(std::string("--") + names[i] + "-cpi must be > 0");
         }
         if (!offs[i]->empty()) {
-            const auto v = parse_list(*offs[i], std::string("--") + names[i] + "-offset-in", 2, 2);
+            const auto v = checks::split_numbers(*offs[i]);
             mice[static_cast<std::size_t>(i)].x_in += v[0];
             mice[static_cast<std::size_t>(i)].y_in += v[1];
         }
@@ -99,8 +112,8 @@ ExitCode run_simulate(const SimulateOptions& o) {
     }
     mice[0].yaw_deg = o.left_yaw_deg;
     mice[1].yaw_deg = o.right_yaw_deg;
-    for (const auto& s : o.slips) add_episode(mice, s, "--slip", false);
-    for (const auto& s : o.lifts) add_episode(mice, s, "--lift", true);
+    for (const auto& s : o.slips) add_episode(mice, s, false);
+    for (const auto& s : o.lifts) add_episode(mice, s, true);
 
     // Opened before the motion is read and run: an output that cannot be written stops the run before it starts.
     OutputFile out(o.output, "-o");
@@ -146,11 +159,12 @@ ExitCode run_simulate(const SimulateOptions& o) {
     if (!o.quiet) {
         std::FILE* msg = to_stdout ? stderr : stdout;
         std::fprintf(msg,
-                     "simulate (%s): %llu samples at %g Hz; true final pose x=%.3f y=%.3f in, theta=%.4f deg (unwrapped); "
+                     "simulate (%s): %s at %g Hz; true final pose x=%.3f y=%.3f in, theta=%.4f deg (unwrapped); "
                      "distance %.3f in%s\n",
-                     what.c_str(), s.samples, o.sample_hz, s.final_pose.x_in, s.final_pose.y_in,
-                     s.final_pose.theta_rad * 180.0 / drsim::kPi, s.distance_in,
-                     s.clamped_samples ? (", " + std::to_string(s.clamped_samples) + " counts beyond int16 carried").c_str() : "");
+                     what.c_str(), count_text(s.samples, "sample", "samples").c_str(), o.sample_hz, unsigned_zero(s.final_pose.x_in, 3),
+                     unsigned_zero(s.final_pose.y_in, 3), unsigned_zero(s.final_pose.theta_rad * 180.0 / drsim::kPi, 4),
+                     unsigned_zero(s.distance_in, 3),
+                     s.clamped_samples ? (", " + count_text(s.clamped_samples, "count", "counts") + " beyond int16 carried").c_str() : "");
     }
     return ExitCode::kOk;
 }
@@ -166,32 +180,44 @@ void setup(CLI::App& sub, Runner& run) {
     (void)sg;
     (void)wp;
     sub.add_option("-o,--output", o->output, "Trace file to write, or - for stdout (default)");
-    sub.add_option("--sample-hz", o->sample_hz, "Mouse sample rate, Hz")->check(checks::positive())->capture_default_str();
-    sub.add_option("--cpi", o->cpi, "Nominal counts per inch (metadata; the true pose is written in these counts)")
-        ->check(checks::positive())->capture_default_str();
+    sub.add_option("--sample-hz", o->sample_hz, "Mouse sample rate, Hz (0.001..1000000)")->check(checks::sample_hz())->capture_default_str();
+    sub.add_option("--cpi", o->cpi, "Nominal counts per inch (metadata; the true pose is written in these counts; 1..100000)")
+        ->check(checks::cpi())->capture_default_str();
     sub.add_option("--baseline-counts", o->baseline_counts, "Nominal distance D between the mice, counts (metadata; mice at -+D/2)")
         ->check(checks::baseline_counts())->capture_default_str();
     sub.add_option("--tail-s", o->tail_s, "Keep sampling this long after the motion ends, s")->check(checks::range(0.0, drsim::kMaxRunS))->capture_default_str();
     sub.add_option("--track-width-in", o->robot.track_width_in, "Distance between the wheels, in")->check(checks::positive())->capture_default_str();
-    sub.add_option("--max-speed-in-s", o->max_speed_in_s, "Wheel speed at 100 % duty, in/s")->check(checks::positive())->capture_default_str();
+    sub.add_option("--max-speed-in-s", o->max_speed_in_s, "Wheel speed at 100 % duty, in/s (up to 1000)")->check(checks::positive_upto(drsim::kMaxSpeedInS))->capture_default_str();
     sub.add_option("--dead-band-pct", o->dead_band_pct, "Duty at or below which a motor does not turn, %")->check(checks::range(0.0, 99.9))->capture_default_str();
-    sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (0 = none)")->check(checks::non_negative())->capture_default_str();
+    sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (0 = none)")->check(checks::range(0.0, drsim::kMaxRunS))->capture_default_str();
     sub.add_option("--substep-us", o->robot.substep_us, "True-pose integration step, us")->check(checks::integer(1, 1000000))->capture_default_str();
     sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")
         ->check(checks::positive_upto(drsim::kMaxSpeedInS));
     sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")
         ->check(checks::positive_upto(drsim::kMaxTurnRateDegS));
-    sub.add_option("--left-cpi", o->left_cpi, "Left mouse's true counts per inch, X or X,Y (default --cpi)");
-    sub.add_option("--right-cpi", o->right_cpi, "Right mouse's true counts per inch, X or X,Y (default --cpi)");
-    sub.add_option("--left-yaw-deg", o->left_yaw_deg, "Left mouse's mounting yaw, deg counter-clockwise");
-    sub.add_option("--right-yaw-deg", o->right_yaw_deg, "Right mouse's mounting yaw, deg counter-clockwise");
-    sub.add_option("--left-offset-in", o->left_offset, "Left mouse's true position minus its nominal (-D/2, 0): X,Y in");
-    sub.add_option("--right-offset-in", o->right_offset, "Right mouse's true position minus its nominal (+D/2, 0): X,Y in");
-    sub.add_option("--noise-counts", o->noise_counts, "White noise on each sample's counts, standard deviation per axis")
-        ->check(checks::non_negative());
-    sub.add_option("--seed", o->seed, "Noise seed")->capture_default_str();
-    sub.add_option("--slip", o->slips, "Slip episode MOUSE,T0_S,T1_S,FACTOR: the mouse reads FACTOR x its motion (repeatable)");
-    sub.add_option("--lift", o->lifts, "Lift-off episode MOUSE,T0_S,T1_S: the mouse reads nothing (repeatable)");
+    for (auto [name, value, side] : {std::tuple{"--left-cpi", &o->left_cpi, "Left"}, std::tuple{"--right-cpi", &o->right_cpi, "Right"}})
+        sub.add_option(name, *value, std::string(side) + " mouse's true counts per inch, X or X,Y (default --cpi; 1..100000)")
+            ->check(checks::number_list(1, 2, checks::kMinCpi, checks::kMaxCpi, "X or X,Y"))
+            ->type_name("X[,Y]");
+    sub.add_option("--left-yaw-deg", o->left_yaw_deg, "Left mouse's mounting yaw, deg counter-clockwise (-360..360)")
+        ->check(checks::range(-kMaxYawDeg, kMaxYawDeg));
+    sub.add_option("--right-yaw-deg", o->right_yaw_deg, "Right mouse's mounting yaw, deg counter-clockwise (-360..360)")
+        ->check(checks::range(-kMaxYawDeg, kMaxYawDeg));
+    sub.add_option("--left-offset-in", o->left_offset, "Left mouse's true position minus its nominal (-D/2, 0): X,Y in (each -1000..1000)")
+        ->check(checks::number_list(2, 2, -kMaxOffsetIn, kMaxOffsetIn, "X,Y"))
+        ->type_name("X,Y");
+    sub.add_option("--right-offset-in", o->right_offset, "Right mouse's true position minus its nominal (+D/2, 0): X,Y in (each -1000..1000)")
+        ->check(checks::number_list(2, 2, -kMaxOffsetIn, kMaxOffsetIn, "X,Y"))
+        ->type_name("X,Y");
+    sub.add_option("--noise-counts", o->noise_counts, "White noise on each sample's counts, standard deviation per axis (0..100)")
+        ->check(checks::range(0.0, kMaxNoiseCounts));
+    sub.add_option("--seed", o->seed, "Noise seed (an integer >= 0)")->check(checks::unsigned_integer())->capture_default_str();
+    sub.add_option("--slip", o->slips, "Slip episode MOUSE,T0_S,T1_S,FACTOR: the mouse reads FACTOR x its motion (FACTOR 0..10; repeatable)")
+        ->check(episode(false))
+        ->type_name("MOUSE,T0_S,T1_S,FACTOR");
+    sub.add_option("--lift", o->lifts, "Lift-off episode MOUSE,T0_S,T1_S: the mouse reads nothing (repeatable)")
+        ->check(episode(true))
+        ->type_name("MOUSE,T0_S,T1_S");
     sub.add_flag("-q,--quiet", o->quiet, "Do not print the summary line");
     run = [o] { return run_simulate(*o); };
 }

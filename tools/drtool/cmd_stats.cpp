@@ -27,17 +27,8 @@ struct StatsOptions {
     std::string target;
 };
 
-std::vector<double> parse_target(const std::string& text) {
-    std::vector<std::string_view> f;
-    split_csv(text, f);
-    std::vector<double> v;
-    for (auto s : f) {
-        double d = 0.0;
-        if (!parse_double(s, d)) throw UsageError("--target " + text + ": '" + std::string(s) + "' is not a number");
-        v.push_back(d);
-    }
-    return v;
-}
+// |--target| per axis, inches: far beyond any table of trials.
+constexpr double kMaxTargetIn = 1e6;
 
 void put_summary(drreport::JsonObject& j, const std::string& p, const drreport::Summary& s) {
     j.num(p + "_mean", s.mean).num(p + "_variance", s.variance).num(p + "_std", s.stddev).num(p + "_min", s.min).num(p + "_max", s.max);
@@ -46,12 +37,12 @@ void put_summary(drreport::JsonObject& j, const std::string& p, const drreport::
 std::string line(const char* name, const drreport::Summary& s, const char* unit) {
     char b[256];
     if (s.n < 2) {  // one trial: no sample variance (JSON: null)
-        std::snprintf(b, sizeof b, "  %-10s mean %.6g %s, sample variance n/a (one trial) (min %.6g, max %.6g)\n", name, s.mean,
-                      unit, s.min, s.max);
+        std::snprintf(b, sizeof b, "  %-10s mean %.6g %s, sample variance n/a (one trial) (min %.6g, max %.6g)\n", name,
+                      unsigned_zero(s.mean), unit, unsigned_zero(s.min), unsigned_zero(s.max));
         return b;
     }
-    std::snprintf(b, sizeof b, "  %-10s mean %.6g %s, sample variance %.6g %s^2, std %.6g %s (min %.6g, max %.6g)\n", name, s.mean,
-                  unit, s.variance, unit, s.stddev, unit, s.min, s.max);
+    std::snprintf(b, sizeof b, "  %-10s mean %.6g %s, sample variance %.6g %s^2, std %.6g %s (min %.6g, max %.6g)\n", name,
+                  unsigned_zero(s.mean), unit, s.variance, unit, s.stddev, unit, unsigned_zero(s.min), unsigned_zero(s.max));
     return b;
 }
 
@@ -65,7 +56,7 @@ ExitCode run_stats(const StatsOptions& o) {
         throw InputError(drtool::where(t.name, t.header_line,
                                        "a trial list has either a 'counts' column (Table I) or 'x_in,y_in' columns (Table III)",
                                        drreport::CsvTable::join(t.columns)));
-    const std::vector<double> target = o.target.empty() ? std::vector<double>{} : parse_target(o.target);
+    const std::vector<double> target = o.target.empty() ? std::vector<double>{} : checks::split_numbers(o.target);
     if (!target.empty() && target.size() != (table1 ? 1u : 2u))
         throw UsageError(table1 ? "--target for a counts column is one distance in inches" : "--target for x_in,y_in is X,Y in inches");
 
@@ -77,13 +68,13 @@ ExitCode run_stats(const StatsOptions& o) {
         std::vector<double> v;
         for (const auto& r : t.rows) v.push_back(t.number(r, c_counts));
         const drreport::Summary sc = drreport::summarize(v);
-        std::snprintf(b, sizeof b, "stats (Table I layout): %zu trials from %s\n", sc.n, t.name.c_str());
+        std::snprintf(b, sizeof b, "stats (Table I layout): %s from %s\n", count_text(sc.n, "trial", "trials").c_str(), t.name.c_str());
         text += b;
         text += line("counts", sc, "counts");
         put_summary(j, "counts", sc);
         if (o.cpi) {
             const drreport::Summary si = drreport::scaled(sc, 1.0 / *o.cpi);
-            std::snprintf(b, sizeof b, "  at %g counts per inch:\n", *o.cpi);
+            std::snprintf(b, sizeof b, "  at %g %s per inch:\n", *o.cpi, *o.cpi == 1.0 ? "count" : "counts");
             text += b;
             text += line("inches", si, "in");
             if (sc.n >= 2) {
@@ -96,9 +87,14 @@ ExitCode run_stats(const StatsOptions& o) {
             j.num("cpi", *o.cpi);
             put_summary(j, "in", si);
             if (!target.empty()) {
-                std::snprintf(b, sizeof b, "  target %.6g in: error of the mean %+.6g in (%.4f %%)\n", target[0], si.mean - target[0],
-                              target[0] != 0.0 ? 100.0 * (si.mean - target[0]) / target[0] : NAN);
+                std::snprintf(b, sizeof b, "  target %.6g in: error of the mean %+.6g in", unsigned_zero(target[0]),
+                              unsigned_zero(si.mean - target[0]));
                 text += b;
+                if (target[0] != 0.0) {  // a percentage of a zero target is none
+                    std::snprintf(b, sizeof b, " (%.4f %%)", unsigned_zero(100.0 * (si.mean - target[0]) / target[0], 4));
+                    text += b;
+                }
+                text += '\n';
                 j.num("target_in", target[0]).num("mean_error_in", si.mean - target[0]);
             }
         } else if (!target.empty()) {
@@ -113,7 +109,7 @@ ExitCode run_stats(const StatsOptions& o) {
             ys.push_back(t.number(r, c_y));
         }
         const drreport::Summary sx = drreport::summarize(xs), sy = drreport::summarize(ys);
-        std::snprintf(b, sizeof b, "stats (Table III layout): %zu trials from %s\n", sx.n, t.name.c_str());
+        std::snprintf(b, sizeof b, "stats (Table III layout): %s from %s\n", count_text(sx.n, "trial", "trials").c_str(), t.name.c_str());
         text += b;
         text += line("x", sx, "in");
         text += line("y", sy, "in");
@@ -138,7 +134,8 @@ ExitCode run_stats(const StatsOptions& o) {
             std::snprintf(b, sizeof b,
                           "  target (%.6g, %.6g) in: error of the mean (%+.6g, %+.6g) in, |.| = %.6g in;\n"
                           "  mean absolute error per axis (%.6g, %.6g) in; mean distance from the target %.6g in\n",
-                          target[0], target[1], ex, ey, std::hypot(ex, ey), mae_x, mae_y, mean_dist);
+                          unsigned_zero(target[0]), unsigned_zero(target[1]), unsigned_zero(ex), unsigned_zero(ey), std::hypot(ex, ey),
+                          mae_x, mae_y, mean_dist);
             text += b;
             j.num("target_x_in", target[0]).num("target_y_in", target[1]);
             j.num("mean_error_x_in", ex).num("mean_error_y_in", ey).num("mean_error_in", std::hypot(ex, ey));
@@ -155,9 +152,11 @@ void setup(CLI::App& sub, Runner& run) {
                    "CSV of trials with a header: a 'counts' column (Table I) or 'x_in,y_in' columns (Table III); an "
                    "optional 'trial' column; - for standard input")
         ->required();
-    sub.add_option("--cpi", o->cpi, "Counts per inch: adds the statistics in inches (Table I) or counts (Table III)")
-        ->check(checks::positive());
-    sub.add_option("--target", o->target, "Known target: X,Y inches (Table III), or one distance in inches (Table I, with --cpi)");
+    sub.add_option("--cpi", o->cpi, "Counts per inch: adds the statistics in inches (Table I) or counts (Table III); 1..100000")
+        ->check(checks::cpi());
+    sub.add_option("--target", o->target, "Known target: X,Y inches (Table III), or one distance in inches (Table I, with --cpi)")
+        ->check(checks::number_list(1, 2, -kMaxTargetIn, kMaxTargetIn, "X,Y or D"))
+        ->type_name("X,Y|D");
     sub.add_option("-o,--output", o->output, "Write the result to FILE, or - for stdout (default)");
     sub.add_option("--format", o->format, "text or json")->check(CLI::IsMember({"text", "json"}))->capture_default_str();
     run = [o] { return run_stats(*o); };

@@ -33,10 +33,22 @@ void Progress::break_line() {
 
 }  // namespace drtool
 
+namespace {
+
+// A usage error on stderr, as every subcommand words one; exit 2.
+int usage_error(const std::string& message) {
+    std::cerr << "drtool: usage error: " << message << '\n';
+    return static_cast<int>(drtool::ExitCode::kUsage);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
     CLI::App app{"drtool: replay, simulate, evaluate and plot two-mouse dead reckoning (core " DR_VERSION_STRING ")"};
     app.require_subcommand(1);
     app.set_version_flag("--version", DR_VERSION_STRING);
+    // Value names in the help: N for a number (CLI11 would show INT, UINT, FLOAT).
+    for (const char* type : {"INT", "UINT", "FLOAT"}) app.get_formatter()->label(type, "N");
     auto& reg = drtool::subcommand_registry();
     std::sort(reg.begin(), reg.end(), [](const auto& a, const auto& b) { return std::string(a.name) < b.name; });
     std::vector<std::pair<CLI::App*, drtool::Runner>> subs;
@@ -49,14 +61,14 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
         // "A subcommand is required" would hide the cause when the first word is a misspelt subcommand or option.
         const std::vector<std::string> rest = app.remaining();
-        if (app.get_subcommands().empty() && !rest.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
-            std::cerr << "drtool: '" << rest.front() << "' is not a subcommand or option of drtool (drtool --help lists them)\n";
-            return static_cast<int>(drtool::ExitCode::kUsage);
-        }
-        int rc = app.exit(e);
-        return rc == 0 ? 0 : static_cast<int>(drtool::ExitCode::kUsage);
+        if (app.get_subcommands().empty() && !rest.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr)
+            return usage_error("'" + rest.front() + "' is not a subcommand or option of drtool (drtool --help lists them)");
+        const std::vector<CLI::App*> chosen = app.get_subcommands();
+        const std::string help = chosen.empty() ? std::string("drtool --help") : "drtool " + chosen.back()->get_name() + " --help";
+        return usage_error(std::string(e.what()) + " (" + help + " lists the options)");
     }
     try {
         for (auto& [sub, run] : subs) {
@@ -66,8 +78,7 @@ int main(int argc, char** argv) {
         std::cerr << "drtool: error: " << e.what() << '\n';
         return static_cast<int>(drtool::ExitCode::kBadInput);
     } catch (const drtool::UsageError& e) {
-        std::cerr << "drtool: usage error: " << e.what() << '\n';
-        return static_cast<int>(drtool::ExitCode::kUsage);
+        return usage_error(e.what());
     } catch (const std::exception& e) {
         std::cerr << "drtool: error: " << e.what() << '\n';
         return static_cast<int>(drtool::ExitCode::kBadInput);

@@ -9,8 +9,8 @@
 //   }
 //   DRTOOL_SUBCOMMAND(replay, "replay", "Replay a trace through the fixed-point core", setup);
 //
-// main() parses, then calls the chosen subcommand's runner. InputError -> message on stderr, exit 1;
-// parse errors and UsageError -> exit 2.
+// main() parses, then calls the chosen subcommand's runner. InputError -> "drtool: error: ..." on stderr, exit 1;
+// parse errors (CLI11's and the checks' below) and UsageError -> "drtool: usage error: ..." on stderr, exit 2.
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -18,6 +18,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <functional>
 #include <string>
 #include <vector>
@@ -38,34 +39,58 @@ struct Subcommand {
 std::vector<Subcommand>& subcommand_registry();
 
 // Option checks with plain messages. CLI11's PositiveNumber, NonNegativeNumber and Range<double> let "nan"
-// through, print DBL_MAX as a 309-digit bound, and call a non-number "not in range".
+// through, print DBL_MAX as a 309-digit bound, and call a non-number "not in range"; its unsigned conversion
+// takes "-1" as 2^64-1. The validators have no description, so the help shows the value as N (main.cpp).
 namespace checks {
+
+// "" when text is a finite number in [lo, hi] (lo_open: lo itself excluded), else "must be WHAT, not 'TEXT'".
+inline std::string number_error(const std::string& text, double lo, double hi, bool lo_open, const std::string& what) {
+    const char* b = text.c_str();
+    char* e = nullptr;
+    const double v = std::strtod(b, &e);
+    if (text.empty() || e != b + text.size() || !std::isfinite(v) || v > hi || v < lo || (lo_open && v == lo))
+        return "must be " + what + ", not '" + text + "'";
+    return std::string();
+}
 
 // A finite number in [lo, hi] (lo_open: lo itself excluded); what = how the message names the range.
 inline CLI::Validator number(double lo, double hi, bool lo_open, std::string what) {
-    return CLI::Validator(
-        [lo, hi, lo_open, what](std::string& text) -> std::string {
-            const char* b = text.c_str();
-            char* e = nullptr;
-            const double v = std::strtod(b, &e);
-            if (text.empty() || e != b + text.size() || !std::isfinite(v) || v > hi || v < lo || (lo_open && v == lo))
-                return "must be " + what + ", not '" + text + "'";
-            return std::string();
-        },
-        "NUMBER");
+    return CLI::Validator([lo, hi, lo_open, what](std::string& text) { return number_error(text, lo, hi, lo_open, what); }, "");
 }
 inline CLI::Validator positive() { return number(0.0, HUGE_VAL, true, "a positive number"); }
-inline CLI::Validator positive_upto(double hi) {
-    char what[64];
-    std::snprintf(what, sizeof what, "a positive number up to %g", hi);
-    return number(0.0, hi, true, what);
-}
+inline CLI::Validator positive_upto(double hi) { return number(0.0, hi, true, "a positive number up to " + number_text(hi)); }
 inline CLI::Validator non_negative() { return number(0.0, HUGE_VAL, false, "a number >= 0"); }
 inline CLI::Validator range(double lo, double hi) {
-    char what[64];
-    std::snprintf(what, sizeof what, "a number in %g..%g", lo, hi);
-    return number(lo, hi, false, what);
+    return number(lo, hi, false, "a number in " + number_text(lo) + ".." + number_text(hi));
 }
+
+// The comma-separated fields of text, each as strtod reads it (0 where it reads none): for a list that a
+// number_list() check has passed.
+inline std::vector<double> split_numbers(const std::string& text) {
+    std::vector<double> v;
+    for (std::size_t b = 0;;) {
+        const std::size_t comma = text.find(',', b);
+        v.push_back(std::strtod(text.substr(b, comma - b).c_str(), nullptr));
+        if (comma == std::string::npos) return v;
+        b = comma + 1;
+    }
+}
+// n_min..n_max comma-separated numbers, each finite and in [lo, hi]; shape names the list ("X or X,Y").
+inline CLI::Validator number_list(std::size_t n_min, std::size_t n_max, double lo, double hi, const std::string& shape) {
+    const std::string what = shape + ", each a number in " + number_text(lo) + ".." + number_text(hi);
+    return CLI::Validator(
+        [n_min, n_max, lo, hi, what](std::string& text) -> std::string {
+            std::size_t n = 0;
+            for (std::size_t b = 0;; b = text.find(',', b) + 1) {
+                ++n;
+                if (!number_error(text.substr(b, text.find(',', b) - b), lo, hi, false, what).empty()) n = n_max + 1;
+                if (n > n_max || text.find(',', b) == std::string::npos) break;
+            }
+            return n < n_min || n > n_max ? "must be " + what + ", not '" + text + "'" : std::string();
+        },
+        "");
+}
+
 // An integer in [lo, hi] (decimal digits, an optional sign).
 inline CLI::Validator integer(long long lo, long long hi, std::string what = std::string()) {
     if (what.empty()) what = "an integer in " + std::to_string(lo) + ".." + std::to_string(hi);
@@ -78,14 +103,45 @@ inline CLI::Validator integer(long long lo, long long hi, std::string what = std
                 return "must be " + what + ", not '" + text + "'";
             return std::string();
         },
-        "INT");
+        "");
+}
+// An integer in 0..hi for an unsigned option (decimal digits, an optional '+'; no '-', which CLI11 would wrap).
+inline CLI::Validator unsigned_integer(unsigned long long hi = ~0ULL, std::string what = "an integer >= 0") {
+    return CLI::Validator(
+        [hi, what](std::string& text) -> std::string {
+            unsigned long long v = 0;
+            const char* b = text.c_str() + ((!text.empty() && text[0] == '+') ? 1 : 0);
+            const auto [p, ec] = std::from_chars(b, text.c_str() + text.size(), v);
+            if (b == text.c_str() + text.size() || ec != std::errc() || p != text.c_str() + text.size() || v > hi)
+                return "must be " + what + ", not '" + text + "'";
+            return std::string();
+        },
+        "");
 }
 // D, the distance between the mice in counts: the core's range.
 inline CLI::Validator baseline_counts() {
     return integer(16, 65535, "an integer in 16..65535 (the core's range of D, counts)");
 }
 
+// Counts per inch of a mouse (--cpi overrides and simulate's true cpi): kMinCpi..kMaxCpi, beyond any sensor.
+inline constexpr double kMinCpi = 1.0, kMaxCpi = 100000.0;
+inline CLI::Validator cpi() { return range(kMinCpi, kMaxCpi); }
+// A sample rate: up to 1 MHz, so that sample times in whole microseconds stay strictly increasing.
+inline constexpr double kMinSampleHz = 0.001, kMaxSampleHz = 1e6;
+inline CLI::Validator sample_hz() { return range(kMinSampleHz, kMaxSampleHz); }
+
 }  // namespace checks
+
+// v as a summary prints it with printf's "%.<decimals>f": +0 instead of a value that would show as -0.000
+// (decimals < 0: only -0 itself, for "%g").
+inline double unsigned_zero(double v, int decimals = -1) {
+    if (decimals >= 0 && std::fabs(v) < 1.0) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.*f", decimals, v);
+        if (std::strspn(b + (b[0] == '-'), "0.") == std::strlen(b + (b[0] == '-'))) return 0.0;
+    }
+    return v + 0.0;  // -0 + +0 is +0
+}
 
 struct SubcommandRegistrar {
     explicit SubcommandRegistrar(const Subcommand& s) { subcommand_registry().push_back(s); }
