@@ -438,6 +438,16 @@ TEST_F(ReplayCli, CrlfBlankLinesAndNoFinalNewlineGiveTheSameRowsAsPlainLf) {
     EXPECT_EQ(ra.out.substr(ra.out.find(':')), rb.out.substr(rb.out.find(':')));  // the summary after the file name
 }
 
+TEST_F(ReplayCli, OnATerminalTheProgressLineEndsWithTheRowsReplayed) {
+    // stderr a terminal (script(1) gives the command a pseudo-terminal): the progress line shows every 65,536 rows and
+    // ends with the whole count, not the last one shown.
+    const auto t = write("progress.csv", big_trace(70000));
+    const Result r = drtest::run_command("script -qec '" + std::string(DRTOOL_PATH) + " replay " + t + "' /dev/null 2>&1");
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("replay: 65536 rows"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("replay: 70000 rows, done"), std::string::npos) << r.out;
+}
+
 TEST_F(ReplayCli, StandardInputThroughAPipeGivesTheSameRowsAsTheFile) {
     const auto t = write("t.csv", big_trace(120000));  // about 2.3 MB: several blocks
     const auto a = path("a.csv"), b = path("b.csv");

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: MIT
 #include "errors.hpp"
 
+#include <cmath>
 #include <cstdio>
+#include <cstring>
 
 namespace drtool {
 
@@ -69,12 +71,20 @@ std::string count_text(unsigned long long n, const char* one, const char* many) 
     return std::to_string(n) + " " + (n == 1 ? one : many);
 }
 
+double unsigned_zero(double v, int decimals) {
+    if (decimals >= 0 && std::fabs(v) < 1.0) {
+        char b[64];
+        std::snprintf(b, sizeof b, "%.*f", decimals, v);
+        const char* digits = b + (b[0] == '-');
+        if (std::strspn(digits, "0.") == std::strlen(digits)) return 0.0;
+    }
+    return v + 0.0;  // -0 + +0 is +0
+}
+
 std::string fixed_text(double v, int decimals) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-    std::string t = buf;
-    if (t.size() > 1 && t[0] == '-' && t.find_first_not_of("0.", 1) == std::string::npos) t.erase(0, 1);
-    return t;
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, unsigned_zero(v, decimals));
+    return buf;
 }
 
 std::string number_text(double v) {

@@ -31,6 +31,9 @@ std::string shown(std::string_view text, std::size_t max_bytes = 120);
 // "1 line", "2 lines": n and the word that goes with it, for messages.
 std::string count_text(unsigned long long n, const char* one, const char* many);
 
+// v as a summary prints it with printf's "%.<decimals>f": +0 instead of a value that would show as -0.000
+// (decimals < 0: only -0 itself, for "%g").
+double unsigned_zero(double v, int decimals = -1);
 // v with `decimals` decimals (printf's %.Nf) for a summary, without the sign of a value that prints as zero
 // ("0.000", not "-0.000").
 std::string fixed_text(double v, int decimals);

@@ -18,13 +18,14 @@ std::vector<Subcommand>& subcommand_registry() {
 Progress::Progress(std::string label) : label_(std::move(label)), enabled_(isatty(STDERR_FILENO) != 0) {}
 
 void Progress::update(unsigned long long done) {
+    total_ = done;
     if (!enabled_ || (done & 0xFFFFu) != 0u || done == last_) return;
     last_ = done;
     std::cerr << '\r' << label_ << ": " << done << " rows" << std::flush;
 }
 
 void Progress::finish() {
-    if (enabled_ && last_ != 0) std::cerr << '\r' << label_ << ": " << last_ << " rows, done\n";
+    if (enabled_ && last_ != 0) std::cerr << '\r' << label_ << ": " << total_ << " rows, done\n";
 }
 
 void Progress::break_line() {

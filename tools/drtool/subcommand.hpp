@@ -132,16 +132,6 @@ inline CLI::Validator sample_hz() { return range(kMinSampleHz, kMaxSampleHz); }
 
 }  // namespace checks
 
-// v as a summary prints it with printf's "%.<decimals>f": +0 instead of a value that would show as -0.000
-// (decimals < 0: only -0 itself, for "%g").
-inline double unsigned_zero(double v, int decimals = -1) {
-    if (decimals >= 0 && std::fabs(v) < 1.0) {
-        char b[64];
-        std::snprintf(b, sizeof b, "%.*f", decimals, v);
-        if (std::strspn(b + (b[0] == '-'), "0.") == std::strlen(b + (b[0] == '-'))) return 0.0;
-    }
-    return v + 0.0;  // -0 + +0 is +0
-}
 
 struct SubcommandRegistrar {
     explicit SubcommandRegistrar(const Subcommand& s) { subcommand_registry().push_back(s); }
@@ -152,14 +142,15 @@ class Progress {
   public:
     explicit Progress(std::string label);
     void update(unsigned long long done);  // cheap: prints at most every 2^16 calls
-    void finish();
+    void finish();  // ends a progress line that is showing with the last count given ("N rows, done")
     // Before another message on stderr: ends a progress line that is showing (the next update starts a new one).
     void break_line();
 
   private:
     std::string label_;
     bool enabled_;
-    unsigned long long last_ = 0;
+    unsigned long long last_ = 0;   // the count last shown
+    unsigned long long total_ = 0;  // the count last given: finish() shows it
 };
 
 }  // namespace drtool
