@@ -149,7 +149,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
             } else if (meta.baseline_counts) {
                 s.baseline_counts = *meta.baseline_counts;
             } else {
-                throw InputError(run.name + ": no '# baseline_counts=' metadata in the trace; give --baseline-counts N");
+                throw InputError(drtool::no_baseline_text(run.name));
             }
             run.baseline_counts = s.baseline_counts;
             core.emplace(s, std::vector<std::string>{});

@@ -7,6 +7,7 @@
 #include "drsim.hpp"
 #include "errors.hpp"
 #include "table.hpp"
+#include "units.hpp"
 
 namespace drsim {
 
@@ -197,9 +198,7 @@ TraceSummary write_trace(MotionSource& source, Robot& robot, const TraceSettings
             }
         }
         const Pose2 p = robot.true_pose();
-        double th_deg = std::fmod(p.theta_rad * 180.0 / kPi, 360.0);
-        if (th_deg <= -180.0) th_deg += 360.0;
-        if (th_deg > 180.0) th_deg -= 360.0;
+        const double th_deg = drtool::wrap_deg(p.theta_rad * 180.0 / kPi);
         std::fprintf(out, "%llu,%" PRId64 ",%ld,%ld,%ld,%ld,%.6f,%.6f,%.9f\n", (k - 1) & 0xFFFFull,
                      static_cast<std::int64_t>(t_k & 0xFFFFFFFF), counts[0], counts[1], counts[2], counts[3], p.x_in * st.cpi,
                      p.y_in * st.cpi, th_deg);
