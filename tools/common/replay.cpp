@@ -206,7 +206,7 @@ void Replayer::check_board(const TraceReader& reader, unsigned long line, const 
                                static_cast<long long>(core_pose_.heading_bam32)};
     ++board_checked_;
     if (mine[0] != v[0] || mine[1] != v[1] || mine[2] != v[2]) {
-        if (board_unsynced_) {  // the board and the trace stepped different samples since the break
+        if (board_break_kind_ != 0) {  // the board and the trace stepped different samples since the break
             ++board_after_break_;
             board_break_kinds_ |= board_break_kind_;
             return;
@@ -296,9 +296,9 @@ void Replayer::check_seq(const TraceReader& reader, const TraceSample& s) {
     if (st.kind == SeqStep::kNext) return;
     ++seq_breaks_;
     seq_missing_ = (st.missing > ~seq_missing_) ? ~0ull : seq_missing_ + st.missing;  // saturates (wide counters)
-    board_unsynced_ = true;  // from here the board's pose may include samples that are not here, or lack some that are
     if (st.kind == SeqStep::kRepeat) ++seq_repeats_;
-    board_break_kind_ |= st.kind == SeqStep::kGap ? 1u : 2u;
+    // from here the board's pose may include samples that are not here, or lack some that are
+    board_break_kind_ |= st.kind == SeqStep::kGap ? kBreakGap : kBreakRepeatOrBack;
     if (seq_notes_.size() >= kMaxSeqNotes) return;
     const std::string a = std::to_string(prev);
     std::string b = std::to_string(s.seq);
@@ -332,8 +332,7 @@ void Replayer::step(const TraceReader& reader, const TraceSample& s, std::FILE* 
         finish(&reader, out);
         reset();
         ++segments_;
-        board_unsynced_ = false;  // the board started this segment from the start pose too
-        board_break_kind_ = 0;
+        board_break_kind_ = 0;  // the board started this segment from the start pose too
     }
     if (s.has_seq) {
         if (have_seq_ && s.seq == prev_seq_ + 1 && s.seq != 0 && !s.segment_start) {
@@ -428,8 +427,8 @@ std::string Replayer::summary(const TraceReader& reader) const {
              std::to_string(board_checked_) + " bit-identical";
         if (board_after_break_ > 0)
             s += " (" + std::to_string(board_after_break_) + " differ after a seq break: " +
-                 (board_break_kinds_ == 1u   ? "the board stepped the samples the trace lacks)"
-                  : board_break_kinds_ == 2u ? "the trace repeats or reorders samples the board stepped once)"
+                 (board_break_kinds_ == kBreakGap            ? "the board stepped the samples the trace lacks)"
+                  : board_break_kinds_ == kBreakRepeatOrBack ? "the trace repeats or reorders samples the board stepped once)"
                                              : "the board stepped samples the trace lacks, and the trace repeats or "
                                                "reorders others)");
     }

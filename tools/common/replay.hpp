@@ -160,8 +160,11 @@ class Replayer {
     unsigned long long board_checked_ = 0;
     unsigned long long board_mismatches_ = 0;
     unsigned long long board_after_break_ = 0;
-    bool board_unsynced_ = false;  // a seq break in this segment
-    unsigned board_break_kind_ = 0;  // its kinds in this segment (bits as board_break_kinds_)
+    // The kinds of seq break met, as bits: the board's pose may include samples the trace lacks (a gap), or lack ones
+    // the trace has (a repeat or a step back). Non-zero in a segment: its board poses after the break may differ.
+    enum BreakKind : unsigned { kBreakGap = 1u, kBreakRepeatOrBack = 2u };
+    unsigned board_break_kind_ = 0;   // in this segment
+    unsigned board_break_kinds_ = 0;  // of the segments whose board poses differed after a break
     std::string first_mismatch_;
     // seq continuity
     bool have_seq_ = false;
@@ -170,9 +173,6 @@ class Replayer {
     unsigned long long seq_breaks_ = 0;
     unsigned long long seq_missing_ = 0;
     unsigned long long seq_repeats_ = 0;  // breaks that repeat the previous row's seq
-    // What the board pose checks after a break met, as bits: 1 a gap (the board stepped samples the trace lacks),
-    // 2 a repeat or a step back (the trace has samples the board stepped once, or in another order).
-    unsigned board_break_kinds_ = 0;
     std::vector<std::string> seq_notes_;
 };
 
