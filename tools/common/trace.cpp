@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "dead_reckoning.h"
 #include "errors.hpp"
@@ -467,7 +468,7 @@ std::int16_t parse_count_field(int k, std::string_view fld, const std::string& f
     return static_cast<std::int16_t>(n);
 }
 
-bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
+bool TraceReader::parse_row_general(std::string_view v, TraceSample& s, unsigned long block_from) {
     split_csv(v, s.fields);
     // A header row: a field is left_dx. Skipping, a garbled one must still be known as a header (it starts a
     // segment), so any of the count columns or seq will do there, if the first field is not a number (a data row's
@@ -493,14 +494,15 @@ bool TraceReader::parse_row_general(std::string_view v, TraceSample& s) {
             throw;
         }
         if (cols != columns_) {
-            // Not noise: another trace's header, or the first one was cut (a capture that began inside it).
+            // Not noise: another trace's header, or the first one was cut (a capture that began inside it). A replay
+            // from this header's metadata block (else from the header) has that block's metadata.
+            const std::string from = std::to_string(block_from != 0 ? block_from : src_.line_number());
             throw NotSkippable(where(src_.name(), src_.line_number(),
                                      "a repeated header row must name the same columns as the first" +
                                          (rows_ == 0 ? " (no data row came between: if the one at line " +
                                                            std::to_string(header_line_) +
                                                            " is cut, a capture that began inside it, replay from line " +
-                                                           std::to_string(block_first_line()) + ": tail -n +" +
-                                                           std::to_string(block_first_line()) + ")"
+                                                           from + ": tail -n +" + from + ")"
                                                      : std::string()),
                                      std::string(v)));
         }
@@ -529,6 +531,7 @@ bool TraceReader::next(TraceSample& s) {
         if (v.empty()) continue;
         const bool comment = v.front() == '#';
         if (comment && comments_from_ == 0) comments_from_ = src_.line_number();
+        const unsigned long block_from = comment ? 0 : std::exchange(comments_from_, 0);  // the comments just before
         if (comment || !parse_row_fast(v, s)) {
             // A comment, or the general path: any row the fast parse declined (blanks to trim, long or signed-plus
             // numbers, a repeated header, a bad row), with the reason of a bad one.
@@ -537,19 +540,15 @@ bool TraceReader::next(TraceSample& s) {
                     parse_comment(v);
                     continue;
                 }
-                const bool header = parse_row_general(v, s);
-                comments_from_ = 0;
-                if (header) continue;
+                if (parse_row_general(v, s, block_from)) continue;
             } catch (const NotSkippable&) {
                 throw;
             } catch (const InputError& e) {
-                if (!comment) comments_from_ = 0;
                 if (!skip_bad_) throw;
                 skip(e.what());
                 continue;
             }
         }
-        comments_from_ = 0;
         s.has_seq = seq_idx_ >= 0;
         if (s.has_seq) {
             expect_seq_after(s.seq);

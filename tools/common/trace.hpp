@@ -173,8 +173,9 @@ class TraceReader {
     // first: the trace's first header row (a data row there gets the hint for a capture that started late).
     std::vector<std::string> header_columns(std::string_view line, bool first) const;
     // A data row the fast parse declined: a repeated header (true: a new segment begins), or the row's fields and
-    // counts into s (false). Throws InputError for a malformed one.
-    bool parse_row_general(std::string_view v, TraceSample& s);
+    // counts into s (false). Throws InputError for a malformed one. block_from: the first of the comment lines just
+    // before it (0: none), where the error for a cut first header tells the replay to start.
+    bool parse_row_general(std::string_view v, TraceSample& s, unsigned long block_from);
     void skip(const std::string& what, unsigned long long lines = 1);  // counts skipped lines and keeps their note
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
@@ -198,10 +199,8 @@ class TraceReader {
     bool pending_segment_ = false;
     unsigned long rows_ = 0;
     unsigned long header_line_ = 0;  // line of the (first) header row
-    // First line of the comment lines just before the current line (its metadata block), 0 if the line before it is
-    // not a comment: a reset's block starts there, so a replay of the log from that block on has its metadata.
+    // First line of the run of comment lines read since the last other line (a reset's metadata block), 0 if none.
     unsigned long comments_from_ = 0;
-    unsigned long block_first_line() const { return comments_from_ != 0 ? comments_from_ : src_.line_number(); }
     bool skip_bad_ = false;
     unsigned long long skipped_ = 0;
     unsigned long long noted_ = 0;
