@@ -47,8 +47,7 @@ ExitCode run_eval(const EvalOptions& o) {
                                     "trace from drtool simulate or its replay CSV");
     drreport::Series est = o.reference ? (run.reference ? *run.reference : run.estimate) : run.estimate;
     if (o.reference && !run.reference)
-        throw UsageError("--reference needs a trace (it replays the counts through the float64 equations); " + run.name +
-                         " is a replay CSV");
+        throw reference_needs_trace(run.name);
     // "wl.csv, replayed (fixed-point core)": the label may have its own parentheses
     std::string est_name = run.name + ", " + est.label;
     if (!o.replay_csv.empty()) {

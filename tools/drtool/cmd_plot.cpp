@@ -52,9 +52,7 @@ ExitCode run_plot(const PlotOptions& o) {
     std::vector<drreport::Run> runs;
     for (const auto& in : o.inputs) {
         runs.push_back(drreport::load_run(in, lo));
-        if (o.reference && !runs.back().reference)  // as eval's --reference
-            throw UsageError("--reference needs a trace (it replays the counts through the float64 equations); " + runs.back().name +
-                             " is a replay CSV");
+        if (o.reference && !runs.back().reference) throw reference_needs_trace(runs.back().name);  // as eval's --reference
     }
     progress.finish();
     bool all_cpi = true;

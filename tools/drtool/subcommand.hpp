@@ -133,6 +133,12 @@ inline CLI::Validator sample_hz() { return range(kMinSampleHz, kMaxSampleHz); }
 }  // namespace checks
 
 
+// --reference on a replay CSV (eval, plot): it has no counts to replay through the float64 equations.
+inline UsageError reference_needs_trace(const std::string& input) {
+    return UsageError("--reference needs a trace (it replays the counts through the float64 equations); " + input +
+                      " is a replay CSV");
+}
+
 struct SubcommandRegistrar {
     explicit SubcommandRegistrar(const Subcommand& s) { subcommand_registry().push_back(s); }
 };
