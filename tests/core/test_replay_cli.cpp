@@ -558,9 +558,11 @@ TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
     const struct {
         std::string args, message;
     } cases[] = {
-        {"--cpi nan", "--cpi: must be a positive number, not 'nan'"},
-        {"--cpi inf", "--cpi: must be a positive number, not 'inf'"},
-        {"--cpi 0", "--cpi: must be a positive number, not '0'"},
+        {"--cpi nan", "--cpi: must be a number in 1..100000, not 'nan'"},
+        {"--cpi inf", "--cpi: must be a number in 1..100000, not 'inf'"},
+        {"--cpi 0", "--cpi: must be a number in 1..100000, not '0'"},
+        {"--cpi 1e-300", "--cpi: must be a number in 1..100000, not '1e-300'"},  // it printed inches of 1e300
+        {"--cpi 100001", "--cpi: must be a number in 1..100000, not '100001'"},
         {"--baseline-counts abc", "--baseline-counts: must be an integer in 16..65535 (the core's range of D, counts), not 'abc'"},
         {"--baseline-counts 15", "--baseline-counts: must be an integer in 16..65535 (the core's range of D, counts), not '15'"},
         {"--baseline-counts 1e3", "not '1e3'"},

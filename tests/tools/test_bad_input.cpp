@@ -126,6 +126,28 @@ TEST_F(BadInput, EvalPlotExport) {
     expect_bad("eval " + no_truth, "no ground truth");
 }
 
+TEST_F(BadInput, ACpiOrSampleRateOutsideAnySensorsStopsAtItsMetadataLine) {
+    // `# cpi=1e-300` used to replay, with inches of 1e300 in the summary; the bounds are every --cpi's.
+    const struct {
+        std::string meta, message;
+    } cases[] = {
+        {"# cpi=1e-300", ":2: cpi must be a number in 1..100000 (counts per inch): '# cpi=1e-300'"},
+        {"# cpi=0.5", ":2: cpi must be a number in 1..100000 (counts per inch)"},
+        {"# cpi=200000", ":2: cpi must be a number in 1..100000 (counts per inch)"},
+        {"# cpi=nan", ":2: cpi must be a number in 1..100000 (counts per inch)"},
+        {"# sample_hz=0", ":2: sample_hz must be a number in 0.001..1000000 (samples per second): '# sample_hz=0'"},
+        {"# sample_hz=1e9", ":2: sample_hz must be a number in 0.001..1000000 (samples per second)"},
+    };
+    for (const auto& c : cases) {
+        const std::string t = write("meta.csv", "# baseline_counts=1600\n" + c.meta + "\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
+        for (const char* cmd : {"replay ", "export -o - "}) expect_bad(std::string(cmd) + t, "meta.csv" + c.message);
+    }
+    const std::string edge = write("edge.csv", "# baseline_counts=1600\n# cpi=1\n# sample_hz=1e6\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
+    const Result ok = run("replay " + edge);
+    EXPECT_EQ(ok.code, 0) << ok.err;
+    EXPECT_NE(ok.out.find("(0.000, 10.000 in)"), std::string::npos) << ok.out;
+}
+
 TEST_F(BadInput, Stats) {
     expect_bad("stats " + path("missing.csv"), "missing.csv: cannot open file for reading");
     expect_bad("stats " + write("empty.csv", ""), "empty.csv: no header row");

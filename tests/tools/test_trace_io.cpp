@@ -413,7 +413,7 @@ TEST_F(TraceIo, SkippingBadLinesKeepsTheColumnsAndMetadataOfTheGoodOnes) {
                 path + ":1: header row lacks the required column 'left_dx': 'garbage'",
             path + ":6: baseline_counts = 3200 differs from the 1600 the trace started with; the replay sets it once: replay "
                    "each part as a trace of its own: '# baseline_counts=3200'",
-            path + ":7: cpi must be a positive number: '# cpi=x'",
+            path + ":7: cpi must be a number in 1..100000 (counts per inch): '# cpi=x'",
             path + ":8: header row lacks the required column 'left_dy': 'seq,note,left_dx,lef_dy,right_dx,right_dy'",
             path + ":10: expected 6 fields, found 3: '2,c,9'"};
         EXPECT_EQ(r.skip_notes(), notes);

@@ -15,6 +15,7 @@
 
 #include "dead_reckoning.h"
 #include "errors.hpp"
+#include "units.hpp"
 
 namespace drtool {
 
@@ -217,10 +218,16 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
                                    std::string(text)));
         meta.baseline_counts = static_cast<std::uint16_t>(d);
     } else if (key == "cpi" || key == "sample_hz") {
+        // The bounds every --cpi and --sample-hz takes (units.hpp): a cpi of 1e-300 would print inches of 1e300.
+        const bool is_cpi = key == "cpi";
+        const double lo = is_cpi ? kMinCpi : kMinSampleHz, hi = is_cpi ? kMaxCpi : kMaxSampleHz;
         double c = 0;
-        if (!parse_double(value, c) || c <= 0)
-            throw InputError(where(file, line, std::string(key) + " must be a positive number", std::string(text)));
-        (key == "cpi" ? meta.cpi : meta.sample_hz) = c;
+        if (!parse_double(value, c) || !(c >= lo && c <= hi))
+            throw InputError(where(file, line,
+                                   std::string(key) + " must be a number in " + number_text(lo) + ".." + number_text(hi) +
+                                       (is_cpi ? " (counts per inch)" : " (samples per second)"),
+                                   std::string(text)));
+        (is_cpi ? meta.cpi : meta.sample_hz) = c;
     }
 }
 

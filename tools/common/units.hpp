@@ -11,6 +11,11 @@ namespace drtool {
 
 inline constexpr double kPi = 3.14159265358979323846;
 inline constexpr double kMmPerInch = 25.4;
+// Counts per inch of a mouse (a trace's `# cpi=`, every --cpi): beyond any sensor either way.
+inline constexpr double kMinCpi = 1.0, kMaxCpi = 100000.0;
+// A sample rate (a trace's `# sample_hz=`, --sample-hz): up to 1 MHz, so that sample times in whole
+// microseconds stay strictly increasing.
+inline constexpr double kMinSampleHz = 0.001, kMaxSampleHz = 1e6;
 
 // Position (counts + frac/65536) as a double, exact.
 inline double pos_to_counts(const dr_pos_t& p) { return static_cast<double>(p.counts) + p.frac_q16 / 65536.0; }

@@ -145,8 +145,8 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("-o,--output", o->output, "Write the trajectory as CSV (one row per sample) to FILE, or - for stdout");
     sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts (overrides the trace's metadata)")
         ->check(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the trace's metadata); adds x_in,y_in columns")
-        ->check(checks::positive());
+    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the trace's metadata; 1..100000); adds x_in,y_in columns")
+        ->check(checks::cpi());
     sub.add_flag("--reference", o->reference, "Run the float64 Equations 1-18 instead of the fixed-point core");
     sub.add_flag("--check-board", o->check_board,
                  "Compare with the on-board pose columns (board_x_q8, board_y_q8, board_heading_bam32) bit for bit; "

@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "errors.hpp"
+#include "units.hpp"
 
 namespace drtool {
 
@@ -123,12 +124,10 @@ inline CLI::Validator baseline_counts() {
     return integer(16, 65535, "an integer in 16..65535 (the core's range of D, counts)");
 }
 
-// Counts per inch of a mouse (--cpi overrides and simulate's true cpi): kMinCpi..kMaxCpi, beyond any sensor.
-inline constexpr double kMinCpi = 1.0, kMaxCpi = 100000.0;
+// Counts per inch of a mouse (--cpi overrides and simulate's true cpi), and a sample rate: units.hpp's bounds.
+inline constexpr double kMinCpi = drtool::kMinCpi, kMaxCpi = drtool::kMaxCpi;
 inline CLI::Validator cpi() { return range(kMinCpi, kMaxCpi); }
-// A sample rate: up to 1 MHz, so that sample times in whole microseconds stay strictly increasing.
-inline constexpr double kMinSampleHz = 0.001, kMaxSampleHz = 1e6;
-inline CLI::Validator sample_hz() { return range(kMinSampleHz, kMaxSampleHz); }
+inline CLI::Validator sample_hz() { return range(drtool::kMinSampleHz, drtool::kMaxSampleHz); }
 
 }  // namespace checks
 
