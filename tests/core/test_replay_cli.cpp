@@ -582,6 +582,17 @@ TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
         EXPECT_EQ(r.code, 2) << r.out;
         EXPECT_NE(r.out.find("'" + w + "' is not a subcommand or option of drtool"), std::string::npos) << r.out;
     }
+    // An unknown option before the trace: named, not hidden behind "trace is required" (CLI11's order).
+    for (const std::string& args : {std::string("replay --bogus"), std::string("replay -q --bogus"), std::string("replay --bogus ") + t}) {
+        Result r = run(args);
+        EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
+        EXPECT_NE(r.out.find("--bogus"), std::string::npos) << args << "\n" << r.out;
+        EXPECT_EQ(r.out.find("is required"), std::string::npos) << args << "\n" << r.out;
+    }
+    Result none = run("replay");
+    EXPECT_EQ(none.code, 2) << none.out;
+    EXPECT_NE(none.out.find("drtool: usage error: trace is required (drtool replay --help lists the options)"), std::string::npos)
+        << none.out;
 }
 
 TEST_F(ReplayCli, TheReaderThreadGivesTheRowsOfTheSingleThreadedPath) {
