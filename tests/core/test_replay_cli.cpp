@@ -375,6 +375,79 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     EXPECT_NE(r.out.find("no '# baseline_counts=' metadata in the trace"), std::string::npos) << r.out;
 }
 
+// Rows as the firmware writes them: seq, the counts and crc8, the CRC-8 (polynomial 0x07) of the text before it.
+std::string crc_row(const std::string& text) {
+    unsigned crc = 0;
+    for (const char c : text) {
+        crc ^= static_cast<unsigned char>(c);
+        for (int b = 0; b < 8; ++b) crc = ((crc << 1) ^ ((crc & 0x80u) != 0 ? 0x07u : 0u)) & 0xFFu;
+    }
+    char hex[4];
+    std::snprintf(hex, sizeof hex, "%02x", crc);
+    return text + "," + hex + "\n";
+}
+
+TEST_F(ReplayCli, ACrc8ThatDoesNotMatchItsRowIsAnErrorAtItsLineOrASkippedLine) {
+    const std::string head = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy,crc8\n";
+    std::string good = head, garbled = head;
+    for (int i = 0; i < 6; ++i) {
+        const std::string row = std::to_string(i) + ",0,10,0,10";
+        good += crc_row(row);
+        // row 3's left_dy lost a digit on the way (10 -> 1): the row parses, the pose would be off by 4.5 counts
+        garbled += i == 3 ? crc_row(row).replace(row.find(",10,"), 4, ",1,") : crc_row(row);
+    }
+    Result r = run("replay " + write("good.csv", good));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("6 samples; final x=0.000 y=60.000 counts"), std::string::npos) << r.out;
+    const std::string g = write("garbled.csv", garbled);
+    r = run("replay " + g);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("drtool: error: " + g + ":6: crc8 = "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(", but the text before it gives "), std::string::npos) << r.out;
+    r = run("replay --skip-bad-lines " + g);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("5 samples; final x=0.000 y=50.000 counts"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("seq breaks 1 (1 sample missing)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 line skipped"), std::string::npos) << r.out;
+    // crc8 is checked, not carried through to -o; a crc8 first covers nothing and is refused
+    r = run("replay " + write("good2.csv", good) + " -o -");
+    EXPECT_NE(r.out.find("status,seq\n"), std::string::npos) << r.out;
+    EXPECT_EQ(r.out.find("crc8"), std::string::npos) << r.out;
+    r = run("replay " + write("first.csv", "# baseline_counts=1600\ncrc8,left_dx,left_dy,right_dx,right_dy\n00,0,1,0,1\n"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("first.csv:2: 'crc8' cannot be the first column"), std::string::npos) << r.out;
+}
+
+TEST_F(ReplayCli, ALastLineCutByTheEndOfTheCaptureIsLeftOutWithAWarning) {
+    const std::string head = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy,crc8\n";
+    std::string rows;
+    for (int i = 0; i < 4; ++i) rows += crc_row(std::to_string(i) + ",0,10,0,10");
+    const std::string whole = crc_row("4,0,10,0,10");
+    // cut inside a count (fewer fields), inside the crc8 (one hex digit) and before it (no crc8 field)
+    for (const std::size_t keep : {std::size_t{6}, whole.size() - 2, whole.size() - 4}) {
+        const std::string cut = whole.substr(0, keep);
+        SCOPED_TRACE(cut);
+        Result r = run("replay " + write("cut.csv", head + rows + cut));
+        EXPECT_EQ(r.code, 0) << r.out;
+        EXPECT_NE(r.out.find("drtool: warning: skipped "), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find(":7: "), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("(the last line, and it has no line end: a capture stopped in the middle of it; left out)"),
+                  std::string::npos)
+            << r.out;
+        EXPECT_NE(r.out.find("4 samples; final x=0.000 y=40.000 counts"), std::string::npos) << r.out;
+        EXPECT_NE(r.out.find("1 line skipped"), std::string::npos) << r.out;
+        // with its line end, or not the last line, it is an error as before
+        r = run("replay " + write("cut_nl.csv", head + rows + cut + "\n"));
+        EXPECT_EQ(r.code, 1) << r.out;
+        r = run("replay " + write("cut_mid.csv", head + cut + "\n" + rows));
+        EXPECT_EQ(r.code, 1) << r.out;
+    }
+    // A last line with all its fields and a typo is no cut: an error, line end or not.
+    const Result typo = run("replay " + write("typo.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n0,1O,0,10"));
+    EXPECT_EQ(typo.code, 1) << typo.out;
+    EXPECT_NE(typo.out.find("typo.csv:4: left_dy is not an integer ('1O')"), std::string::npos) << typo.out;
+}
+
 TEST_F(ReplayCli, SkipBadLinesStopsAtAHeaderOfOtherColumnsAndSaysWhenTheFirstMayBeCut) {
     // The capture began inside the header row: its rest names other columns. Its rows are skipped (6 fields for 5),
     // and the whole header at the reset is not noise: the replay stops there, and says to replay from that line.

@@ -9,6 +9,7 @@
 #include <cerrno>
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -93,6 +94,7 @@ bool LineSource::next(std::string_view& line) {
             line = std::string_view(buf_.data() + begin_, end_ - begin_);  // a last line without '\n'
             begin_ = end_;
             scanned_ = 0;
+            unterminated_ = true;
             break;
         }
     }
@@ -188,6 +190,16 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
                      "): a trace needs a row naming the columns left_dx,left_dy,right_dx,right_dy");
 }
 
+void TraceReader::refuse_row(const std::string& what, bool cut_shape) {
+    if (skip_bad_) {
+        skip(what);
+    } else if (cut_shape && src_.line_unterminated()) {
+        skip(what + " (the last line, and it has no line end: a capture stopped in the middle of it; left out)");
+    } else {
+        throw InputError(what);
+    }
+}
+
 void TraceReader::skip(const std::string& what, unsigned long long lines) {
     skipped_ += lines;
     if (skip_notes_.size() >= kMaxSkipNotes) return;
@@ -271,6 +283,36 @@ void TraceReader::parse_header(std::string_view line) {
     }
     seq_idx_ = column_index("seq");
     if (seq_idx_ >= 0) kind_[static_cast<std::size_t>(seq_idx_)] = kSeqKind;
+    crc_idx_ = column_index(kCrcColumn);  // not the first (header_columns checked)
+}
+
+std::uint8_t crc8_smbus(std::string_view text) {
+    unsigned crc = 0;
+    for (const char c : text) {
+        crc ^= static_cast<unsigned char>(c);
+        for (int b = 0; b < 8; ++b) crc = (crc & 0x80u) != 0 ? ((crc << 1) ^ 0x07u) & 0xFFu : (crc << 1) & 0xFFu;
+    }
+    return static_cast<std::uint8_t>(crc);
+}
+
+std::string TraceReader::crc_mismatch(std::string_view v, std::string_view fld) const {
+    auto hex = [](char c) -> int {
+        if (c >= '0' && c <= '9') return c - '0';
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+        return -1;
+    };
+    if (fld.size() != 2 || hex(fld[0]) < 0 || hex(fld[1]) < 0)
+        return std::string(kCrcColumn) + " is not two hex digits ('" + shown(fld, 40) + "')";
+    const unsigned want = static_cast<unsigned>(hex(fld[0]) * 16 + hex(fld[1]));
+    std::size_t end = 0;  // the comma before the crc8 field (its column index: as many commas before it)
+    for (int i = 0; i < crc_idx_; ++i) end = v.find(',', i == 0 ? 0 : end + 1);
+    const unsigned got = crc8_smbus(v.substr(0, end));
+    if (want == got) return std::string();
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%s = %s, but the text before it gives %02x: the line was garbled on the way", kCrcColumn,
+                  std::string(fld).c_str(), got);
+    return buf;
 }
 
 std::vector<std::string> TraceReader::header_columns(std::string_view line, bool first_header) const {
@@ -301,6 +343,10 @@ std::vector<std::string> TraceReader::header_columns(std::string_view line, bool
                                    std::string("header row lacks the required column '") + kCountColumns[k] + "'",
                                    std::string(line)));
     }
+    if (!cols.empty() && cols[0] == kCrcColumn)
+        throw InputError(where(src_.name(), src_.line_number(),
+                               std::string("'") + kCrcColumn + "' cannot be the first column (it covers the text before it)",
+                               std::string(line)));
     return cols;
 }
 
@@ -313,7 +359,7 @@ int TraceReader::column_index(std::string_view name) const {
 std::vector<std::string> TraceReader::extra_columns() const {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < columns_.size(); ++i)
-        if (kind_[i] < 0 || kind_[i] == kSeqKind) out.push_back(columns_[i]);
+        if ((kind_[i] < 0 || kind_[i] == kSeqKind) && static_cast<int>(i) != crc_idx_) out.push_back(columns_[i]);
     return out;
 }
 
@@ -551,8 +597,20 @@ bool TraceReader::next(TraceSample& s) {
             } catch (const NotSkippable&) {
                 throw;
             } catch (const InputError& e) {
-                if (!skip_bad_) throw;
-                skip(e.what());
+                if (comment) {
+                    if (!skip_bad_) throw;
+                    skip(e.what());
+                } else {
+                    refuse_row(e.what(), static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) + 1 < columns_.size());
+                }
+                continue;
+            }
+        }
+        if (crc_idx_ >= 0) {
+            // A row that parses may still be garbled (a digit changed): the firmware's crc8 says so.
+            const std::string bad = crc_mismatch(v, s.fields[static_cast<std::size_t>(crc_idx_)]);
+            if (!bad.empty()) {
+                refuse_row(where(src_.name(), src_.line_number(), bad, std::string(v)), true);
                 continue;
             }
         }

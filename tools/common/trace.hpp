@@ -78,6 +78,8 @@ class LineSource {
     bool next(std::string& line);  // the same, copied
     const std::string& name() const { return name_; }
     unsigned long line_number() const { return line_; }
+    // True when the line next() gave last is the input's last and has no '\n' (a capture stopped in the middle of it).
+    bool line_unterminated() const { return unterminated_; }
     // True for a file on disk (or standard input redirected from one): reads never wait for a writer.
     bool is_regular_file() const { return regular_; }
 
@@ -89,6 +91,7 @@ class LineSource {
     bool owned_ = false;
     bool eof_ = false;
     bool regular_ = false;
+    bool unterminated_ = false;
     std::vector<char> buf_;
     std::size_t begin_ = 0, end_ = 0;  // unread bytes: buf_[begin_, end_)
     std::size_t scanned_ = 0;          // bytes after begin_ already known to hold no '\n'
@@ -126,6 +129,12 @@ bool parse_double(std::string_view s, double& out);
 
 inline constexpr const char* kCountColumns[4] = {"left_dx", "left_dy", "right_dx", "right_dy"};
 
+// The optional column `crc8` (the firmware writes it last; fw-sim appends the truth after it): the CRC-8 of the row's
+// text before the comma that precedes it, as two hex digits. Polynomial 0x07, initial value 0, not reflected (CRC-8/SMBUS: "123456789" gives 0xF4); computed here bit
+// by bit, independently of the firmware's table (firmware/log/fw_log.c), which the tests check against it.
+inline constexpr const char* kCrcColumn = "crc8";
+std::uint8_t crc8_smbus(std::string_view text);
+
 // Count column k (0..3: left_dx, left_dy, right_dx, right_dy) of a row: parse_i64 within int16, or an InputError
 // "file:line: <column> is not an integer ('fld'): 'text'" / "... = N is outside the int16 range of a sample's counts"
 // (for an integer of any length).
@@ -157,7 +166,7 @@ class TraceReader {
     const std::vector<std::string>& columns() const { return columns_; }
     // Index of a column in the header, or -1.
     int column_index(std::string_view name) const;
-    // Names of the columns other than the four count columns, in header order.
+    // Names of the columns other than the four count columns and crc8, in header order.
     std::vector<std::string> extra_columns() const;
     const std::string& name() const { return src_.name(); }
     unsigned long rows_read() const { return rows_; }
@@ -177,6 +186,12 @@ class TraceReader {
     // before it (0: none), where the error for a cut first header tells the replay to start.
     bool parse_row_general(std::string_view v, TraceSample& s, unsigned long block_from);
     void skip(const std::string& what, unsigned long long lines = 1);  // counts skipped lines and keeps their note
+    // A data row that is refused for `what` (file:line: reason: 'text'): skipped when skipping bad lines, or when it
+    // looks cut (cut_shape: fewer fields than the header, or a crc8 that fails) and is the input's last line without
+    // a line end (a capture stopped in the middle of it: left out, with a note; nothing after it is lost); else thrown.
+    void refuse_row(const std::string& what, bool cut_shape);
+    // "" when the row's crc8 field is the CRC-8 of the row's text before it, else why not.
+    std::string crc_mismatch(std::string_view v, std::string_view crc_field) const;
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s);
@@ -189,6 +204,7 @@ class TraceReader {
     std::vector<std::string> columns_;
     int idx_[4] = {-1, -1, -1, -1};
     int seq_idx_ = -1;               // the `seq` column, or -1
+    int crc_idx_ = -1;               // the `crc8` column, or -1: checked, not carried through
     // per column: 0..3 = which count column, kSeqKind = seq (parsed, and carried through), -1 = carried through
     static constexpr signed char kSeqKind = 4;
     std::vector<signed char> kind_;
