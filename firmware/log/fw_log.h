@@ -6,8 +6,9 @@
  *   # baseline_counts=1600
  *   # cpi=400
  *   # sample_hz=100
- *   seq,t_us,left_dx,left_dy,right_dx,right_dy,flags,board_x_q8,board_y_q8,board_heading_bam32
- *   0,10000,0,10,0,10,0,0,2560,0              one line per sample
+ *   seq,t_us,left_dx,left_dy,right_dx,right_dy,flags,board_x_q8,board_y_q8,board_heading_bam32,crc8
+ *   0,10000,0,10,0,10,0,0,2560,0,2a           one line per sample; crc8 = fw_log_crc8 of the text
+ *                                             before its comma, two lowercase hex digits
  *
  * Lines are formatted (integer to decimal by subtracting powers of ten: no printf, no division)
  * into a TX ring buffer, whole lines or nothing. fw_log_drain() moves bytes to the UART while it is
@@ -27,8 +28,8 @@ extern "C" {
 #ifndef FW_LOG_RING_BYTES
 #define FW_LOG_RING_BYTES 512u
 #endif
-/* Longest sample line: 5+10+4*6+5+11+11+10 digits and signs, 9 commas, '\n'. */
-#define FW_LOG_LINE_MAX 86u
+/* Longest sample line: 5+10+4*6+5+11+11+10 digits and signs, 2 hex digits, 10 commas, '\n'. */
+#define FW_LOG_LINE_MAX 89u
 /* Bytes handed to the UART per fw_log_drain() call at most (EUSART: TXREG1 + shift register). */
 #define FW_LOG_DRAIN_MAX_BYTES 2u
 
@@ -85,6 +86,9 @@ uint16_t fw_log_pending(const fw_log_t *log);
 /* Decimal text of a value into dst (no terminator); returns the number of characters (<= 11). */
 uint8_t fw_log_format_u32(char *dst, uint32_t value);
 uint8_t fw_log_format_i32(char *dst, int32_t value);
+
+/* CRC-8 (polynomial 0x07, not reflected, CRC-8/SMBUS) of n characters, continuing from crc (0 to start). */
+uint8_t fw_log_crc8(uint8_t crc, const char *s, uint8_t n);
 
 #ifdef __cplusplus
 }

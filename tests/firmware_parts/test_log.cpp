@@ -3,6 +3,7 @@
 // with the trace format v1 reader (tools/common/trace.hpp) and compared field by field.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "hal_host.hpp"
+#include "errors.hpp"
 #include "trace.hpp"
 
 extern "C" {
@@ -125,8 +127,11 @@ TEST(Log, OutputParsesBackByTheTraceFormatRules) {
     EXPECT_EQ(r.metadata().cpi.value(), 400.0);
     EXPECT_EQ(r.metadata().sample_hz.value(), 100.0);
     const std::vector<std::string> want_cols = {"seq", "t_us", "left_dx", "left_dy", "right_dx", "right_dy", "flags",
-                                                "board_x_q8", "board_y_q8", "board_heading_bam32"};
+                                                "board_x_q8", "board_y_q8", "board_heading_bam32", "crc8"};
     EXPECT_EQ(r.columns(), want_cols);
+    // crc8 is checked by the reader, not carried through to a replay's output
+    EXPECT_EQ(r.extra_columns(),
+              (std::vector<std::string>{"seq", "t_us", "flags", "board_x_q8", "board_y_q8", "board_heading_bam32"}));
     drtool::TraceSample row;
     std::size_t i = 0;
     while (r.next(row)) {
@@ -153,6 +158,104 @@ TEST(Log, OutputParsesBackByTheTraceFormatRules) {
             start = k + 1;
         }
     EXPECT_LE(longest, FW_LOG_LINE_MAX);
+}
+
+TEST(Log, TheCrc8TableIsTheBitwiseCrcTheTraceReaderComputes) {
+    EXPECT_EQ(fw_log_crc8(0u, "123456789", 9u), 0xF4u);  // CRC-8/SMBUS check value
+    EXPECT_EQ(drtool::crc8_smbus("123456789"), 0xF4u);
+    EXPECT_EQ(fw_log_crc8(0u, "", 0u), 0u);
+    std::mt19937 rng(11);
+    for (int i = 0; i < 20000; ++i) {
+        std::string t(rng() % 90, '\0');
+        for (char& c : t) c = static_cast<char>(rng() % 256);
+        const auto n = static_cast<std::uint8_t>(t.size());
+        ASSERT_EQ(fw_log_crc8(0u, t.data(), n), drtool::crc8_smbus(t)) << i;
+        const auto cut = static_cast<std::uint8_t>(rng() % (n + 1u));  // continued from a prefix's value
+        ASSERT_EQ(fw_log_crc8(fw_log_crc8(0u, t.data(), cut), t.data() + cut, static_cast<std::uint8_t>(n - cut)),
+                  drtool::crc8_smbus(t));
+    }
+}
+
+TEST(Log, AGarbledLineIsAnErrorAtItsLineOrSkippedAndEveryOneCharacterChangeIsCaught) {
+    hal_host::reset();
+    fw_log_t log;
+    fw_log_init(&log);
+    const fw_log_meta_t m = meta();
+    ASSERT_EQ(fw_log_header(&log, &m), FW_LOG_OK);
+    const auto samples = random_samples(20, 5);
+    for (const auto& s : samples) {
+        ASSERT_EQ(fw_log_sample(&log, &s), FW_LOG_OK);
+        drain_all(log);
+    }
+    const std::string out = hal_host::uart_output();
+    std::vector<std::string> lines;
+    for (std::size_t b = 0, e; (e = out.find('\n', b)) != std::string::npos; b = e + 1) lines.push_back(out.substr(b, e - b));
+    const std::size_t first = 6;  // five metadata lines and the header row
+    ASSERT_EQ(lines.size(), first + samples.size());
+    ASSERT_EQ(lines[first - 1].substr(lines[first - 1].size() - 5), ",crc8");
+    auto join = [&lines]() {
+        std::string t;
+        for (const auto& l : lines) t += l + "\n";
+        return t;
+    };
+    // One digit of a count changed: the row still parses, and only its crc8 tells.
+    const std::size_t k = first + 3;
+    const std::string good = lines[k];
+    const std::size_t comma = good.find(',', good.find(',') + 1);  // left_dx starts after it
+    const std::size_t digit = comma + (good[comma + 1] == '-' ? 2 : 1);  // its first digit: 1 <-> 2 stays in int16
+    lines[k][digit] = lines[k][digit] == '1' ? '2' : '1';
+    const std::string path = write_temp(join(), "fw_log_garbled");
+    {
+        drtool::TraceReader r(path);
+        drtool::TraceSample row;
+        try {
+            while (r.next(row)) {
+            }
+            ADD_FAILURE() << "a garbled line was read: " << lines[k];
+        } catch (const drtool::InputError& e) {
+            EXPECT_NE(std::string(e.what()).find(path + ":" + std::to_string(k + 1) + ": crc8 = " +
+                                                 good.substr(good.size() - 2) + ", but the text before it gives "),
+                      std::string::npos)
+                << e.what();
+        }
+    }
+    {
+        drtool::TraceReader r(path, drtool::LineSource::kDefaultBlockBytes, true);
+        drtool::TraceSample row;
+        std::vector<std::uint64_t> seqs;
+        while (r.next(row)) seqs.push_back(row.seq);
+        EXPECT_EQ(r.lines_skipped(), 1u);
+        ASSERT_EQ(seqs.size(), samples.size() - 1);
+        EXPECT_EQ(seqs[2], 2u);
+        EXPECT_EQ(seqs[3], 4u);  // the skipped sample shows as a gap in seq
+    }
+    lines[k] = good;
+    // Every change of one character of a sample line, to any printable character, is caught (CRC-8 finds every burst
+    // of up to 8 bits); a change that breaks the row's syntax is refused for that reason instead, and a '#' first
+    // makes the line a comment: its sample is missing, which the next row's seq shows. The crc8's hex digits may be
+    // either case.
+    unsigned long caught_by_crc = 0;
+    for (std::size_t pos = 0; pos < good.size(); ++pos) {
+        for (char c = ' '; c <= '~'; ++c) {
+            if (c == good[pos] || (pos + 2 >= good.size() && c == std::toupper(static_cast<unsigned char>(good[pos])))) continue;
+            std::string bad = good;
+            bad[pos] = c;
+            lines[k] = bad;
+            std::ofstream(path, std::ios::binary) << join();
+            drtool::TraceReader r(path);
+            drtool::TraceSample row;
+            std::size_t rows = 0;
+            try {
+                while (r.next(row)) ++rows;
+                if (!(pos == 0 && c == '#' && rows == samples.size() - 1)) ADD_FAILURE() << "not caught: " << bad;
+            } catch (const drtool::InputError& e) {
+                if (std::string(e.what()).find(": crc8 ") != std::string::npos) ++caught_by_crc;
+            }
+        }
+    }
+    lines[k] = good;
+    EXPECT_GT(caught_by_crc, good.size());  // most changes leave a row that parses: the CRC is what catches them
+    std::filesystem::remove(path);
 }
 
 TEST(Log, AFullRingDropsWholeLinesCountsThemAndSeqShowsTheGap) {

@@ -37,7 +37,7 @@ std::vector<Row> parse_log(const std::string& log, int* headers = nullptr) {
     for (std::string line; std::getline(in, line);) {
         if (line.empty() || line[0] == '#') continue;
         if (line.rfind("seq,", 0) == 0) {
-            EXPECT_EQ(line, "seq,t_us,left_dx,left_dy,right_dx,right_dy,flags,board_x_q8,board_y_q8,board_heading_bam32");
+            EXPECT_EQ(line, "seq,t_us,left_dx,left_dy,right_dx,right_dy,flags,board_x_q8,board_y_q8,board_heading_bam32,crc8");
             ++h;
             continue;
         }
@@ -77,7 +77,8 @@ Csv parse_csv(const std::string& text, const std::string& first_column) {
             continue;
         }
         std::vector<double> r;
-        for (const auto& v : f) r.push_back(std::stod(v));
+        for (std::size_t i = 0; i < f.size(); ++i)  // the log's crc8 is hex
+            r.push_back(i < c.header.size() && c.header[i] == "crc8" ? static_cast<double>(std::stoul(f[i], nullptr, 16)) : std::stod(f[i]));
         c.rows.push_back(r);
     }
     return c;
