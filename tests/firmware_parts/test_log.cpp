@@ -84,6 +84,20 @@ std::vector<fw_log_sample_t> random_samples(std::size_t n, std::uint32_t seed) {
     return v;
 }
 
+// The UART's output for the header block and one line per sample, each drained before the next (from a reset host).
+std::string logged(const std::vector<fw_log_sample_t>& samples) {
+    hal_host::reset();
+    fw_log_t log;
+    fw_log_init(&log);
+    const fw_log_meta_t m = meta();
+    EXPECT_EQ(fw_log_header(&log, &m), FW_LOG_OK);
+    for (const auto& s : samples) {
+        EXPECT_EQ(fw_log_sample(&log, &s), FW_LOG_OK);
+        drain_all(log);
+    }
+    return hal_host::uart_output();
+}
+
 long long field(const drtool::TraceSample& row, const drtool::TraceReader& r, const char* name) {
     const int i = r.column_index(name);
     EXPECT_GE(i, 0) << name;
@@ -107,18 +121,9 @@ TEST(Log, DecimalFormattingOfExtremes) {
 }
 
 TEST(Log, OutputParsesBackByTheTraceFormatRules) {
-    hal_host::reset();
-    fw_log_t log;
-    fw_log_init(&log);
-    const fw_log_meta_t m = meta();
-    ASSERT_EQ(fw_log_header(&log, &m), FW_LOG_OK);
     const auto samples = random_samples(300, 42);
-    for (const auto& s : samples) {
-        ASSERT_EQ(fw_log_sample(&log, &s), FW_LOG_OK);
-        drain_all(log);
-    }
+    const std::string out = logged(samples);
     EXPECT_EQ(hal_host::uart_overruns(), 0u);
-    const std::string out = hal_host::uart_output();
     const std::string path = write_temp(out, "fw_log_parse");
     drtool::TraceReader r(path);
     EXPECT_EQ(r.metadata().values.at("format"), "dr_trace_v1");
@@ -177,17 +182,8 @@ TEST(Log, TheCrc8TableIsTheBitwiseCrcTheTraceReaderComputes) {
 }
 
 TEST(Log, AGarbledLineIsAnErrorAtItsLineOrSkippedAndEveryOneCharacterChangeIsCaught) {
-    hal_host::reset();
-    fw_log_t log;
-    fw_log_init(&log);
-    const fw_log_meta_t m = meta();
-    ASSERT_EQ(fw_log_header(&log, &m), FW_LOG_OK);
     const auto samples = random_samples(20, 5);
-    for (const auto& s : samples) {
-        ASSERT_EQ(fw_log_sample(&log, &s), FW_LOG_OK);
-        drain_all(log);
-    }
-    const std::string out = hal_host::uart_output();
+    const std::string out = logged(samples);
     std::vector<std::string> lines;
     for (std::size_t b = 0, e; (e = out.find('\n', b)) != std::string::npos; b = e + 1) lines.push_back(out.substr(b, e - b));
     const std::size_t first = 6;  // five metadata lines and the header row
