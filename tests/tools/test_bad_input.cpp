@@ -3,6 +3,7 @@
 // message on stderr saying where (file:line) and why, and exit code 1. Usage mistakes -> exit 2.
 #include <unistd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -146,6 +147,39 @@ TEST_F(BadInput, ACpiOrSampleRateOutsideAnySensorsStopsAtItsMetadataLine) {
     const Result ok = run("replay " + edge);
     EXPECT_EQ(ok.code, 0) << ok.err;
     EXPECT_NE(ok.out.find("(0.000, 10.000 in)"), std::string::npos) << ok.out;
+}
+
+TEST_F(BadInput, EvalPlotAndExportCheckTheLogsCrc8AndLeaveOutACutLastLine) {
+    // fw-sim's -o: the firmware's log (crc8 last of its columns) with the truth appended after it
+    const std::string log = path("fw.csv");
+    const Result sim = run("fw-sim --duration 3 -o " + log);
+    ASSERT_EQ(sim.code, 0) << sim.err;
+    std::ifstream in(log);
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const std::size_t last = text.rfind('\n', text.size() - 2) + 1;  // the last line's start
+    const std::size_t lines = static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+    // a digit of the last line's left_dy changed: the row parses, its crc8 does not match
+    std::string garbled = text;
+    std::size_t at = last;
+    for (int comma = 0; comma < 3; ++comma) at = garbled.find(',', at) + 1;  // seq,t_us,left_dx,|left_dy
+    garbled[at] = garbled[at] == '1' ? '2' : '1';
+    const std::string g = write("garbled.csv", garbled);
+    const std::string cut = write("cut.csv", text.substr(0, last + 12));  // the capture stopped inside the last line
+    for (const char* cmd : {"eval", "plot", "export"}) {
+        SCOPED_TRACE(cmd);
+        const std::string c = std::string(cmd) + " ";
+        const std::string out = std::string(cmd) == "plot" ? " -o " + path("x.svg") : std::string(" -o ") + path("x.out");
+        expect_bad(c + g + out, "garbled.csv:" + std::to_string(lines) + ": crc8 = ");
+        const Result r = run(c + cut + out);
+        EXPECT_EQ(r.code, 0) << r.err;
+        EXPECT_NE(r.err.find("drtool: warning: skipped " + cut + ":" + std::to_string(lines) + ": expected "), std::string::npos) << r.err;
+        EXPECT_NE(r.err.find("(the last line, and it has no line end: a capture stopped in the middle of it; left out)"),
+                  std::string::npos)
+            << r.err;
+        const Result whole = run(c + log + out);
+        EXPECT_EQ(whole.code, 0) << whole.err;
+        EXPECT_EQ(whole.err.find("warning"), std::string::npos) << whole.err;
+    }
 }
 
 TEST_F(BadInput, Stats) {

@@ -194,7 +194,7 @@ void TraceReader::refuse_row(const std::string& what, bool cut_shape) {
     if (skip_bad_) {
         skip(what);
     } else if (cut_shape && src_.line_unterminated()) {
-        skip(what + " (the last line, and it has no line end: a capture stopped in the middle of it; left out)");
+        skip(cut_last_line_note(what));
     } else {
         throw InputError(what);
     }
@@ -295,7 +295,7 @@ std::uint8_t crc8_smbus(std::string_view text) {
     return static_cast<std::uint8_t>(crc);
 }
 
-std::string TraceReader::crc_mismatch(std::string_view v, std::string_view fld) const {
+std::string crc8_mismatch(std::string_view v, std::string_view fld, int crc_column) {
     auto hex = [](char c) -> int {
         if (c >= '0' && c <= '9') return c - '0';
         if (c >= 'a' && c <= 'f') return c - 'a' + 10;
@@ -306,7 +306,7 @@ std::string TraceReader::crc_mismatch(std::string_view v, std::string_view fld) 
         return std::string(kCrcColumn) + " is not two hex digits ('" + shown(fld, 40) + "')";
     const unsigned want = static_cast<unsigned>(hex(fld[0]) * 16 + hex(fld[1]));
     std::size_t end = 0;  // the comma before the crc8 field (its column index: as many commas before it)
-    for (int i = 0; i < crc_idx_; ++i) end = v.find(',', i == 0 ? 0 : end + 1);
+    for (int i = 0; i < crc_column; ++i) end = v.find(',', i == 0 ? 0 : end + 1);
     const unsigned got = crc8_smbus(v.substr(0, end));
     if (want == got) return std::string();
     char buf[96];
@@ -608,7 +608,7 @@ bool TraceReader::next(TraceSample& s) {
         }
         if (crc_idx_ >= 0) {
             // A row that parses may still be garbled (a digit changed): the firmware's crc8 says so.
-            const std::string bad = crc_mismatch(v, s.fields[static_cast<std::size_t>(crc_idx_)]);
+            const std::string bad = crc8_mismatch(v, s.fields[static_cast<std::size_t>(crc_idx_)], crc_idx_);
             if (!bad.empty()) {
                 refuse_row(where(src_.name(), src_.line_number(), bad, std::string(v)), true);
                 continue;

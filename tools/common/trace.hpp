@@ -134,6 +134,12 @@ inline constexpr const char* kCountColumns[4] = {"left_dx", "left_dy", "right_dx
 // by bit, independently of the firmware's table (firmware/log/fw_log.c), which the tests check against it.
 inline constexpr const char* kCrcColumn = "crc8";
 std::uint8_t crc8_smbus(std::string_view text);
+// "" when crc_field (of column crc_column, > 0) is the CRC-8 of row's text before it, else why not.
+std::string crc8_mismatch(std::string_view row, std::string_view crc_field, int crc_column);
+// The note for a row refused for `what` that is the input's last line and has no line end, left out.
+inline std::string cut_last_line_note(const std::string& what) {
+    return what + " (the last line, and it has no line end: a capture stopped in the middle of it; left out)";
+}
 
 // Count column k (0..3: left_dx, left_dy, right_dx, right_dy) of a row: parse_i64 within int16, or an InputError
 // "file:line: <column> is not an integer ('fld'): 'text'" / "... = N is outside the int16 range of a sample's counts"
@@ -190,8 +196,6 @@ class TraceReader {
     // looks cut (cut_shape: fewer fields than the header, or a crc8 that fails) and is the input's last line without
     // a line end (a capture stopped in the middle of it: left out, with a note; nothing after it is lost); else thrown.
     void refuse_row(const std::string& what, bool cut_shape);
-    // "" when the row's crc8 field is the CRC-8 of the row's text before it, else why not.
-    std::string crc_mismatch(std::string_view v, std::string_view crc_field) const;
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
     bool parse_row_fast(std::string_view v, TraceSample& s);

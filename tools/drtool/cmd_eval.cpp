@@ -42,6 +42,7 @@ ExitCode run_eval(const EvalOptions& o) {
     lo.progress_ctx = &progress;
     drreport::Run run = drreport::load_run(o.input, lo);
     progress.finish();
+    warn_left_out(run.left_out);
     if (!run.truth)
         throw InputError(run.name + ": no ground truth (columns true_x_counts,true_y_counts,true_theta_deg): eval needs a "
                                     "trace from drtool simulate or its replay CSV");
@@ -54,6 +55,7 @@ ExitCode run_eval(const EvalOptions& o) {
         drreport::LoadOptions lo2 = lo;
         lo2.reference = false;
         drreport::Run second = drreport::load_run(o.replay_csv, lo2);
+        warn_left_out(second.left_out);
         est = second.estimate;
         est_name = second.name + ", " + est.label;
         if (!run.cpi && second.cpi) run.cpi = second.cpi;

@@ -38,6 +38,7 @@ ExitCode run_export(const ExportOptions& o) {
     lo.progress_ctx = &progress;
     const drreport::Run run = drreport::load_run(o.input, lo);
     progress.finish();
+    warn_left_out(run.left_out);
     const drreport::Series* s = &run.estimate;
     if (o.source == "truth") {
         if (!run.truth) throw InputError(run.name + ": --source truth needs the columns true_x_counts,true_y_counts,true_theta_deg");

@@ -55,6 +55,7 @@ ExitCode run_plot(const PlotOptions& o) {
         if (o.reference && !runs.back().reference) throw reference_needs_trace(runs.back().name);  // as eval's --reference
     }
     progress.finish();
+    for (const auto& r : runs) warn_left_out(r.left_out);
     bool all_cpi = true;
     for (const auto& r : runs) all_cpi = all_cpi && r.cpi.has_value();
     const drreport::Unit unit = o.units.empty() ? (all_cpi ? drreport::Unit::kInch : drreport::Unit::kCounts) : drreport::parse_unit(o.units);

@@ -46,7 +46,7 @@ ExitCode run_replay(const ReplayOptions& o) {
     Progress progress("replay");
     auto warn = [&progress](const std::string& what) {
         progress.break_line();
-        std::cerr << "drtool: warning: " << what << std::endl;
+        drtool::warn(what);
     };
     TraceReader reader(o.trace, LineSource::kDefaultBlockBytes, o.skip_bad_lines);
     for (const std::string& n : reader.skip_notes()) warn("skipped " + n);  // lines before the first header row

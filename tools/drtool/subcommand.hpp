@@ -138,6 +138,13 @@ inline UsageError reference_needs_trace(const std::string& input) {
                       " is a replay CSV");
 }
 
+// A warning on stderr, as every subcommand words one: "drtool: warning: what".
+inline void warn(const std::string& what) { std::fprintf(stderr, "drtool: warning: %s\n", what.c_str()); }
+// eval, plot, export: the note of a last line that load_run() left out (a capture cut in the middle of it), if any.
+inline void warn_left_out(const std::string& note) {
+    if (!note.empty()) warn("skipped " + note);
+}
+
 struct SubcommandRegistrar {
     explicit SubcommandRegistrar(const Subcommand& s) { subcommand_registry().push_back(s); }
 };

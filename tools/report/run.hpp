@@ -39,6 +39,7 @@ struct Run {
     std::optional<Series> reference;       // float64 Equations 1-18 (traces, when asked)
     std::optional<Series> truth;           // true_* columns
     std::vector<double> t_s;               // time of each sample when known (t_us column or sample_hz)
+    std::string left_out;                  // "file:line: reason: 'text' (the last line ...)": a cut last line left out
 };
 
 struct LoadOptions {
@@ -88,7 +89,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
     int ci[4] = {-1, -1, -1, -1};   // left_dx, left_dy, right_dx, right_dy
     int pi[3] = {-1, -1, -1};       // x_counts, y_counts, theta_deg
     int ti[3] = {-1, -1, -1};       // true_*
-    int t_us_col = -1, x_in_col = -1;
+    int t_us_col = -1, x_in_col = -1, crc_col = -1;
     std::optional<drtool::Replayer> core, ref;
     double t_unwrap_base = 0.0, t_prev = -1.0;
     unsigned long long rows = 0;
@@ -125,6 +126,11 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         }
         t_us_col = find("t_us");
         x_in_col = find("x_in");
+        crc_col = find(drtool::kCrcColumn);  // the firmware's line checksum, as the trace reader checks it
+        if (crc_col == 0)
+            throw InputError(where(run.name, header_line,
+                                   std::string("'") + drtool::kCrcColumn + "' cannot be the first column (it covers the text before it)",
+                                   std::string(v)));
         const int n_counts = (ci[0] >= 0) + (ci[1] >= 0) + (ci[2] >= 0) + (ci[3] >= 0);
         const int n_pose = (pi[0] >= 0) + (pi[1] >= 0) + (pi[2] >= 0);
         const int n_true = (ti[0] >= 0) + (ti[1] >= 0) + (ti[2] >= 0);
@@ -177,9 +183,19 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
             setup_header(v);
             continue;
         }
+        // A row with too few fields or a failing crc8 that is the input's last line without a line end was cut by the
+        // end of the capture: left out (run.left_out says so), as the trace reader does.
+        std::string bad;
         if (f.size() != cols.size())
-            throw InputError(where(run.name, src.line_number(),
-                                   "expected " + std::to_string(cols.size()) + " fields, found " + std::to_string(f.size()), std::string(v)));
+            bad = "expected " + std::to_string(cols.size()) + " fields, found " + std::to_string(f.size());
+        else if (crc_col >= 0)
+            bad = drtool::crc8_mismatch(v, f[static_cast<std::size_t>(crc_col)], crc_col);
+        if (!bad.empty()) {
+            const std::string what = where(run.name, src.line_number(), bad, std::string(v));
+            if (!(f.size() <= cols.size() && src.line_unterminated())) throw InputError(what);
+            run.left_out = drtool::cut_last_line_note(what);
+            break;
+        }
         const unsigned long ln = src.line_number();
         if (run.from_trace) {
             std::int16_t c[4];
