@@ -5,6 +5,8 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <algorithm>
+#include <iterator>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -170,6 +172,29 @@ TEST_F(CalibCli, ARunWithADroppedLineIsRefusedAtItsLine) {
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find(where + ": 1 sample is missing"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("; a square run must be whole (1 seq break): capture it again"), std::string::npos) << r.out;
+}
+
+TEST_F(CalibCli, ARunWhoseLastLineWasCutByTheEndOfTheCaptureIsRefused) {
+    std::ifstream in(p("f0.csv"));
+    std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    ASSERT_EQ(text.back(), '\n');
+    const std::size_t last = text.rfind('\n', text.size() - 2) + 1;
+    const unsigned long line = static_cast<unsigned long>(std::count(text.begin(), text.end(), '\n'));
+    std::ofstream(p("cut.csv")) << text.substr(0, last + (text.size() - last) / 2);  // no line end: Ctrl-C mid-line
+    const std::string note = p("cut.csv") + ":" + std::to_string(line) + ": expected ";
+    const std::string why = "(the last line, and it has no line end: a capture stopped in the middle of it; left out); a "
+                            "calibration run needs every sample: capture it again, or, if the robot had stopped before "
+                            "that line, delete it";
+    std::string runs = all_runs();
+    runs.replace(runs.find(p("f0.csv")), p("f0.csv").size(), p("cut.csv"));
+    Result r = run("calibrate" + runs + " -o " + p("cut_cal.txt"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(note), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(why), std::string::npos) << r.out;
+    EXPECT_FALSE(fs::exists(p("cut_cal.txt")));
+    r = run("calibrate" + all_runs() + " --square-cw " + p("cut.csv") + " --square-ccw " + p("b0.csv") + " --side 36");
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(why), std::string::npos) << r.out;
 }
 
 TEST_F(CalibCli, ReplayRejectsABadCalibrationFileWithItsLine) {

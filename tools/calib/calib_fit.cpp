@@ -308,6 +308,15 @@ Evaluated evaluate(const Problem& pb, const FitOptions& opt) {
     return ev;
 }
 
+// A run's last line that the reader left out (cut by the end of the capture): its motion would be missing from the
+// sums, so the run is refused, as one with a seq break is.
+void refuse_cut_run(const drtool::TraceReader& reader) {
+    if (reader.lines_skipped() == 0) return;
+    throw InputError(reader.skip_notes().front() +
+                     "; a calibration run needs every sample: capture it again, or, if the robot had stopped before that "
+                     "line, delete it");
+}
+
 }  // namespace
 
 RawSums sum_trace(const std::string& path) {
@@ -336,6 +345,7 @@ RawSums sum_trace(const std::string& path) {
         s.right[1] += t.right_dy;
         ++s.samples;
     }
+    refuse_cut_run(reader);
     if (s.samples == 0) throw InputError(reader.name() + ": no samples: an empty run");
     return s;
 }
@@ -562,6 +572,7 @@ UmbmarkResult umbmark(const std::vector<std::string>& cw, const std::vector<std:
             }
         }
         rp.finish(&reader, nullptr);
+        refuse_cut_run(reader);
         if (rp.seq_breaks() > 0)
             throw InputError(rp.seq_notes().front() + "; a square run must be whole (" +
                              drtool::count_text(rp.seq_breaks(), "seq break", "seq breaks") + "): capture it again");
