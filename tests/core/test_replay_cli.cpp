@@ -6,6 +6,7 @@
 #include "temp_dir_test.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -442,6 +443,34 @@ TEST_F(ReplayCli, ALastLineCutByTheEndOfTheCaptureIsLeftOutWithAWarning) {
         r = run("replay " + write("cut_mid.csv", head + cut + "\n" + rows));
         EXPECT_EQ(r.code, 1) << r.out;
     }
+    // Cut between its '\r' and '\n' (a CRLF capture), a line is whole: a garbled one is refused as such.
+    const std::string crlf = whole.substr(0, whole.size() - 1) + "\r";
+    Result r = run("replay " + write("crlf.csv", head + rows + crlf));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("5 samples; final x=0.000 y=50.000 counts"), std::string::npos) << r.out;
+    std::string crlf_bad = crlf;
+    crlf_bad[crlf_bad.find(",10,")+1] = '2';  // 10 -> 20
+    r = run("replay " + write("crlf_bad.csv", head + rows + crlf_bad));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("crlf_bad.csv:7: crc8 = "), std::string::npos) << r.out;
+    // A capture stopped while the board printed its block after a reset: a metadata line or a header row cut short.
+    for (const std::string& tail : {std::string("# format=dr_trace_v1\n# baseline_counts=16"),
+                                    std::string("# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy"),
+                                    std::string("# baseline_counts=1600\nseq,left_dx,lef")}) {
+        r = run("replay " + write("cut_block.csv", head + rows + tail));
+        EXPECT_EQ(r.code, 0) << tail << "\n" << r.out;
+        EXPECT_NE(r.out.find("4 samples; final x=0.000 y=40.000 counts"), std::string::npos) << tail << "\n" << r.out;
+        EXPECT_NE(r.out.find("a capture stopped in the middle of it; left out"), std::string::npos) << tail << "\n" << r.out;
+        r = run("replay " + write("cut_block_nl.csv", head + rows + tail + "\n"));  // with its line end: an error
+        EXPECT_EQ(r.code, 1) << tail << "\n" << r.out;
+    }
+    // The firmware writes lower-case hex: an upper-case digit is a changed bit.
+    std::string upper = crc_row("4,0,10,0,10");
+    for (std::size_t i = upper.size() - 3; i + 1 < upper.size(); ++i) upper[i] = static_cast<char>(std::toupper(upper[i]));
+    ASSERT_NE(upper, crc_row("4,0,10,0,10"));  // its crc8 has a letter (0b)
+    r = run("replay " + write("upper.csv", head + rows + upper));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("upper.csv:7: crc8 is not two lower-case hex digits"), std::string::npos) << r.out;
     // A last line with all its fields and a typo is no cut: an error, line end or not.
     const Result typo = run("replay " + write("typo.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n0,1O,0,10"));
     EXPECT_EQ(typo.code, 1) << typo.out;
@@ -656,11 +685,15 @@ TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
         EXPECT_NE(r.out.find("'" + w + "' is not a subcommand or option of drtool"), std::string::npos) << r.out;
     }
     // An unknown option before the trace: named, not hidden behind "trace is required" (CLI11's order).
-    for (const std::string& args : {std::string("replay --bogus"), std::string("replay -q --bogus"), std::string("replay --bogus ") + t}) {
+    for (const std::string& args : {std::string("replay --bogus"), std::string("replay -q --bogus"), std::string("replay --bogus ") + t,
+                                    std::string("replay ") + t + " --bogus", std::string("calibrate --bogus")}) {
         Result r = run(args);
         EXPECT_EQ(r.code, 2) << args << "\n" << r.out;
-        EXPECT_NE(r.out.find("--bogus"), std::string::npos) << args << "\n" << r.out;
-        EXPECT_EQ(r.out.find("is required"), std::string::npos) << args << "\n" << r.out;
+        const std::string sub = args.substr(0, args.find(' '));
+        EXPECT_NE(r.out.find("drtool: usage error: '--bogus' is not an option of drtool " + sub + " (drtool " + sub +
+                             " --help lists the options)"),
+                  std::string::npos)
+            << args << "\n" << r.out;
     }
     Result none = run("replay");
     EXPECT_EQ(none.code, 2) << none.out;

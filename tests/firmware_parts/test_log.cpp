@@ -3,7 +3,6 @@
 // with the trace format v1 reader (tools/common/trace.hpp) and compared field by field.
 #include <gtest/gtest.h>
 
-#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -228,12 +227,11 @@ TEST(Log, AGarbledLineIsAnErrorAtItsLineOrSkippedAndEveryOneCharacterChangeIsCau
     lines[k] = good;
     // Every change of one character of a sample line, to any printable character, is caught (CRC-8 finds every burst
     // of up to 8 bits); a change that breaks the row's syntax is refused for that reason instead, and a '#' first
-    // makes the line a comment: its sample is missing, which the next row's seq shows. The crc8's hex digits may be
-    // either case.
+    // makes the line a comment: its sample is missing, which the next row's seq shows.
     unsigned long caught_by_crc = 0;
     for (std::size_t pos = 0; pos < good.size(); ++pos) {
         for (char c = ' '; c <= '~'; ++c) {
-            if (c == good[pos] || (pos + 2 >= good.size() && c == std::toupper(static_cast<unsigned char>(good[pos])))) continue;
+            if (c == good[pos]) continue;
             std::string bad = good;
             bad[pos] = c;
             lines[k] = bad;

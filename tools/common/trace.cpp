@@ -94,7 +94,8 @@ bool LineSource::next(std::string_view& line) {
             line = std::string_view(buf_.data() + begin_, end_ - begin_);  // a last line without '\n'
             begin_ = end_;
             scanned_ = 0;
-            unterminated_ = true;
+            // cut between a '\r' and its '\n', the line itself is whole
+            unterminated_ = line.back() != '\r';
             break;
         }
     }
@@ -298,12 +299,11 @@ std::uint8_t crc8_smbus(std::string_view text) {
 std::string crc8_mismatch(std::string_view v, std::string_view fld, int crc_column) {
     auto hex = [](char c) -> int {
         if (c >= '0' && c <= '9') return c - '0';
-        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
-        if (c >= 'A' && c <= 'F') return c - 'A' + 10;
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;  // lower case, as the firmware writes it
         return -1;
     };
     if (fld.size() != 2 || hex(fld[0]) < 0 || hex(fld[1]) < 0)
-        return std::string(kCrcColumn) + " is not two hex digits ('" + shown(fld, 40) + "')";
+        return std::string(kCrcColumn) + " is not two lower-case hex digits ('" + shown(fld, 40) + "')";
     const unsigned want = static_cast<unsigned>(hex(fld[0]) * 16 + hex(fld[1]));
     std::size_t end = 0;  // the comma before the crc8 field (its column index: as many commas before it)
     for (int i = 0; i < crc_column; ++i) end = v.find(',', i == 0 ? 0 : end + 1);
@@ -348,6 +348,12 @@ std::vector<std::string> TraceReader::header_columns(std::string_view line, bool
                                std::string("'") + kCrcColumn + "' cannot be the first column (it covers the text before it)",
                                std::string(line)));
     return cols;
+}
+
+std::string TraceReader::header_text() const {
+    std::string t;
+    for (const std::string& c : columns_) t += (t.empty() ? "" : ",") + c;
+    return t;
 }
 
 int TraceReader::column_index(std::string_view name) const {
@@ -594,12 +600,21 @@ bool TraceReader::next(TraceSample& s) {
                     continue;
                 }
                 if (parse_row_general(v, s, block_from)) continue;
-            } catch (const NotSkippable&) {
-                throw;
+            } catch (const NotSkippable& e) {
+                // a header row cut by the end of the capture (the board was printing it after a reset)
+                if (!(src_.line_unterminated() && header_text().rfind(std::string(v), 0) == 0)) throw;
+                skip(cut_last_line_note(e.what()));
+                continue;
             } catch (const InputError& e) {
                 if (comment) {
-                    if (!skip_bad_) throw;
-                    skip(e.what());
+                    // a metadata line: skipped as asked, or left out when the end of the capture cut it
+                    if (skip_bad_) {
+                        skip(e.what());
+                    } else if (src_.line_unterminated()) {
+                        skip(cut_last_line_note(e.what()));
+                    } else {
+                        throw;
+                    }
                 } else {
                     refuse_row(e.what(), static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) + 1 < columns_.size());
                 }

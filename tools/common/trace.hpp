@@ -184,6 +184,7 @@ class TraceReader {
   private:
     void parse_comment(std::string_view line);
     void parse_header(std::string_view line);
+    std::string header_text() const;  // the header row's columns, joined by commas
     // The columns of a header row, checked (names, duplicates, the required four); throws InputError otherwise.
     // first: the trace's first header row (a data row there gets the hint for a capture that started late).
     std::vector<std::string> header_columns(std::string_view line, bool first) const;

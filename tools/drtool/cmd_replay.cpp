@@ -50,7 +50,6 @@ ExitCode run_replay(const ReplayOptions& o) {
     };
     TraceReader reader(o.trace, LineSource::kDefaultBlockBytes, o.skip_bad_lines);
     for (const std::string& n : reader.skip_notes()) warn("skipped " + n);  // lines before the first header row
-    reader.set_skip_listener([&warn](const std::string& n) { warn("skipped " + n); });
     ReplaySettings settings;
     settings.reference = o.reference;
     settings.check_board = o.check_board;
@@ -85,6 +84,9 @@ ExitCode run_replay(const ReplayOptions& o) {
     replayer.prepare(reader, !o.output.empty());
     // (Skipping bad lines, the reader's notes are shown as it makes them: one thread.)
     const bool read_ahead = !replayer.needs_fields() && reader.is_regular_file() && !o.skip_bad_lines;
+    // Reading ahead, the only line the reader can leave out is a cut last one: its note is shown at the end, from
+    // this thread (the reader's thread must not write to stderr, where the progress line is).
+    if (!read_ahead) reader.set_skip_listener([&warn](const std::string& n) { warn("skipped " + n); });
     if (out) replayer.write_header(out->get());
     // The summary line goes to stdout, or to stderr when the trajectory does (-o -), so the CSV stays a CSV.
     std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
@@ -97,6 +99,8 @@ ExitCode run_replay(const ReplayOptions& o) {
     };
     auto warn_seq = [&] {
         show_seq_notes();
+        if (read_ahead)
+            for (const std::string& n : reader.skip_notes()) warn("skipped " + n);
         if (reader.lines_skipped() > reader.lines_in_skip_notes())
             warn(count_text(reader.lines_skipped() - reader.lines_in_skip_notes(), "more line skipped", "more lines skipped") +
                  " (not shown)");

@@ -69,8 +69,10 @@ int main(int argc, char** argv) {
             return usage_error("'" + rest.front() + "' is not a subcommand or option of drtool (drtool --help lists them)");
         const std::vector<CLI::App*> chosen = app.get_subcommands();
         const std::string help = chosen.empty() ? std::string("drtool --help") : "drtool " + chosen.back()->get_name() + " --help";
-        // CLI11 checks required values before unknown words: "drtool replay --bogus" would say "trace is required".
-        if (!chosen.empty() && dynamic_cast<const CLI::RequiredError*>(&e) != nullptr) {
+        // An unknown option, wherever it stands: CLI11 checks required values before unknown words ("drtool replay
+        // --bogus" would say "trace is required"), and words the same mistake otherwise after them.
+        if (!chosen.empty() &&
+            (dynamic_cast<const CLI::RequiredError*>(&e) != nullptr || dynamic_cast<const CLI::ExtrasError*>(&e) != nullptr)) {
             for (const std::string& w : chosen.back()->remaining()) {
                 if (w.size() > 1 && w[0] == '-')
                     return usage_error("'" + w + "' is not an option of drtool " + chosen.back()->get_name() + " (" + help +
