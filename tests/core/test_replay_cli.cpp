@@ -679,6 +679,11 @@ TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
     Result fw = run("fw-sim --duration 0");  // 0 is not a duration (it used to mean the default)
     EXPECT_EQ(fw.code, 2) << fw.out;
     EXPECT_NE(fw.out.find("--duration: must be a number in (0, 3600], not '0'"), std::string::npos) << fw.out;
+    for (const std::string& seed : {"-1", "abc", "4294967296"}) {  // it said "Could not convert: --seed = -1"
+        Result r = run("fw-sim --seed " + seed);
+        EXPECT_EQ(r.code, 2) << r.out;
+        EXPECT_NE(r.out.find("--seed: must be an integer in 0..4294967295, not '" + seed + "'"), std::string::npos) << r.out;
+    }
     for (const std::string& w : {"frob", "--bogus"}) {
         Result r = run(w);
         EXPECT_EQ(r.code, 2) << r.out;

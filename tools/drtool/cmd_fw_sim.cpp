@@ -219,7 +219,9 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--right-clock-hz", o->clock_hz[1], "PS/2 clock of the right mouse")->check(checks::integer(10000, 16700));
     sub.add_option("--noise-counts", o->noise_counts, "White noise per mouse read, counts (standard deviation)")
         ->check(checks::range(0.0, 100.0));
-    sub.add_option("--seed", o->seed, "Random seed of the simulated sensors");
+    sub.add_option("--seed", o->seed, "Random seed of the simulated sensors (an integer in 0..4294967295)")
+        ->check(checks::unsigned_integer(0xFFFFFFFFull, "an integer in 0..4294967295"))
+        ->capture_default_str();
     run = [o] { return run_fw_sim(*o); };
 }
 
