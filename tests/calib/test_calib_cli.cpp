@@ -79,7 +79,7 @@ TEST_F(CalibCli, FitsWritesTheFileAndTheHeaderAndReplayUsesIt) {
     std::ifstream o(p("out.csv"));
     std::string head, line, last;
     std::getline(o, head);
-    EXPECT_EQ(head.rfind("sample,x_counts,y_counts,theta_deg,x_in,y_in,dtheta_deg,residual_x_counts,status,flags,seq,t_us", 0), 0u)
+    EXPECT_EQ(head.rfind("sample,x_counts,y_counts,theta_deg,x_in,y_in,dtheta_deg,residual_x_counts,status,flags,segment,seq,t_us", 0), 0u)
         << head;
     std::size_t rows = 0;
     while (std::getline(o, line)) {

@@ -77,7 +77,7 @@ TEST_F(ReplayCli, ReadsStandardInputAndCarriesExtraColumnsAndInches) {
                                        std::string("0,10,10,0,0,a\n1,10,10,0,0,b\n"));
     Result r = run("replay - -o - < " + t);
     ASSERT_EQ(r.code, 0) << r.out;
-    EXPECT_NE(r.out.find("sample,x_counts,y_counts,theta_deg,x_in,y_in,dtheta_deg,residual_x_counts,status,seq,note"),
+    EXPECT_NE(r.out.find("sample,x_counts,y_counts,theta_deg,x_in,y_in,dtheta_deg,residual_x_counts,status,segment,seq,note"),
               std::string::npos)
         << r.out;
     EXPECT_NE(r.out.find("1,0.00000,20.00000,0.0000000,0.000000,0.050000,"), std::string::npos) << r.out;
@@ -146,14 +146,34 @@ TEST_F(ReplayCli, RepeatedHeaderAfterAResetStartsANewSegment) {
     ASSERT_EQ(l.size(), 9u);
     EXPECT_EQ(split(l.back())[2], "30.00000");  // the board reset its pose; so does the replay
     EXPECT_NE(r.out.find("2 segments"), std::string::npos) << r.out;
+    // the segment column says which rows come after the reset (sample counts on)
+    ASSERT_EQ(split(l[0])[7], "segment");
+    for (std::size_t i = 1; i < l.size(); ++i) {
+        EXPECT_EQ(split(l[i])[0], std::to_string(i - 1));
+        EXPECT_EQ(split(l[i])[7], i <= 5 ? "1" : "2") << l[i];
+    }
+    // with the board's pipeline (rows wait in the slip detector's window): the same segments
+    r = run("replay " + t + " --calib " + write("id.txt", "# format=dr_calib_v1\nunit_cpi=400\nbaseline_in=4\nleft.cpi_x=400\nleft.cpi_y=400\n"
+                                                                 "left.yaw_deg=0\nright.cpi_x=400\nright.cpi_y=400\nright.yaw_deg=0\n") + " -o " + out);
+    ASSERT_EQ(r.code, 0) << r.out;
+    const auto c = lines(out);
+    ASSERT_EQ(c.size(), 9u);
+    const std::vector<std::string> h = split(c[0]);
+    const auto seg = static_cast<std::size_t>(std::find(h.begin(), h.end(), "segment") - h.begin());
+    ASSERT_LT(seg, h.size());
+    for (std::size_t i = 1; i < c.size(); ++i) EXPECT_EQ(split(c[i])[seg], i <= 5 ? "1" : "2") << c[i];
 }
 
 TEST_F(ReplayCli, CarriedColumnsThatCollideWithTheOutputKeepTheirValuesUnderAPrefix) {
     const auto t = write("c.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,status,x_counts\n0,10,0,10,7,99\n");
     Result r = run("replay " + t + " -o -");
     ASSERT_EQ(r.code, 0) << r.out;
-    EXPECT_NE(r.out.find("residual_x_counts,status,trace_status,trace_x_counts\n"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find(",0,0,7,99\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("residual_x_counts,status,segment,trace_status,trace_x_counts\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(",0,0,1,7,99\n"), std::string::npos) << r.out;
+    // a carried `segment` too
+    r = run("replay " + write("s.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,segment\n0,10,0,10,x\n") + " -o -");
+    EXPECT_NE(r.out.find("status,segment,trace_segment\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find(",0,0,1,x\n"), std::string::npos) << r.out;
 }
 
 TEST_F(ReplayCli, CheckBoardComparesTheOnBoardPoseBitForBit) {
@@ -412,7 +432,7 @@ TEST_F(ReplayCli, ACrc8ThatDoesNotMatchItsRowIsAnErrorAtItsLineOrASkippedLine) {
     EXPECT_NE(r.out.find("1 line skipped"), std::string::npos) << r.out;
     // crc8 is checked, not carried through to -o; a crc8 first covers nothing and is refused
     r = run("replay " + write("good2.csv", good) + " -o -");
-    EXPECT_NE(r.out.find("status,seq\n"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("status,segment,seq\n"), std::string::npos) << r.out;
     EXPECT_EQ(r.out.find("crc8"), std::string::npos) << r.out;
     r = run("replay " + write("first.csv", "# baseline_counts=1600\ncrc8,left_dx,left_dy,right_dx,right_dy\n00,0,1,0,1\n"));
     EXPECT_EQ(r.code, 1) << r.out;
@@ -588,9 +608,9 @@ TEST_F(ReplayCli, ALineAcrossABlockIsCarriedThroughWholeAndOneOverTheLimitStopsA
     ASSERT_EQ(r.code, 0) << r.out;
     const auto l = lines(out);
     ASSERT_EQ(l.size(), 4u);
-    EXPECT_EQ(l[1], "0,0.00000,10.00000,0.0000000,0.000000000,0,0,a");
-    EXPECT_TRUE(l[2] == "1,0.00000,20.00000,0.0000000,0.000000000,0,0," + note) << l[2].substr(0, 80);
-    EXPECT_EQ(l[3], "2,0.00000,30.00000,0.0000000,0.000000000,0,0,c");
+    EXPECT_EQ(l[1], "0,0.00000,10.00000,0.0000000,0.000000000,0,0,1,a");
+    EXPECT_TRUE(l[2] == "1,0.00000,20.00000,0.0000000,0.000000000,0,0,1," + note) << l[2].substr(0, 80);
+    EXPECT_EQ(l[3], "2,0.00000,30.00000,0.0000000,0.000000000,0,0,1,c");
     // 3 MiB in one line: an error at that line (memory stays bounded), the row before it written
     const auto t3 = write("long3.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy,note\n0,10,0,10,a\n0,10,0,10," +
                                            std::string(3 << 20, 'n') + "\n0,10,0,10,c\n");

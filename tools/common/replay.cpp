@@ -78,6 +78,7 @@ void Replayer::write_header(std::FILE* out) const {
     if (settings_.cpi || settings_.calib) names.insert(names.end(), {"x_in", "y_in"});
     names.insert(names.end(), {"dtheta_deg", "residual_x_counts", "status"});
     if (settings_.calib) names.push_back("flags");
+    names.push_back("segment");  // 1, 2, ...: the part of the trace after each reset (a repeated header)
     // A carried-through column whose name the replay's own columns already use (a board log's `flags`,
     // a replay output read back) keeps its values under the name "trace_<name>", so every name is unique.
     for (const auto& e : extras_) {
@@ -262,6 +263,8 @@ void Replayer::write_row(const TraceReader& reader, unsigned long long sample, c
         *p++ = ',';
         p = put_int(p, flags_);
     }
+    *p++ = ',';
+    p = put_int(p, segments_);
     // Carry the other columns through (their order in the header is the order of extras_).
     if (!carried_known_) find_carried(reader);
     const char* const buf_end = buf + sizeof buf;

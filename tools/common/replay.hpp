@@ -66,7 +66,8 @@ class Replayer {
     // Throws InputError if the baseline is out of the core's range.
     Replayer(const ReplaySettings& settings, std::vector<std::string> extra_columns);
 
-    // The CSV header: sample,x_counts,y_counts,theta_deg[,x_in,y_in],dtheta_deg,residual_x_counts,status[,flags],<extras>
+    // The CSV header: sample,x_counts,y_counts,theta_deg[,x_in,y_in],dtheta_deg,residual_x_counts,status[,flags],segment,
+    // <extras>
     void write_header(std::FILE* out) const;
     // Looks up now the trace's columns that step() uses (carried through, flags), so that step() reads
     // nothing more from the reader than the sample unless it needs_fields() (optional: step() looks them
