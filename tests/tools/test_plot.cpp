@@ -164,6 +164,47 @@ TEST_F(Plot, ErrorPlotAndUnitsAndSeveralRuns) {
     expect_renders(path("e.svg"), path("e.png"), dir_);
 }
 
+// The polylines of one trajectory group (<g id="line-N">) of a plot, each as its list of "x,y" points.
+std::vector<std::vector<std::string>> polylines_of(const std::string& xml, int group) {
+    std::vector<std::vector<std::string>> out;
+    const std::size_t g = xml.find("id=\"line-" + std::to_string(group) + "\"");
+    const std::size_t end = xml.find("</g>", g);
+    for (std::size_t at = xml.find("<polyline", g); at != std::string::npos && at < end; at = xml.find("<polyline", at + 1)) {
+        const std::size_t b = xml.find("points=\"", at) + 8;
+        std::istringstream pts(xml.substr(b, xml.find('"', b) - b));
+        out.emplace_back();
+        for (std::string pt; pts >> pt;) out.back().push_back(pt);
+    }
+    return out;
+}
+
+TEST_F(Plot, ASegmentAfterAResetIsALineOfItsOwnFromTheStartPose) {
+    // Two segments (the board reset between them): forward 50 counts, then, from the start pose again, a turn.
+    const std::string hdr = "# baseline_counts=1600\n# cpi=400\nleft_dx,left_dy,right_dx,right_dy\n";
+    std::string t = hdr;
+    for (int i = 0; i < 5; ++i) t += "0,10,0,10\n";
+    t += hdr;
+    for (int i = 0; i < 5; ++i) t += "0,-10,0,10\n";
+    const std::string trace = write("two.csv", t), replayed = path("two_out.csv");
+    ASSERT_EQ(run("replay " + trace + " -o " + replayed).code, 0);
+    for (const std::string& in : {trace, replayed}) {
+        SCOPED_TRACE(in);
+        const std::string svg = path("two.svg");
+        const Result r = run("plot " + in + " -o " + svg);
+        ASSERT_EQ(r.code, 0) << r.err;
+        const auto lines = polylines_of(slurp(svg), 0);
+        ASSERT_EQ(lines.size(), 2u);  // before: one line, joining the end of the first part to the second's
+        ASSERT_FALSE(lines[0].empty());
+        ASSERT_FALSE(lines[1].empty());
+        EXPECT_EQ(lines[1].front(), lines[0].front());  // both from the start pose
+        EXPECT_NE(lines[1].back(), lines[0].back());
+    }
+    // One segment: one line.
+    const Result one = run("plot " + write("one.csv", hdr + "0,10,0,10\n0,10,0,10\n") + " -o " + path("one.svg"));
+    ASSERT_EQ(one.code, 0) << one.err;
+    EXPECT_EQ(polylines_of(slurp(path("one.svg")), 0).size(), 1u);
+}
+
 TEST_F(Plot, ErrorPlotNeedsGroundTruth) {
     const std::string t = write("t.csv", "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n0,10,0,10\n");
     const Result r = run("plot " + t + " --kind error -o " + path("x.svg"));

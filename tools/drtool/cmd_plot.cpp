@@ -85,7 +85,16 @@ ExitCode run_plot(const PlotOptions& o) {
                 l.x.push_back(0.0);
                 l.y.push_back(0.0);
                 l.theta_deg.push_back(0.0);
+                std::size_t next_segment = 0;
                 for (std::size_t i = 0; i < s.size(); ++i) {
+                    if (next_segment < s.segment_starts.size() && s.segment_starts[next_segment] == i) {
+                        // a segment after a reset: a line of its own, from the start pose again
+                        ++next_segment;
+                        l.breaks.push_back(l.x.size());
+                        l.x.push_back(0.0);
+                        l.y.push_back(0.0);
+                        l.theta_deg.push_back(0.0);
+                    }
                     l.x.push_back(s.x_counts[i] * k);
                     l.y.push_back(s.y_counts[i] * k);
                     l.theta_deg.push_back(s.theta_deg[i]);

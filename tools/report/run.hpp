@@ -21,6 +21,9 @@ namespace drreport {
 struct Series {
     std::string label;
     std::vector<double> x_counts, y_counts, theta_deg;
+    // Indices where a new segment begins (after a reset of the board: a repeated header, or a replay CSV's segment
+    // column going up): its pose starts again from the start pose, so a plot does not join it to the one before.
+    std::vector<std::size_t> segment_starts;
     std::size_t size() const { return x_counts.size(); }
     void push(double x, double y, double th) {
         x_counts.push_back(x);
@@ -89,7 +92,8 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
     int ci[4] = {-1, -1, -1, -1};   // left_dx, left_dy, right_dx, right_dy
     int pi[3] = {-1, -1, -1};       // x_counts, y_counts, theta_deg
     int ti[3] = {-1, -1, -1};       // true_*
-    int t_us_col = -1, x_in_col = -1, crc_col = -1;
+    int t_us_col = -1, x_in_col = -1, crc_col = -1, segment_col = -1;
+    long long segment = 0;  // a replay CSV's segment value in the row before
     std::optional<drtool::Replayer> core, ref;
     double t_unwrap_base = 0.0, t_prev = -1.0;
     unsigned long long rows = 0;
@@ -107,6 +111,8 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
                 throw InputError(where(run.name, src.line_number(), "a repeated header row must name the same columns as the first", std::string(v)));
             if (core) core->reset();
             if (ref) ref->reset();
+            if (run.from_trace) run.estimate.segment_starts.push_back(run.estimate.size());
+            if (run.reference) run.reference->segment_starts.push_back(run.reference->size());
             return;
         }
         double dummy = 0.0;
@@ -127,6 +133,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         t_us_col = find("t_us");
         x_in_col = find("x_in");
         crc_col = find(drtool::kCrcColumn);  // the firmware's line checksum, as the trace reader checks it
+        segment_col = find("segment");       // a replay CSV's (in a trace, a carried column of no meaning here)
         if (crc_col == 0)
             throw InputError(where(run.name, header_line,
                                    std::string("'") + drtool::kCrcColumn + "' cannot be the first column (it covers the text before it)",
@@ -146,7 +153,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
                                    "x_counts,y_counts,theta_deg)",
                                    std::string(v)));
         }
-        if (n_true == 3) run.truth = Series{"ground truth", {}, {}, {}};
+        if (n_true == 3) run.truth = Series{"ground truth", {}, {}, {}, {}};
         run.estimate.label = run.from_trace ? "replayed (fixed-point core)" : "replayed";
         if (run.from_trace) {
             drtool::ReplaySettings s;
@@ -162,7 +169,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
             if (opt.reference) {
                 s.reference = true;
                 ref.emplace(s, std::vector<std::string>{});
-                run.reference = Series{"float64 reference", {}, {}, {}};
+                run.reference = Series{"float64 reference", {}, {}, {}, {}};
             }
         }
     };
@@ -212,6 +219,14 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
             double p[3];
             for (int k = 0; k < 3; ++k)
                 p[k] = detail::pose_number(run.name, ln, f[static_cast<std::size_t>(pi[k])], cols[static_cast<std::size_t>(pi[k])], v, k);
+            if (segment_col >= 0) {
+                long long g = 0;
+                if (!drtool::parse_i64(f[static_cast<std::size_t>(segment_col)], g))
+                    throw InputError(where(run.name, ln, "segment is not an integer ('" + drtool::shown(f[static_cast<std::size_t>(segment_col)], 40) + "')",
+                                           std::string(v)));
+                if (rows != 0 && g != segment) run.estimate.segment_starts.push_back(run.estimate.size());
+                segment = g;
+            }
             run.estimate.push(p[0], p[1], p[2]);
             if (x_in_col >= 0 && std::fabs(p[0]) > best_abs_x) {
                 // replay wrote x_in = x_counts / cpi with 6 decimals: the largest |x| gives the best ratio

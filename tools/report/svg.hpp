@@ -17,6 +17,7 @@ struct PlotLine {
     std::string label;
     std::vector<double> x, y;        // in display units
     std::vector<double> theta_deg;   // heading per point (trajectory plots; may be empty)
+    std::vector<std::size_t> breaks; // increasing indices of x, y where a new polyline starts (a new segment)
     std::string color = "#1f77b4";
     bool dashed = false;
     double width_px = 2.0;
@@ -157,12 +158,19 @@ inline std::string render_svg(const std::vector<PlotLine>& lines, const PlotSpec
         s += "<title>" + xml_escape(l.label) + "</title>\n";
         std::snprintf(b, sizeof b, "<polyline fill=\"none\" stroke=\"%s\" stroke-width=\"%.1f\" stroke-linejoin=\"round\"%s points=\"",
                       l.color.c_str(), l.width_px, l.dashed ? " stroke-dasharray=\"7 4\"" : "");
-        s += b;
+        const std::string polyline_open = b;
+        s += polyline_open;
         double lx = NAN, ly = NAN;
+        std::size_t next_break = 0;
         for (std::size_t i = 0; i < l.x.size(); ++i) {
             const double px = X(l.x[i]), py = Y(l.y[i]);
+            const bool starts = next_break < l.breaks.size() && l.breaks[next_break] == i;
+            if (starts) {  // a new segment: a polyline of its own, from its first point
+                ++next_break;
+                s += "\"/>\n" + polyline_open;
+            }
             // Drop points closer than 0.25 px to the last one drawn (keeps 100,000-sample runs small).
-            if (i != 0 && i + 1 != l.x.size() && std::hypot(px - lx, py - ly) < 0.25) continue;
+            if (i != 0 && !starts && i + 1 != l.x.size() && std::hypot(px - lx, py - ly) < 0.25) continue;
             std::snprintf(b, sizeof b, "%.2f,%.2f ", px, py);
             s += b;
             lx = px;
