@@ -199,10 +199,16 @@ TEST_F(Plot, ASegmentAfterAResetIsALineOfItsOwnFromTheStartPose) {
         EXPECT_EQ(lines[1].front(), lines[0].front());  // both from the start pose
         EXPECT_NE(lines[1].back(), lines[0].back());
     }
-    // One segment: one line.
-    const Result one = run("plot " + write("one.csv", hdr + "0,10,0,10\n0,10,0,10\n") + " -o " + path("one.svg"));
-    ASSERT_EQ(one.code, 0) << one.err;
-    EXPECT_EQ(polylines_of(slurp(path("one.svg")), 0).size(), 1u);
+    // One segment: one line; so is a header repeated before any row (a reset at once), and the reference follows
+    // the core's segments.
+    for (const std::string& text : {hdr + "0,10,0,10\n0,10,0,10\n", hdr + hdr + "0,10,0,10\n0,10,0,10\n"}) {
+        const Result one = run("plot " + write("one.csv", text) + " -o " + path("one.svg"));
+        ASSERT_EQ(one.code, 0) << one.err;
+        EXPECT_EQ(polylines_of(slurp(path("one.svg")), 0).size(), 1u) << text;
+    }
+    const Result ref = run("plot " + trace + " --reference -o " + path("ref.svg"));
+    ASSERT_EQ(ref.code, 0) << ref.err;
+    EXPECT_EQ(polylines_of(slurp(path("ref.svg")), 1).size(), 2u);
 }
 
 TEST_F(Plot, ErrorPlotNeedsGroundTruth) {

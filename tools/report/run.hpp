@@ -111,8 +111,12 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
                 throw InputError(where(run.name, src.line_number(), "a repeated header row must name the same columns as the first", std::string(v)));
             if (core) core->reset();
             if (ref) ref->reset();
-            if (run.from_trace) run.estimate.segment_starts.push_back(run.estimate.size());
-            if (run.reference) run.reference->segment_starts.push_back(run.reference->size());
+            // (a segment with no rows before it, such as a header repeated at once, starts nothing new to draw)
+            auto mark = [](Series& s) {
+                if (s.size() != 0 && (s.segment_starts.empty() || s.segment_starts.back() != s.size())) s.segment_starts.push_back(s.size());
+            };
+            if (run.from_trace) mark(run.estimate);
+            if (run.reference) mark(*run.reference);
             return;
         }
         double dummy = 0.0;
