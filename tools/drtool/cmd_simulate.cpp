@@ -197,7 +197,7 @@ void setup(CLI::App& sub, Runner& run) {
         ->check(checks::positive_upto(drsim::kMaxTurnRateDegS));
     for (auto [name, value, side] : {std::tuple{"--left-cpi", &o->left_cpi, "Left"}, std::tuple{"--right-cpi", &o->right_cpi, "Right"}})
         sub.add_option(name, *value, std::string(side) + " mouse's true counts per inch, X or X,Y (default --cpi; 1..100000)")
-            ->check(checks::number_list(1, 2, checks::kMinCpi, checks::kMaxCpi, "X or X,Y"))
+            ->check(checks::number_list(1, 2, kMinCpi, kMaxCpi, "X or X,Y"))
             ->type_name("X[,Y]");
     sub.add_option("--left-yaw-deg", o->left_yaw_deg, "Left mouse's mounting yaw, deg counter-clockwise (-360..360)")
         ->check(checks::range(-kMaxYawDeg, kMaxYawDeg));

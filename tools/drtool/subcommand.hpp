@@ -125,9 +125,8 @@ inline CLI::Validator baseline_counts() {
 }
 
 // Counts per inch of a mouse (--cpi overrides and simulate's true cpi), and a sample rate: units.hpp's bounds.
-inline constexpr double kMinCpi = drtool::kMinCpi, kMaxCpi = drtool::kMaxCpi;
 inline CLI::Validator cpi() { return range(kMinCpi, kMaxCpi); }
-inline CLI::Validator sample_hz() { return range(drtool::kMinSampleHz, drtool::kMaxSampleHz); }
+inline CLI::Validator sample_hz() { return range(kMinSampleHz, kMaxSampleHz); }
 
 }  // namespace checks
 
