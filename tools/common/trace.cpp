@@ -606,18 +606,8 @@ bool TraceReader::next(TraceSample& s) {
                 skip(cut_last_line_note(e.what()));
                 continue;
             } catch (const InputError& e) {
-                if (comment) {
-                    // a metadata line: skipped as asked, or left out when the end of the capture cut it
-                    if (skip_bad_) {
-                        skip(e.what());
-                    } else if (src_.line_unterminated()) {
-                        skip(cut_last_line_note(e.what()));
-                    } else {
-                        throw;
-                    }
-                } else {
-                    refuse_row(e.what(), static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) + 1 < columns_.size());
-                }
+                // a refused metadata line looks cut at the end of a capture; a data row when it has too few fields
+                refuse_row(e.what(), comment || static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) + 1 < columns_.size());
                 continue;
             }
         }

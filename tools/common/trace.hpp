@@ -193,9 +193,10 @@ class TraceReader {
     // before it (0: none), where the error for a cut first header tells the replay to start.
     bool parse_row_general(std::string_view v, TraceSample& s, unsigned long block_from);
     void skip(const std::string& what, unsigned long long lines = 1);  // counts skipped lines and keeps their note
-    // A data row that is refused for `what` (file:line: reason: 'text'): skipped when skipping bad lines, or when it
-    // looks cut (cut_shape: fewer fields than the header, or a crc8 that fails) and is the input's last line without
-    // a line end (a capture stopped in the middle of it: left out, with a note; nothing after it is lost); else thrown.
+    // A line that is refused for `what` (file:line: reason: 'text'): skipped when skipping bad lines, or when it looks
+    // cut (cut_shape: a metadata line, a data row with fewer fields than the header or a crc8 that fails) and is the
+    // input's last line without a line end (a capture stopped in the middle of it: left out, with a note; nothing
+    // after it is lost); else thrown.
     void refuse_row(const std::string& what, bool cut_shape);
     // The common data row (one field per column, no blanks, counts of 1..5 digits in int16): fills s in
     // one pass and returns true. Anything else returns false, and the general path decides.
