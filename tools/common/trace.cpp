@@ -344,9 +344,7 @@ std::vector<std::string> TraceReader::header_columns(std::string_view line, bool
                                    std::string(line)));
     }
     if (!cols.empty() && cols[0] == kCrcColumn)
-        throw InputError(where(src_.name(), src_.line_number(),
-                               std::string("'") + kCrcColumn + "' cannot be the first column (it covers the text before it)",
-                               std::string(line)));
+        throw InputError(where(src_.name(), src_.line_number(), kCrcFirstColumnReason, std::string(line)));
     return cols;
 }
 

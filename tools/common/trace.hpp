@@ -130,9 +130,11 @@ bool parse_double(std::string_view s, double& out);
 inline constexpr const char* kCountColumns[4] = {"left_dx", "left_dy", "right_dx", "right_dy"};
 
 // The optional column `crc8` (the firmware writes it last; fw-sim appends the truth after it): the CRC-8 of the row's
-// text before the comma that precedes it, as two hex digits. Polynomial 0x07, initial value 0, not reflected (CRC-8/SMBUS: "123456789" gives 0xF4); computed here bit
-// by bit, independently of the firmware's table (firmware/log/fw_log.c), which the tests check against it.
+// text before the comma that precedes it, as two hex digits. Polynomial 0x07, initial value 0, not reflected
+// (CRC-8/SMBUS: "123456789" gives 0xF4); computed here bit by bit, independently of the firmware's table
+// (firmware/log/fw_log.c), which the tests check against it.
 inline constexpr const char* kCrcColumn = "crc8";
+inline constexpr const char* kCrcFirstColumnReason = "'crc8' cannot be the first column (it covers the text before it)";
 std::uint8_t crc8_smbus(std::string_view text);
 // "" when crc_field (of column crc_column, > 0) is the CRC-8 of row's text before it, else why not.
 std::string crc8_mismatch(std::string_view row, std::string_view crc_field, int crc_column);

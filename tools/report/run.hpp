@@ -139,9 +139,7 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         crc_col = find(drtool::kCrcColumn);  // the firmware's line checksum, as the trace reader checks it
         segment_col = find("segment");       // a replay CSV's (in a trace, a carried column of no meaning here)
         if (crc_col == 0)
-            throw InputError(where(run.name, header_line,
-                                   std::string("'") + drtool::kCrcColumn + "' cannot be the first column (it covers the text before it)",
-                                   std::string(v)));
+            throw InputError(where(run.name, header_line, drtool::kCrcFirstColumnReason, std::string(v)));
         const int n_counts = (ci[0] >= 0) + (ci[1] >= 0) + (ci[2] >= 0) + (ci[3] >= 0);
         const int n_pose = (pi[0] >= 0) + (pi[1] >= 0) + (pi[2] >= 0);
         const int n_true = (ti[0] >= 0) + (ti[1] >= 0) + (ti[2] >= 0);
