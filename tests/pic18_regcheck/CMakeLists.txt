@@ -19,7 +19,11 @@ if(DR_MAKE)
   add_test(NAME xc8_makefile_dry_run
            COMMAND ${CMAKE_COMMAND} -DMAKE=${DR_MAKE} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/xc8_dry_run.cmake)
-  set_tests_properties(xc8_makefile_dry_run PROPERTIES LABELS "pic18")
+  # Its rebuild rule, with a stand-in compiler: headers, CALIB's header, DEFS and OPT are tracked.
+  add_test(NAME xc8_makefile_rebuilds
+           COMMAND ${CMAKE_COMMAND} -DMAKE=${DR_MAKE} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/xc8_rebuilds.cmake)
+  set_tests_properties(xc8_makefile_dry_run xc8_makefile_rebuilds PROPERTIES LABELS "pic18")
 endif()
 
 if(NOT DR_P18F87J11_INC)

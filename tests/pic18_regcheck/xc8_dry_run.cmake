@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
 # Dry run of Makefile.xc8 (XC8 is not installed here): `make -f Makefile.xc8 -n all flash` must show
-# one xc8-cc command for the PIC18F87J11 with the configured compiler and pack, naming every
-# PIC18 source that exists (and nothing host-only), and the MPLAB IPE command for the hex.
+# one xc8-cc compile (the line with -o; the printf before it keeps the command for rebuilds) for the
+# PIC18F87J11 with the configured compiler and pack, naming every PIC18 source that exists (and nothing
+# host-only), and the MPLAB IPE command for the hex.
 #   cmake -DMAKE=... -DSRC=<project dir> -DOUT=<scratch dir> -P xc8_dry_run.cmake
 cmake_minimum_required(VERSION 3.25)
 set(build ${OUT}/xc8-dry-run)
@@ -12,7 +13,7 @@ if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make -n failed (${rc}):\n${err}")
 endif()
 message("make -n output:\n${out}")
-string(REGEX MATCH "[^\n]*xc8-cc[^\n]*" cc_line "${out}")
+string(REGEX MATCH "[^\n]*xc8-cc [^\n]* -o [^\n]*" cc_line "${out}")
 if(NOT cc_line)
   message(FATAL_ERROR "no xc8-cc command in the dry run")
 endif()
@@ -70,7 +71,7 @@ execute_process(COMMAND ${MAKE} --no-print-directory -n -f Makefile.xc8 all XC8_
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make -n CALIB=... failed (${rc}):\n${err}")
 endif()
-string(REGEX MATCH "[^\n]*xc8-cc[^\n]*" cal_line "${out}")
+string(REGEX MATCH "[^\n]*xc8-cc [^\n]* -o [^\n]*" cal_line "${out}")
 string(FIND "${cal_line}" " -DFW_CALIBRATION_HEADER='\"robot_cal.h\"' -I${OUT}/xc8-cal " at)
 if(at LESS 0)
   message(FATAL_ERROR "with CALIB the xc8-cc command lacks -DFW_CALIBRATION_HEADER='\"robot_cal.h\"' -I${OUT}/xc8-cal:\n${cal_line}")
@@ -82,7 +83,7 @@ execute_process(COMMAND ${MAKE} --no-print-directory -n -f Makefile.xc8 all XC8_
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "make -n DEFS=... failed (${rc}):\n${err}")
 endif()
-string(REGEX MATCH "[^\n]*xc8-cc[^\n]*" defs_line "${out}")
+string(REGEX MATCH "[^\n]*xc8-cc [^\n]* -o [^\n]*" defs_line "${out}")
 string(FIND "${defs_line}" " -DFW_MOUSE_CPI=800 -DFW_BASELINE_COUNTS=1650" at)
 if(at LESS 0)
   message(FATAL_ERROR "with DEFS the xc8-cc command lacks -DFW_MOUSE_CPI=800 -DFW_BASELINE_COUNTS=1650:\n${defs_line}")
