@@ -226,7 +226,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--spin", o->spin, "A spin TRACE:TURNS (repeatable; signed, counter-clockwise positive; non-zero, -1000..1000)");
     sub.add_option("--square-cw", o->square_cw, "UMBmark clockwise square run (repeatable; 5 in the paper)");
     sub.add_option("--square-ccw", o->square_ccw, "UMBmark counter-clockwise square run (repeatable)");
-    sub.add_option("--side", o->side_in, "UMBmark square side, inches")->check(checks::positive());
+    sub.add_option("--side", o->side_in, "UMBmark square side, inches (> 0)")->check(checks::positive());
     auto* cpi = sub.add_option("--cpi", o->cpi, "Calibrated counts per inch, the core's unit, an integer in 1..65535 (default: the traces' # cpi=, else 400)")
         ->transform(checks::integer(1, 65535));
     auto* baseline = sub.add_option("--baseline-counts", o->baseline_counts, "Nominal D in counts, an integer in " + checks::baseline_counts_range_text() +
@@ -235,9 +235,9 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--calib", o->calib_in, "Use this calibration file instead of fitting (UMBmark check, --emit-header)");
     sub.add_option("-o,--output", o->output, "Write the calibration (format dr_calib_v1) to FILE, or - for stdout");
     sub.add_option("--emit-header", o->header, "Write a C header for the firmware build (DR_CALIB_PARAMS_INIT, ...)");
-    auto* max_residual = sub.add_option("--max-residual-pct", o->contradiction_pct, "A run off by more than this % of its motion contradicts the others")
+    auto* max_residual = sub.add_option("--max-residual-pct", o->contradiction_pct, "A run off by more than this % of its motion contradicts the others (> 0)")
         ->check(checks::positive())->capture_default_str();
-    auto* noise = sub.add_option("--noise-pct", o->noise_pct, "rms residual or parameter uncertainty above this % = noisy runs")
+    auto* noise = sub.add_option("--noise-pct", o->noise_pct, "rms residual or parameter uncertainty above this % = noisy runs (> 0)")
         ->check(checks::positive())->capture_default_str();
     auto* force = sub.add_flag("--force", o->force, "Write the calibration even when the fit reports problems");
     sub.add_flag("-q,--quiet", o->quiet, "Print only problems");

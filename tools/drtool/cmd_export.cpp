@@ -122,10 +122,12 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--sample-hz", o->sample_hz, "Sample rate for the timestamps (overrides t_us and the metadata; 0.001..1000000)")
         ->check(checks::sample_hz());
     sub.add_option("--segment", o->segment,
-                   "Write only segment N (1 = up to the first reset of the board; needed for TUM when the run has more than one)")
+                   "Write only segment N, an integer from 1 to the run's number of segments (1 = up to the first reset of the board; "
+                   "needed for TUM when the run has more than one)")
         ->transform(checks::integer(1, 1000000000))
         ->type_name("N");
-    sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts (overrides the metadata)")
+    sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts, an integer in " + checks::baseline_counts_range_text() +
+                       " (overrides the metadata)")
         ->transform(checks::baseline_counts());
     sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
     run = [o] { return run_export(*o); };

@@ -98,7 +98,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--packets", o->packets, "Write the movement packets and running sums as CSV to FILE ('-' = stdout)");
     sub.add_option("--clock", o->clock, "Name of the clock column")->capture_default_str();
     sub.add_option("--data", o->data, "Name of the data column")->capture_default_str();
-    sub.add_option("--samplerate", o->samplerate, "Sample rate in Hz, for exports without a time column (row i at i/rate)")
+    sub.add_option("--samplerate", o->samplerate, "Sample rate in Hz (> 0), for exports without a time column (row i at i/rate)")
         ->check(checks::positive());
     sub.add_flag("-q,--quiet", o->quiet, "Do not print the summary line");
     run = [o] { return run_ps2_decode(*o); };

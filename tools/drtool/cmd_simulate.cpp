@@ -234,14 +234,14 @@ void setup(CLI::App& sub, Runner& run) {
                        " (metadata; mice at -+D/2)")
         ->transform(checks::baseline_counts())->capture_default_str();
     sub.add_option("--tail-s", o->tail_s, "Keep sampling this long after the motion ends, s (" + checks::range_text(0.0, drsim::kMaxRunS) + ")")->check(checks::range(0.0, drsim::kMaxRunS))->capture_default_str();
-    auto* track = sub.add_option("--track-width-in", o->robot.track_width_in, "Distance between the wheels, in")->check(checks::positive())->capture_default_str();
+    auto* track = sub.add_option("--track-width-in", o->robot.track_width_in, "Distance between the wheels, in (> 0)")->check(checks::positive())->capture_default_str();
     auto* max_speed = sub.add_option("--max-speed-in-s", o->max_speed_in_s, "Wheel speed at 100 % duty, in/s (up to 1000)")->check(checks::positive_upto(drsim::kMaxSpeedInS))->capture_default_str();
     auto* dead_band = sub.add_option("--dead-band-pct", o->dead_band_pct, "Duty at or below which a motor does not turn, % (" + checks::range_text(0.0, kMaxDeadBandPct) + ")")->check(checks::range(0.0, kMaxDeadBandPct))->capture_default_str();
     auto* tau = sub.add_option("--motor-tau-s", o->motor_tau_s, "Motor first-order lag time constant, s (" + checks::range_text(0.0, drsim::kMaxRunS) + "; 0 = none)")->check(checks::range(0.0, drsim::kMaxRunS))->capture_default_str();
     sub.add_option("--substep-us", o->robot.substep_us, "True-pose integration step, us (an integer in 1..1000000)")->transform(checks::integer(1, 1000000))->capture_default_str();
-    auto* speed = sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (default: file's # speed_in_s=, else 5)")
+    auto* speed = sub.add_option("--speed-in-s", o->speed_in_s, "Waypoints: driving speed, in/s (up to 1000; default: file's # speed_in_s=, else 5)")
         ->check(checks::positive_upto(drsim::kMaxSpeedInS));
-    auto* turn_rate = sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (default: file's, else 90)")
+    auto* turn_rate = sub.add_option("--turn-rate-deg-s", o->turn_rate_deg_s, "Waypoints: turn rate on the spot, deg/s (up to 36000; default: file's, else 90)")
         ->check(checks::positive_upto(drsim::kMaxTurnRateDegS));
     for (auto [name, value, side] : {std::tuple{"--left-cpi", &o->left_cpi, "Left"}, std::tuple{"--right-cpi", &o->right_cpi, "Right"}})
         sub.add_option(name, *value, std::string(side) + " mouse's true counts per inch, X or X,Y (default --cpi; 1..100000)")
