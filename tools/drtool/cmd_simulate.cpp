@@ -259,7 +259,7 @@ void setup(CLI::App& sub, Runner& run) {
         ->type_name("X,Y");
     sub.add_option("--noise-counts", o->noise_counts, "White noise on each sample's counts, standard deviation per axis (" + checks::range_text(0.0, kMaxNoiseCounts) + ")")
         ->check(checks::range(0.0, kMaxNoiseCounts));
-    sub.add_option("--seed", o->seed, "Noise seed (an integer >= 0)")->transform(checks::unsigned_integer())->capture_default_str();
+    sub.add_option("--seed", o->seed, "Noise seed (an integer in 0..18446744073709551615, 2^64 - 1)")->transform(checks::unsigned_integer())->capture_default_str();
     const std::string episode_times = "times in " + checks::range_text(0.0, kMaxEpisodeS) + " s, T1_S after T0_S";
     sub.add_option("--slip", o->slips,
                    "Slip episode MOUSE,T0_S,T1_S,FACTOR: the mouse (left or right) reads FACTOR x its motion from T0_S to T1_S (" +
