@@ -6,6 +6,15 @@ get_filename_component(_dr_shared_default ${PROJECT_SOURCE_DIR}/../shared ABSOLU
 set(DR_SHARED_DIR ${_dr_shared_default} CACHE PATH "The shared reference folder (real captures)")
 # Helpers shared by the tests (header-only): tests/common.
 include_directories(${CMAKE_CURRENT_SOURCE_DIR}/common)
+# Labels for a target's discovered GoogleTest tests: gtest_discover_tests(... PROPERTIES LABELS "a;b") keeps only
+# "a" (CMake 3.25 flattens the list into the generated set_tests_properties call). This sets them all from an
+# include file that CTest reads after the discovery's, where the test names are in <target>_TESTS. Call it after
+# gtest_discover_tests, in the same directory.
+function(dr_gtest_labels target)
+  set(f ${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake)
+  file(WRITE ${f} "if(DEFINED ${target}_TESTS)\n  set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${ARGN}\")\nendif()\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${f})
+endfunction()
 file(GLOB _test_subdirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
 foreach(d IN LISTS _test_subdirs)
   get_filename_component(n ${d} NAME)

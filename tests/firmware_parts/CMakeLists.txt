@@ -40,7 +40,8 @@ if(DR_BUILD_AVR)
     target_link_libraries(test_firmware_avr PRIVATE dr_avr_sim fw_lcd fw_log fw_motor hal_host dead_reckoning
                           GTest::gtest_main)
     target_compile_options(test_firmware_avr PRIVATE ${DR_CXX_WARNINGS})
-    gtest_discover_tests(test_firmware_avr TEST_PREFIX "avr_fw." PROPERTIES LABELS "firmware;avr")
+    gtest_discover_tests(test_firmware_avr TEST_PREFIX "avr_fw.")
+    dr_gtest_labels(test_firmware_avr firmware avr)
   endif()
 endif()
 
