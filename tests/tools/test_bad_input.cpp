@@ -220,7 +220,9 @@ TEST_F(BadInput, OptionNumbersAreDecimalWithNothingAroundThemAsInTheTraceMetadat
         {"fw-sim --unplug 2:8:10", "--unplug: must be PORT:T0:T1"},
         {"fw-sim --unplug 0:8:inf", "--unplug: must be PORT:T0:T1"},
         {"fw-sim --left-clock-hz 0x3000", "--left-clock-hz: must be an integer in 10000..16700, not '0x3000'"},
-        {"plot " + t + " --heading-every 0x10", "--heading-every: must be an integer >= 0, not '0x10'"},
+        {"plot " + t + " --heading-every 0x10", "--heading-every: must be an integer in 0..18446744073709551615, not '0x10'"},
+        {"simulate --segments x --seed 18446744073709551616",
+         "--seed: must be an integer in 0..18446744073709551615, not '18446744073709551616'"},
         {"ps2-decode x --samplerate 0x10", "--samplerate: must be a positive number, not '0x10'"},
     };
     for (const auto& c : cases) {

@@ -119,7 +119,8 @@ inline CLI::Validator integer(long long lo, long long hi, std::string what = std
         "");
 }
 // An integer in 0..hi for an unsigned option (decimal digits, an optional '+'; no '-', which CLI11 would wrap).
-inline CLI::Validator unsigned_integer(unsigned long long hi = ~0ULL, std::string what = "an integer >= 0") {
+inline CLI::Validator unsigned_integer(unsigned long long hi = ~0ULL, std::string what = std::string()) {
+    if (what.empty()) what = "an integer in 0.." + std::to_string(hi);  // 2^64 is ">= 0" too: the message names hi
     return CLI::Validator(
         [hi, what](std::string& text) -> std::string {
             unsigned long long v = 0;
