@@ -72,6 +72,14 @@ TEST_F(CalibCli, FitsWritesTheFileAndTheHeaderAndReplayUsesIt) {
     std::ifstream h(p("cal.h"));
     const std::string header((std::istreambuf_iterator<char>(h)), std::istreambuf_iterator<char>());
     EXPECT_NE(header.find("#define DR_CALIB_PARAMS_INIT"), std::string::npos);
+    // The file's note names the rms residual as the summary does ("rms residual 0.004% of the motion"), not with
+    // std::to_string's six decimals.
+    std::ifstream cf(p("cal.txt"));
+    const std::string cal((std::istreambuf_iterator<char>(cf)), std::istreambuf_iterator<char>());
+    const std::size_t at = r.out.find("rms residual ");
+    ASSERT_NE(at, std::string::npos) << r.out;
+    const std::string rms = r.out.substr(at, r.out.find('%', at) + 1 - at);
+    EXPECT_NE(cal.find("spin(s); " + rms + "\n"), std::string::npos) << "'" << rms << "' in:\n" << cal;
 
     const Result rp = run("replay " + p("f0.csv") + " --calib " + p("cal.txt") + " -o " + p("out.csv"));
     ASSERT_EQ(rp.code, 0) << rp.out;

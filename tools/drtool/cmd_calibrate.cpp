@@ -182,8 +182,10 @@ ExitCode run_calibrate(const CalibrateOptions& o) {
         }
         for (const auto& p : fr.problems) std::fprintf(stderr, "drtool: calibrate: %s\n", p.c_str());
         trustworthy = fr.problems.empty();
+        char rms[32];  // as the summary line above words it (std::to_string gave six decimals: 0.004377%)
+        std::snprintf(rms, sizeof rms, "%.3f%%", fr.rms_residual_pct);
         fr.cal.notes.push_back("written by drtool calibrate from " + std::to_string(st.size()) + " straight run(s) and " +
-                               std::to_string(sp.size()) + " spin(s); rms residual " + std::to_string(fr.rms_residual_pct) + "%");
+                               std::to_string(sp.size()) + " spin(s); rms residual " + rms);
         cal = fr.cal;
     } else {
         cal = drcal::read_calibration(o.calib_in);
