@@ -17,6 +17,7 @@
 
 extern "C" {
 #include "fw_app.h"
+#include "ps2_frame.h"
 #include "hal_buttons.h"
 }
 
@@ -196,6 +197,32 @@ TEST(FirmwareInTheLoop, MainLoopNeverBlocksLongerThanOneSpiTransaction) {
     EXPECT_LE(s.max_hal_call_ns, 15000u);
     EXPECT_GT(s.passes, 100000u);
     EXPECT_LE(s.max_sample_gap_us, fwsim::firmware_sample_period_us() + 100u);
+}
+
+// The PS/2 Clock inhibit lasts PS2_INHIBIT_MIN_US of chip time although a pass spends time before it pulls the line:
+// here every HAL call of a pass costs 30 us (about 300 instructions of code before it; passes 1 us apart when busy,
+// so that the release is not rounded up to a pass), so a pass that starts a poll has spent time since its first
+// clock read (the buttons' read at least). The inhibit is timed from a fresh read just before the pull
+// (fw_app_take_sample): shortest 217 us. Timed from the pass's first read it was 187 us, under PS2_INHIBIT_MIN_US
+// (checked by putting that read back).
+TEST(FirmwareInTheLoop, ThePs2ClockInhibitHoldsItsMinimumWhenThePassSpendsTimeBeforeIt) {
+    fwsim::WorldConfig cfg;
+    cfg.main_hal_call_ns = 30000;
+    cfg.pass_us = 1;
+    fwsim::FirmwareWorld w(cfg);
+    ASSERT_TRUE(w.run_until_mice_ready());
+    start_path(w);
+    const auto before = w.stats();
+    w.run_until_us(w.now_us() + 3 * kSecond);
+    const auto s = w.stats();
+    for (int p = 0; p < 2; ++p) {
+        std::printf("[inhibit] port %d: %llu inhibits, shortest %.1f us of HAL time\n", p,
+                    static_cast<unsigned long long>(s.ps2_inhibits[p]), s.min_ps2_inhibit_ns[p] / 1000.0);
+        EXPECT_GE(s.ps2_inhibits[p] - before.ps2_inhibits[p], 3 * kSecond / fwsim::firmware_sample_period_us() - 2)
+            << "port " << p;  // every sample's poll
+        EXPECT_GE(s.min_ps2_inhibit_ns[p], PS2_INHIBIT_MIN_US * 1000ull) << "port " << p;
+    }
+    EXPECT_GT(s.samples - before.samples, 3 * kSecond / fwsim::firmware_sample_period_us() - 2);
 }
 
 // Drives the robot kinematically at speed_in_s with a gentle turn for `seconds`; returns the log rows.

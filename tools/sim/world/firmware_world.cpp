@@ -56,13 +56,35 @@ struct FirmwareWorld::Impl {
     std::uint64_t last_hook_ns = 0;
     std::string last_hook_name;
     std::uint8_t buttons = 0;
+    bool in_pass = false;  // inside fw_app_step
+    // Host Clock line per port as last seen, and since when (HAL time).
+    std::uint8_t host_clock_low[2] = {0, 0};
+    std::uint64_t host_clock_low_since_ns[2] = {0, 0};
+    // Called where no time has passed since the last PS/2 pin call: a change of a host Clock line happened now.
+    void watch_inhibits(std::uint64_t t_ns) {
+        for (int p = 0; p < 2; ++p) {
+            const std::uint8_t low = hal_ps2_host_port(static_cast<std::uint8_t>(p))->host_clock_low;
+            if (low == host_clock_low[p]) continue;
+            host_clock_low[p] = low;
+            if (low != 0u) {
+                host_clock_low_since_ns[p] = t_ns;
+            } else {
+                ++stats.ps2_inhibits[p];
+                stats.min_ps2_inhibit_ns[p] = std::min(stats.min_ps2_inhibit_ns[p], t_ns - host_clock_low_since_ns[p]);
+            }
+        }
+    }
 };
 
 namespace {
 
+int g_isr_depth = 0;  // the PS/2 ISR (isr_trampoline) is running
+
 void isr_trampoline(void* ctx, std::uint8_t port) {
     auto* app = static_cast<fw_app_t*>(ctx);
+    ++g_isr_depth;
     fw_app_ps2_edge(app, port, hal_ps2_data_read(port), hal_ps2_host_time_us());  // Data as the vector reads it
+    --g_isr_depth;
 }
 
 TruthSample truth_now(const drsim::Robot& r) { return {static_cast<std::uint64_t>(r.time_us()), r.true_pose(), r.distance_in()}; }
@@ -95,6 +117,8 @@ FirmwareWorld::FirmwareWorld(WorldConfig cfg) : impl_(std::make_unique<Impl>()) 
     hal_host::set_call_hook([this](const char* name) {
         Impl& s = *impl_;
         const std::uint64_t t = hal_host::now_ns();
+        s.watch_inhibits(t);  // a PS/2 pin call since the previous HAL call happened at t
+        if (s.in_pass && g_isr_depth == 0 && s.cfg.main_hal_call_ns != 0) hal_host::advance_ns(s.cfg.main_hal_call_ns);
         // Virtual time only moves inside HAL calls during a pass: what passed since the previous
         // call's entry was spent in that call.
         if (!s.last_hook_name.empty() && t - s.last_hook_ns > s.stats.max_hal_call_ns) {
@@ -173,7 +197,11 @@ void FirmwareWorld::run_until_us(std::uint64_t end_us) {
         // One main-loop pass (as main_pic18.c does).
         w.last_hook_name.clear();
         w.last_hook_ns = t0_ns;
-        fw_app_step(&w.app, hal_time_us());
+        const std::uint32_t pass_now_us = hal_time_us();
+        w.in_pass = true;
+        fw_app_step(&w.app, pass_now_us);
+        w.in_pass = false;
+        w.watch_inhibits(hal_host::now_ns());
         hal_board_watchdog_kick();
         if (w.app.samples != w.samples_seen) hal_host::advance_us(w.cfg.sample_pass_us);  // its computation
         const std::uint64_t t1_ns = hal_host::now_ns();

@@ -47,6 +47,10 @@ struct WorldConfig {
     std::uint64_t truth_every_us = 10000;     // ground-truth trajectory sampling
     bool model_spi_time = true;               // SPI bytes take FW_SPI_BYTE_NS of virtual time
     bool drive_from_pwm = true;               // false: the test moves the robot (drsim::Robot::set_body_velocity)
+    // Virtual time that each HAL call of a main-loop pass costs before it runs (not in the PS/2 ISR): the code
+    // between two calls takes time on the chip, none here unless this is set. 0 = none. (The PS/2 pin calls of
+    // hal_ps2_host are not counted: they are not hooked.)
+    std::uint64_t main_hal_call_ns = 0;
 };
 
 // The firmware's configuration that the world needs to know (from fw_app.h / fw_board_config.h).
@@ -83,6 +87,10 @@ struct WorldStats {
     std::uint64_t log_lines_dropped = 0;    // sample lines the firmware's log dropped (seq shows the gaps)
     std::uint64_t uart_overruns = 0;        // bytes written while the UART was busy (a firmware bug)
     std::uint64_t lcd_violations = 0;       // timing or protocol violations seen by the LCD model
+    // The firmware's Clock inhibits (host Clock low) per port, in HAL time (exact: the pin call takes no time, and a
+    // change is seen at the next HAL call or at the pass's end): how many ended and the shortest.
+    std::uint64_t ps2_inhibits[2] = {0, 0};
+    std::uint64_t min_ps2_inhibit_ns[2] = {~0ull, ~0ull};
 };
 
 class FirmwareWorld {
