@@ -13,7 +13,7 @@
 
 /* Firmware version string written into the serial log's metadata header. */
 #ifndef FW_VERSION_STRING
-#define FW_VERSION_STRING "0.2.0"
+#define FW_VERSION_STRING "0.3.0"
 #endif
 
 #endif /* FW_BOARD_CONFIG_H */

@@ -97,13 +97,17 @@ static uint16_t meta_line(char *line, const char *key, uint16_t value) {
     return n;
 }
 
-/* The largest header block (a 24-character version, 5-digit values: 207 bytes) and a sample line must fit the
- * empty ring, or a segment could never start: the application drops sample lines while a header waits. */
-#define FW_LOG_HEADER_MAX_BYTES 207u
+/* The largest header block (a 24-character version, 5-digit values, the meta_crc8 line: 222 bytes) and a sample
+ * line must fit the empty ring, or a segment could never start: the application drops sample lines while a header
+ * waits. */
+#define FW_LOG_HEADER_MAX_BYTES 222u
 typedef char fw_log_ring_holds_a_header_and_a_line[(FW_LOG_RING_BYTES >= FW_LOG_HEADER_MAX_BYTES + FW_LOG_LINE_MAX) ? 1 : -1];
 
 static const char k_format_line[] = "# format=dr_trace_v1\n";
 static const char k_firmware_key[] = "# firmware=";
+/* The block's last metadata line: the CRC-8 of the '#' lines before it, each with its '\n' (docs/trace-format.md
+ * "Line checksum"): a garbled value that is still in range (baseline_counts=1680 for 1600) is found. */
+static const char k_meta_crc_key[] = "# meta_crc8=";
 static const char k_header_row[] =
     "seq,t_us,left_dx,left_dy,right_dx,right_dy,flags,board_x_q8,board_y_q8,board_heading_bam32,crc8\n";
 
@@ -113,11 +117,12 @@ fw_log_status_t fw_log_header(fw_log_t *log, const fw_log_meta_t *meta) {
     uint16_t n;
     const char *version = meta->firmware_version != 0 ? meta->firmware_version : "unknown";
     uint16_t version_len = 0u;
+    uint8_t crc;
     /* The block's fixed text alone (each number at least one digit): a ring with less room refuses at once,
      * without formatting the lines to measure them (the main loop retries every pass until it fits). */
     if ((uint16_t)((sizeof k_format_line - 1u) + (sizeof k_firmware_key - 1u) + 1u +
                    (sizeof "# baseline_counts=0\n" - 1u) + (sizeof "# cpi=0\n" - 1u) + (sizeof "# sample_hz=0\n" - 1u) +
-                   (sizeof k_header_row - 1u)) > ring_free(log)) {
+                   (sizeof k_meta_crc_key - 1u) + 3u + (sizeof k_header_row - 1u)) > ring_free(log)) {
         return FW_LOG_E_FULL;
     }
     while (version[version_len] != '\0' && version_len < 24u) ++version_len;
@@ -127,19 +132,32 @@ fw_log_status_t fw_log_header(fw_log_t *log, const fw_log_meta_t *meta) {
     need = (uint16_t)(need + meta_line(line, "baseline_counts", meta->baseline_counts));
     need = (uint16_t)(need + meta_line(line, "cpi", meta->cpi));
     need = (uint16_t)(need + meta_line(line, "sample_hz", meta->sample_hz));
+    need = (uint16_t)(need + (sizeof k_meta_crc_key - 1u) + 3u);
     need = (uint16_t)(need + (sizeof k_header_row - 1u));
     if (need > ring_free(log)) return FW_LOG_E_FULL;
 
     ring_put(log, k_format_line, (uint16_t)(sizeof k_format_line - 1u));
+    crc = fw_log_crc8(0u, k_format_line, (uint8_t)(sizeof k_format_line - 1u));
     ring_put(log, k_firmware_key, (uint16_t)(sizeof k_firmware_key - 1u));
+    crc = fw_log_crc8(crc, k_firmware_key, (uint8_t)(sizeof k_firmware_key - 1u));
     ring_put(log, version, version_len);
+    crc = fw_log_crc8(crc, version, (uint8_t)version_len);
     ring_put(log, "\n", 1u);
+    crc = fw_log_crc8(crc, "\n", 1u);
     n = meta_line(line, "baseline_counts", meta->baseline_counts);
     ring_put(log, line, n);
+    crc = fw_log_crc8(crc, line, (uint8_t)n);
     n = meta_line(line, "cpi", meta->cpi);
     ring_put(log, line, n);
+    crc = fw_log_crc8(crc, line, (uint8_t)n);
     n = meta_line(line, "sample_hz", meta->sample_hz);
     ring_put(log, line, n);
+    crc = fw_log_crc8(crc, line, (uint8_t)n);
+    ring_put(log, k_meta_crc_key, (uint16_t)(sizeof k_meta_crc_key - 1u));
+    line[0] = k_hex[crc >> 4];
+    line[1] = k_hex[crc & 0x0Fu];
+    line[2] = '\n';
+    ring_put(log, line, 3u);
     ring_put(log, k_header_row, (uint16_t)(sizeof k_header_row - 1u));
     return FW_LOG_OK;
 }

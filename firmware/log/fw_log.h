@@ -6,6 +6,7 @@
  *   # baseline_counts=1600
  *   # cpi=400
  *   # sample_hz=100
+ *   # meta_crc8=d3                            CRC-8 of the '#' lines above, each with its '\n'
  *   seq,t_us,left_dx,left_dy,right_dx,right_dy,flags,board_x_q8,board_y_q8,board_heading_bam32,crc8
  *   0,10000,0,10,0,10,0,0,2560,0,2a           one line per sample; crc8 = fw_log_crc8 of the text
  *                                             before its comma, two lowercase hex digits

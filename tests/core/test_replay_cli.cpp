@@ -464,15 +464,20 @@ TEST_F(ReplayCli, SkipBadLinesReplaysPastMalformedLinesAndSaysWhereAndWhy) {
     EXPECT_NE(r.out.find("no '# baseline_counts=' metadata in the trace"), std::string::npos) << r.out;
 }
 
-// Rows as the firmware writes them: seq, the counts and crc8, the CRC-8 (polynomial 0x07) of the text before it.
-std::string crc_row(const std::string& text) {
+// The CRC-8 (polynomial 0x07, initial 0, not reflected) of text, bit by bit.
+unsigned crc8_of(const std::string& text) {
     unsigned crc = 0;
     for (const char c : text) {
         crc ^= static_cast<unsigned char>(c);
         for (int b = 0; b < 8; ++b) crc = ((crc << 1) ^ ((crc & 0x80u) != 0 ? 0x07u : 0u)) & 0xFFu;
     }
+    return crc;
+}
+
+// Rows as the firmware writes them: seq, the counts and crc8, the CRC-8 of the text before it.
+std::string crc_row(const std::string& text) {
     char hex[4];
-    std::snprintf(hex, sizeof hex, "%02x", crc);
+    std::snprintf(hex, sizeof hex, "%02x", crc8_of(text));
     return text + "," + hex + "\n";
 }
 
@@ -505,6 +510,50 @@ TEST_F(ReplayCli, ACrc8ThatDoesNotMatchItsRowIsAnErrorAtItsLineOrASkippedLine) {
     r = run("replay " + write("first.csv", "# baseline_counts=1600\ncrc8,left_dx,left_dy,right_dx,right_dy\n00,0,1,0,1\n"));
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("first.csv:2: 'crc8' cannot be the first column"), std::string::npos) << r.out;
+}
+
+// `# meta_crc8=xx` covers the '#' lines since the previous data row, header row or meta_crc8 line: a garbled value
+// that is still in range is an error at the meta_crc8 line, which names the values in use; skipping, a warning. The
+// block a reset prints after data rows is checked from its own first line.
+TEST_F(ReplayCli, AMetaCrc8ThatDoesNotMatchItsBlockIsAnErrorAtItsLineOrAWarning) {
+    auto crc_line = [](const std::string& block) {
+        char buf[24];
+        std::snprintf(buf, sizeof buf, "# meta_crc8=%02x\n", crc8_of(block));
+        return std::string(buf);
+    };
+    const std::string block = "# format=dr_trace_v1\n# baseline_counts=1600\n# cpi=400\n";
+    const std::string header = "seq,left_dx,left_dy,right_dx,right_dy\n";
+    std::string rows1, rows2;
+    for (int i = 0; i < 3; ++i) rows1 += std::to_string(i) + ",0,10,0,10\n";
+    for (int i = 0; i < 2; ++i) rows2 += std::to_string(i) + ",0,20,0,20\n";
+    const std::string good = block + crc_line(block) + header + rows1 + block + crc_line(block) + header + rows2;
+    Result r = run("replay " + write("meta_good.csv", good));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("5 samples, 2 segments (last shown); final x=0.000 y=40.000 counts"), std::string::npos) << r.out;
+    // baseline_counts 1600 -> 1680 in the first block: in range, refused by the CRC
+    std::string garbled = good;
+    garbled.replace(garbled.find("=1600"), 5, "=1680");
+    const std::string g = write("meta_garbled.csv", garbled);
+    r = run("replay " + g);
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("drtool: error: " + g + ":4: meta_crc8 = "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("but the '#' lines from line 1 to the one before it give"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("(in use: baseline_counts=1680, cpi=400)"), std::string::npos) << r.out;
+    r = run("replay --skip-bad-lines " + g);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("drtool: warning: skipped " + g + ":4: meta_crc8 = "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("D=1680 counts): 5 samples, 2 segments"), std::string::npos) << r.out;
+    // a comment added by hand inside the second block is covered too
+    std::string annotated = good;
+    annotated.insert(annotated.rfind("# cpi=400"), "# pushed by hand from here\n");
+    r = run("replay " + write("meta_annotated.csv", annotated));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("meta_annotated.csv:13: meta_crc8 = "), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("the '#' lines from line 9 to the one before it"), std::string::npos) << r.out;
+    // not two lower-case hex digits
+    r = run("replay " + write("meta_case.csv", block + "# meta_crc8=A7\n" + header + rows1));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("meta_case.csv:4: meta_crc8 is not two lower-case hex digits ('A7')"), std::string::npos) << r.out;
 }
 
 TEST_F(ReplayCli, ALastLineCutByTheEndOfTheCaptureIsLeftOutWithAWarning) {

@@ -185,7 +185,7 @@ TEST(Log, AGarbledLineIsAnErrorAtItsLineOrSkippedAndEveryOneCharacterChangeIsCau
     const std::string out = logged(samples);
     std::vector<std::string> lines;
     for (std::size_t b = 0, e; (e = out.find('\n', b)) != std::string::npos; b = e + 1) lines.push_back(out.substr(b, e - b));
-    const std::size_t first = 6;  // five metadata lines and the header row
+    const std::size_t first = 7;  // five metadata lines, meta_crc8 and the header row
     ASSERT_EQ(lines.size(), first + samples.size());
     ASSERT_EQ(lines[first - 1].substr(lines[first - 1].size() - 5), ",crc8");
     auto join = [&lines]() {
@@ -249,6 +249,89 @@ TEST(Log, AGarbledLineIsAnErrorAtItsLineOrSkippedAndEveryOneCharacterChangeIsCau
     }
     lines[k] = good;
     EXPECT_GT(caught_by_crc, good.size());  // most changes leave a row that parses: the CRC is what catches them
+    std::filesystem::remove(path);
+}
+
+// The metadata block ends with `# meta_crc8=xx`, the CRC-8 of the '#' lines above it (each with its '\n'), computed
+// here independently of the firmware. Every change of one character of the block, to any printable character, is
+// refused at its line or leaves the metadata as it was (a garbled meta_crc8 key turns the check off, but then no value
+// was changed): a value that stays in range, baseline_counts=1680 for 1600, is refused by the CRC alone.
+TEST(Log, TheMetadataBlocksCrcCatchesEveryOneCharacterChangeThatWouldChangeAValue) {
+    const std::string out = logged(random_samples(3, 9));
+    std::vector<std::string> lines;
+    for (std::size_t b = 0, e; (e = out.find('\n', b)) != std::string::npos; b = e + 1) lines.push_back(out.substr(b, e - b));
+    ASSERT_GE(lines.size(), 7u);
+    ASSERT_EQ(lines[5].rfind("# meta_crc8=", 0), 0u) << lines[5];
+    std::string covered;
+    for (std::size_t i = 0; i < 5; ++i) covered += lines[i] + "\n";
+    char want[3];
+    std::snprintf(want, sizeof want, "%02x", drtool::crc8_smbus(covered));
+    EXPECT_EQ(lines[5], std::string("# meta_crc8=") + want);
+    auto join = [&lines]() {
+        std::string t;
+        for (const auto& l : lines) t += l + "\n";
+        return t;
+    };
+    const std::string path = write_temp(join(), "fw_log_meta_crc");
+    drtool::TraceMetadata good;
+    {
+        drtool::TraceReader r(path);
+        good = r.metadata();
+        ASSERT_EQ(good.baseline_counts, std::optional<std::uint16_t>(1600));
+    }
+    // In range, and caught by the CRC alone.
+    const std::string d_line = lines[2];
+    ASSERT_EQ(d_line, "# baseline_counts=1600");
+    lines[2] = "# baseline_counts=1680";
+    std::ofstream(path, std::ios::binary) << join();
+    try {
+        drtool::TraceReader r(path);
+        ADD_FAILURE() << "a garbled baseline_counts was read: " << r.metadata().baseline_counts.value_or(0);
+    } catch (const drtool::InputError& e) {
+        EXPECT_NE(std::string(e.what()).find(path + ":6: meta_crc8 = " + std::string(want) +
+                                             ", but the '#' lines from line 1 to the one before it give "),
+                  std::string::npos)
+            << e.what();
+        EXPECT_NE(std::string(e.what()).find("(in use: baseline_counts=1680, cpi=400, sample_hz=100)"), std::string::npos)
+            << e.what();
+    }
+    lines[2] = d_line;
+    unsigned long refused = 0, harmless = 0;
+    for (std::size_t li = 0; li < 6; ++li) {
+        const std::string orig = lines[li];
+        for (std::size_t pos = 0; pos < orig.size(); ++pos) {
+            for (char c = ' '; c <= '~'; ++c) {
+                if (c == orig[pos]) continue;
+                lines[li] = orig;
+                lines[li][pos] = c;
+                std::ofstream(path, std::ios::binary) << join();
+                try {
+                    drtool::TraceReader r(path);
+                    drtool::TraceSample row;
+                    while (r.next(row)) {
+                    }
+                    const drtool::TraceMetadata& m = r.metadata();
+                    const bool same = m.baseline_counts == good.baseline_counts && m.cpi == good.cpi &&
+                                      m.sample_hz == good.sample_hz &&
+                                      m.values.at("firmware") == good.values.at("firmware");
+                    if (same) {
+                        ++harmless;
+                        // only a garbled "# meta_crc8=" leaves the block unchecked (a plain comment, or another key)
+                        EXPECT_TRUE(li == 5 && pos < std::string("# meta_crc8=").size()) << "not refused: " << lines[li];
+                    } else {
+                        ADD_FAILURE() << "a changed value was read: " << lines[li];
+                    }
+                } catch (const drtool::InputError&) {
+                    ++refused;
+                } catch (const std::out_of_range&) {
+                    ADD_FAILURE() << "the firmware line went unrefused: " << lines[li];
+                }
+            }
+        }
+        lines[li] = orig;
+    }
+    std::printf("[meta_crc8] one-character changes of the block: %lu refused, %lu harmless\n", refused, harmless);
+    EXPECT_GT(refused, 7u * harmless);
     std::filesystem::remove(path);
 }
 

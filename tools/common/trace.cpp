@@ -167,6 +167,7 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
                 parse_comment(v);
                 continue;
             }
+            meta_crc_from_ = 0;  // a header row, or a line before it: the next '#' line starts what meta_crc8 covers
             parse_header(v);
             header_line_ = src_.line_number();
             note_before();
@@ -245,9 +246,33 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
     }
 }
 
+namespace {
+// Two lower-case hex digits (as the firmware writes a CRC) into *v; false for anything else.
+bool parse_hex2(std::string_view text, unsigned* v) {
+    auto hex = [](char c) -> int {
+        if (c >= '0' && c <= '9') return c - '0';
+        if (c >= 'a' && c <= 'f') return c - 'a' + 10;
+        return -1;
+    };
+    if (text.size() != 2 || hex(text[0]) < 0 || hex(text[1]) < 0) return false;
+    *v = static_cast<unsigned>(hex(text[0]) * 16 + hex(text[1]));
+    return true;
+}
+}  // namespace
+
 void TraceReader::parse_comment(std::string_view line) {
     std::string_view key, value;
-    if (!split_metadata(line, key, value)) return;
+    const bool is_metadata = split_metadata(line, key, value);
+    if (is_metadata && key == kMetaCrcKey) {
+        check_meta_crc(value, line);
+        return;
+    }
+    if (meta_crc_from_ == 0) {
+        meta_crc_from_ = src_.line_number();
+        meta_crc_ = 0;
+    }
+    meta_crc_ = crc8_smbus("\n", crc8_smbus(line, meta_crc_));
+    if (!is_metadata) return;
     // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints only after a
     // reset: it starts a segment even if the header row after it is garbled beyond recognition.
     if (skip_bad_ && rows_ > 0 && key == "format") pending_segment_ = true;
@@ -276,6 +301,30 @@ void TraceReader::parse_comment(std::string_view line) {
     meta_ = std::move(m);
 }
 
+void TraceReader::check_meta_crc(std::string_view value, std::string_view line) {
+    const unsigned long from = std::exchange(meta_crc_from_, 0);
+    const unsigned got = from != 0 ? meta_crc_ : 0u;  // no '#' line before it: the CRC of no text
+    unsigned want = 0;
+    if (!parse_hex2(value, &want))
+        throw InputError(where(src_.name(), src_.line_number(),
+                               std::string(kMetaCrcKey) + " is not two lower-case hex digits ('" + shown(value, 40) + "')",
+                               std::string(line)));
+    if (want == got) return;
+    // Which line was garbled is unknown: the message names the values in use, which may be the garbled ones.
+    std::string in_use;
+    auto add = [&](const char* k, const std::string& v) { in_use += (in_use.empty() ? "" : ", ") + std::string(k) + "=" + v; };
+    if (meta_.baseline_counts) add("baseline_counts", std::to_string(*meta_.baseline_counts));
+    if (meta_.cpi) add("cpi", number_text(*meta_.cpi));
+    if (meta_.sample_hz) add("sample_hz", number_text(*meta_.sample_hz));
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "%s = %02x, but the '#' lines %s give %02x: a metadata line was garbled on the way", kMetaCrcKey,
+                  want,
+                  from != 0 ? ("from line " + std::to_string(from) + " to the one before it").c_str() : "(none) before it",
+                  got);
+    throw InputError(where(src_.name(), src_.line_number(),
+                           std::string(buf) + (in_use.empty() ? std::string() : " (in use: " + in_use + ")"), std::string(line)));
+}
+
 void TraceReader::parse_header(std::string_view line) {
     columns_ = header_columns(line, columns_.empty());  // checked: the four count columns are there
     kind_.assign(columns_.size(), -1);
@@ -288,8 +337,8 @@ void TraceReader::parse_header(std::string_view line) {
     crc_idx_ = column_index(kCrcColumn);  // not the first (header_columns checked)
 }
 
-std::uint8_t crc8_smbus(std::string_view text) {
-    unsigned crc = 0;
+std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc0) {
+    unsigned crc = crc0;
     for (const char c : text) {
         crc ^= static_cast<unsigned char>(c);
         for (int b = 0; b < 8; ++b) crc = (crc & 0x80u) != 0 ? ((crc << 1) ^ 0x07u) & 0xFFu : (crc << 1) & 0xFFu;
@@ -297,15 +346,11 @@ std::uint8_t crc8_smbus(std::string_view text) {
     return static_cast<std::uint8_t>(crc);
 }
 
+
 std::string crc8_mismatch(std::string_view v, std::string_view fld, int crc_column) {
-    auto hex = [](char c) -> int {
-        if (c >= '0' && c <= '9') return c - '0';
-        if (c >= 'a' && c <= 'f') return c - 'a' + 10;  // lower case, as the firmware writes it
-        return -1;
-    };
-    if (fld.size() != 2 || hex(fld[0]) < 0 || hex(fld[1]) < 0)
+    unsigned want = 0;
+    if (!parse_hex2(fld, &want))
         return std::string(kCrcColumn) + " is not two lower-case hex digits ('" + shown(fld, 40) + "')";
-    const unsigned want = static_cast<unsigned>(hex(fld[0]) * 16 + hex(fld[1]));
     std::size_t end = 0;  // the comma before the crc8 field (its column index: as many commas before it)
     for (int i = 0; i < crc_column; ++i) end = v.find(',', i == 0 ? 0 : end + 1);
     const unsigned got = crc8_smbus(v.substr(0, end));
@@ -612,6 +657,7 @@ bool TraceReader::next(TraceSample& s) {
         const bool comment = v.front() == '#';
         if (comment && comments_from_ == 0) comments_from_ = src_.line_number();
         const unsigned long block_from = comment ? 0 : std::exchange(comments_from_, 0);  // the comments just before
+        if (block_from != 0) meta_crc_from_ = 0;  // the '#' lines a meta_crc8 line covers end at any other line
         if (comment || !parse_row_fast(v, s)) {
             // A comment, or the general path: any row the fast parse declined (blanks to trim, long or signed-plus
             // numbers, a repeated header, a bad row), with the reason of a bad one.

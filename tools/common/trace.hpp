@@ -139,7 +139,11 @@ std::string not_a_trace_hint(const TraceMetadata& meta, const std::vector<std::s
 // (firmware/log/fw_log.c), which the tests check against it.
 inline constexpr const char* kCrcColumn = "crc8";
 inline constexpr const char* kCrcFirstColumnReason = "'crc8' cannot be the first column (it covers the text before it)";
-std::uint8_t crc8_smbus(std::string_view text);
+std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc = 0);  // crc: continues from a previous text's CRC
+// The metadata block's checksum line, `# meta_crc8=xx` (the firmware writes it after its last metadata line): the
+// CRC-8 (as crc8) of the '#' lines since the previous data row, header row or meta_crc8 line, each as the reader
+// trims it, followed by '\n'. A garbled metadata value that is still in range is refused by it.
+inline constexpr const char* kMetaCrcKey = "meta_crc8";
 // "" when crc_field (of column crc_column, > 0) is the CRC-8 of row's text before it, else why not.
 std::string crc8_mismatch(std::string_view row, std::string_view crc_field, int crc_column);
 // The note for a row refused for `what` that is the input's last line and has no line end, left out.
@@ -189,6 +193,7 @@ class TraceReader {
 
   private:
     void parse_comment(std::string_view line);
+    void check_meta_crc(std::string_view value, std::string_view line);  // a meta_crc8 line (kMetaCrcKey)
     void parse_header(std::string_view line);
     std::string header_text() const;  // the header row's columns, joined by commas
     // The columns of a header row, checked (names, duplicates, the required four); throws InputError otherwise.
@@ -229,6 +234,9 @@ class TraceReader {
     unsigned long header_line_ = 0;  // line of the (first) header row
     // First line of the run of comment lines read since the last other line (a reset's metadata block), 0 if none.
     unsigned long comments_from_ = 0;
+    // CRC-8 of the '#' lines since the last data or header row or meta_crc8 line, from line meta_crc_from_ (0: none).
+    std::uint8_t meta_crc_ = 0;
+    unsigned long meta_crc_from_ = 0;
     bool skip_bad_ = false;
     unsigned long long skipped_ = 0;
     unsigned long long noted_ = 0;
