@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "dead_reckoning.h"
@@ -337,6 +338,92 @@ TEST(ReviewFastStep, HeadingsAtTheWrapAndAtQuadrantBoundaries) {
             }
         }
     }
+}
+
+// Readings with y_r = y_l: no rotation (Eq. 6's sign convention), so k = 1 and psi is the heading itself.
+std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>> unrotated_pairs() {
+    std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>> v;
+    for (int xl = -120; xl <= 120; xl += 17) {
+        for (int y : {-63, -1, 0, 2, 37, 64}) {
+            for (int dx : {-3, 0, 1, 8}) {
+                const int xr = xl + dx;
+                if (std::abs(xl + xr) + std::abs(2 * y) > 255) continue;
+                v.push_back({{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(y)},
+                             {static_cast<std::int16_t>(xr), static_cast<std::int16_t>(y)}});
+            }
+        }
+    }
+    return v;
+}
+
+// S = (S_x, S_y) turned by `quarters` quarter turns, exactly: (x, y) -> (-y, x) each.
+void turn_quarters(std::int64_t& sx, std::int64_t& sy, unsigned quarters) {
+    for (unsigned k = 0; k < (quarters & 3u); ++k) {
+        const std::int64_t t = sx;
+        sx = -sy;
+        sy = t;
+    }
+}
+
+// Eqs. 16-17 at a quarter turn: sin and cos are exact there (0 and 1), and with no rotation k = 1, so the step is
+// S / 2 turned by the quarter turns, exactly (S / 2 = S * 2^15 in Q16). The fast step takes psi (the 48-bit heading)
+// to the nearest 2^-27 turn (32 binary-angle units): every heading strictly within 16 units of a quarter turn is
+// that quarter turn. (Headings exactly 16 units off are ties, and the rounding of the 48-bit heading to 32 bits
+// comes first: neither is asked here.)
+TEST(ReviewFastStep, AHeadingWithinHalfAPsiUnitOfAQuarterTurnMovesExactlyAlongTheTurnedReadings) {
+    const dr_config_t cfg = config(400);
+    struct Heading {
+        std::int32_t off;  // heading_bam32 - q 2^30
+        std::uint16_t frac;
+    };
+    // heading - q 2^30 in units: -15, -15.99998, +15, +15.49998, +0.99998, -0.49998
+    const Heading hs[] = {{-15, 0x0000u}, {-16, 0x0001u}, {15, 0x0000u}, {15, 0x7FFFu}, {0, 0xFFFFu}, {-1, 0x8001u}};
+    const auto pairs = unrotated_pairs();
+    for (unsigned q = 0; q < 4; ++q) {
+        for (const Heading& h : hs) {
+            for (const auto& lr : pairs) {
+                dr_pose_t p;
+                dr_pose_reset(&p);
+                p.heading_bam32 = (q << 30) + static_cast<std::uint32_t>(h.off);
+                p.heading_frac_q16 = h.frac;
+                ASSERT_EQ(dr_step(&cfg, &p, &lr.first, &lr.second, nullptr), DR_STEP_OK);
+                std::int64_t sx = lr.first.dx_counts + lr.second.dx_counts, sy = lr.first.dy_counts + lr.second.dy_counts;
+                turn_quarters(sx, sy, q);
+                ASSERT_EQ(pos_q16(p.x), sx * 32768) << "q=" << q << " off=" << h.off << " frac=" << h.frac << " S=" << sx << "," << sy;
+                ASSERT_EQ(pos_q16(p.y), sy * 32768) << "q=" << q << " off=" << h.off << " frac=" << h.frac << " S=" << sx << "," << sy;
+            }
+        }
+    }
+}
+
+// Eqs. 16-17 at a node of the sine table (heading i 2^21 within a quadrant): the interpolation adds nothing, so
+// sin and cos are the nodes T[i] and T[512 - i] (Q24); with no rotation k = 1, and the gain's Q23 values are the
+// nodes halved, to nearest with ties up (dr_gain_q23's contract). The step is then exactly
+// (kc S_x - ks S_y, ks S_x + kc S_y) / 2^8 in Q16, rounded to nearest with ties to even (every rounding shift of
+// the core: dr_fixed.h) -- about one case in 256 is a tie.
+TEST(ReviewFastStep, AtASineTableNodeTheStepIsTheNodesTimesTheSumsRoundedToNearestEven) {
+    const dr_config_t cfg = config(1600);
+    const auto pairs = unrotated_pairs();
+    long ties = 0;
+    for (unsigned q = 0; q < 4; ++q) {
+        for (std::uint32_t i = 0; i < 512; ++i) {
+            const std::int64_t ks = (std::int64_t{dr_sin_q24[i]} + 1) >> 1;
+            const std::int64_t kc = (std::int64_t{dr_sin_q24[512 - i]} + 1) >> 1;
+            for (const auto& lr : pairs) {
+                dr_pose_t p;
+                dr_pose_reset(&p);
+                p.heading_bam32 = (q << 30) + (i << 21);
+                ASSERT_EQ(dr_step(&cfg, &p, &lr.first, &lr.second, nullptr), DR_STEP_OK);
+                std::int64_t sx = lr.first.dx_counts + lr.second.dx_counts, sy = lr.first.dy_counts + lr.second.dy_counts;
+                turn_quarters(sx, sy, q);
+                const std::int64_t ax = kc * sx - ks * sy, ay = ks * sx + kc * sy;
+                ties += ((ax & 0xFF) == 0x80) + ((ay & 0xFF) == 0x80);
+                ASSERT_EQ(pos_q16(p.x), round_half_even(ax, 8)) << "q=" << q << " i=" << i << " S=" << sx << "," << sy;
+                ASSERT_EQ(pos_q16(p.y), round_half_even(ay, 8)) << "q=" << q << " i=" << i << " S=" << sx << "," << sy;
+            }
+        }
+    }
+    EXPECT_GT(ties, 100);  // the ties were reached, both parities among them
 }
 
 // Many steps across the wrap both ways: the 48-bit heading is the exact sum of the 48-bit rotations.
