@@ -240,6 +240,31 @@ TEST(Eq3to6, RotationSaturatesAtHalfATurnAndSaysSo) {
     EXPECT_EQ(rep.status, DR_STEP_ROTATION_SATURATED);
 }
 
+// Eq. 6 saturates at |dtheta| >= pi exactly (the header's contract), also when the magnitude is only just past half a
+// turn (in [2^47, 2^47 + 2^32) units of 2^-48 turn its high word is exactly 0x8000). D = 20000: pi D = 62831.85, so a
+// difference of 62832 counts is 3.14160 rad (saturated) and 62831 is 3.14155 rad (not).
+TEST(Eq3to6, RotationJustPastHalfATurnSaturatesAndJustUnderDoesNot) {
+    const dr_config_t cfg = config(20000);
+    std::uint8_t sat = 0;
+    const dr_u64_t over = dr_eq6_dtheta_bam48(&cfg, 0, 62832, &sat);
+    EXPECT_EQ(sat, 1u);
+    EXPECT_EQ((static_cast<std::uint64_t>(over.hi) << 32) | over.lo, (std::uint64_t{1} << 47) - 65536u);  // just under
+    sat = 0;
+    EXPECT_EQ(dr_eq6_dtheta_bam32(&cfg, 0, -62832, &sat), -INT32_MAX);
+    EXPECT_EQ(sat, 1u);
+    sat = 0;
+    const dr_u64_t under = dr_eq6_dtheta_bam48(&cfg, 0, 62831, &sat);
+    EXPECT_EQ(sat, 0u);
+    // 62831 * round(2^48 / (2 pi D)): within half a unit per count of the exact value.
+    const double exact = 62831.0 / (2.0 * kPi * 20000.0) * 281474976710656.0;
+    EXPECT_NEAR(static_cast<double>((static_cast<std::uint64_t>(under.hi) << 32) | under.lo), exact, 0.5 * 62831 + 1);
+    dr_pose_t p;
+    dr_pose_reset(&p);
+    const dr_mouse_counts_t l{0, -31416}, r{0, 31416}, r1{0, 31415};
+    EXPECT_EQ(dr_step(&cfg, &p, &l, &r, nullptr), DR_STEP_ROTATION_SATURATED);
+    EXPECT_EQ(dr_step(&cfg, &p, &l, &r1, nullptr), DR_STEP_OK);
+}
+
 // ---------------------------------------------------------------- trig and chord gain (Eqs. 10-18)
 
 TEST(Trig, SinCosWithinInterpolationBound) {
@@ -500,6 +525,45 @@ TEST(Fixed, UnsignedRoundingShiftFlagsACarryPast32Bits) {
     EXPECT_EQ(ovf, 0u);
     (void)dr_u64_shr_round(dr_u64_t{1u, 0u}, 0u, &ovf);
     EXPECT_EQ(ovf, 1u);
+}
+
+// dr_s64_shr_round's result must fit int32: +2^31 does not, whether exact or reached by a tie rounding up to even
+// (the largest value that fits, INT32_MAX, is odd). The random sweep above rarely lands on 2^31 itself.
+TEST(Fixed, SignedRoundingShiftFlagsPlusTwoToThe31) {
+    std::uint8_t ovf = 0;
+    EXPECT_EQ(dr_s64_shr_round(from_i64(std::int64_t{1} << 32), 1u, &ovf), 0);  // exactly 2^31
+    EXPECT_EQ(ovf, 1u);
+    ovf = 0;
+    EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 32) - 1), 1u, &ovf), 0);  // 2^31 - 0.5: a tie, up to even
+    EXPECT_EQ(ovf, 1u);
+    ovf = 0;
+    EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 32) - 2), 1u, &ovf), INT32_MAX);  // 2^31 - 1 fits
+    EXPECT_EQ(ovf, 0u);
+    EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 40) - 3 * 256), 9u, &ovf), INT32_MAX - 1);  // 2^31 - 1.5: even
+    EXPECT_EQ(ovf, 0u);
+}
+
+// dr_mul_u32_u16_shr16 is floor(a * b / 2^16), exactly (its contract: truncated, for the tables' interpolation).
+TEST(Fixed, ThirtyTwoBySixteenProductShiftedIsTruncatedExactly) {
+    std::mt19937_64 rng(5);
+    for (int i = 0; i < 200000; ++i) {
+        const auto a = static_cast<std::uint32_t>(rng());
+        const auto b = static_cast<std::uint16_t>(rng());
+        ASSERT_EQ(dr_mul_u32_u16_shr16(a, b), static_cast<std::uint32_t>((std::uint64_t{a} * b) >> 16)) << a << " " << b;
+    }
+    EXPECT_EQ(dr_mul_u32_u16_shr16(0xFFFFFFFFu, 0xFFFFu), 0xFFFEFFFFu);  // (2^32 - 1)(2^16 - 1) / 2^16 = 0xFFFEFFFF.0001
+    EXPECT_EQ(dr_mul_u32_u16_shr16(1u, 0x8000u), 0u);                   // a half: truncated, not rounded
+    EXPECT_EQ(dr_mul_u32_u16_shr16(3u, 0xFFFFu), 2u);                   // 2.99995 -> 2
+}
+
+// dr_pos_to_counts saturates at the int32 limits: a position in the last count below INT32_MAX + 1 that rounds up
+// (above the half, or the half with INT32_MAX odd) gives INT32_MAX, not a wrapped INT32_MIN.
+TEST(Motion, PositionToCountsSaturatesAtInt32Max) {
+    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MAX, 0x7FFFu}), INT32_MAX);
+    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MAX, 0x8000u}), INT32_MAX);  // tie, INT32_MAX odd: up, clamped
+    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MAX, 0xFFFFu}), INT32_MAX);
+    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MIN, 0x8000u}), INT32_MIN);  // tie, INT32_MIN even: stays
+    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MIN, 0x8001u}), INT32_MIN + 1);
 }
 
 // The chord gain at INT32_MIN (half a turn, which dr_step never passes it: its rotation is clamped below) is the
