@@ -169,3 +169,52 @@ TEST(Ps2Hrx, ParityAndStopErrors) {
     for (std::size_t i = 1; i < bits.size(); ++i) r = ps2_hrx_rising_edge(&h, bits[i], &got);
     EXPECT_EQ(r, PS2_HRX_E_STOP);
 }
+
+// The limits are "over": a gap of exactly PS2_BIT_TIMEOUT_US between edges is still inside the frame, one
+// microsecond more drops it (ps2_frame.h: "gap > PS2_BIT_TIMEOUT_US").
+TEST(Ps2Rx, AGapOfExactlyTheBitTimeoutKeepsTheFrameAndOneMicrosecondMoreDropsIt) {
+    for (std::size_t late_edge = 1; late_edge < 11; ++late_edge) {
+        for (std::uint32_t extra : {0u, 1u}) {
+            ps2_rx_t rx;
+            ps2_rx_init(&rx);
+            const auto bits = frame_bits(0x6B);
+            std::uint32_t t = 500;
+            std::uint8_t byte = 0;
+            ps2_rx_result_t r = PS2_RX_BUSY;
+            for (std::size_t k = 0; k < bits.size(); ++k) {
+                if (k == late_edge) t += PS2_BIT_TIMEOUT_US - 60u + extra;  // this edge's gap: 150 or 151 µs
+                r = ps2_rx_falling_edge(&rx, bits[k], t, &byte);
+                if (k == late_edge && extra != 0u) break;
+                t += 60;
+            }
+            if (extra == 0u) {
+                EXPECT_EQ(r, PS2_RX_BYTE) << "late edge " << late_edge;
+                EXPECT_EQ(byte, 0x6B);
+            } else {
+                // The partial frame is dropped and this edge taken as a new start bit (a 1 is not one).
+                EXPECT_EQ(r, PS2_RX_E_TIMEOUT) << "late edge " << late_edge;
+                EXPECT_EQ(ps2_rx_in_frame(&rx), bits[late_edge] == 0 ? 1u : 0u) << "late edge " << late_edge;
+            }
+        }
+    }
+}
+
+// The transmitter's limits are "over" too: an edge exactly PS2_BIT_TIMEOUT_US after the previous one is in time,
+// and ps2_tx_check_time passes a frame exactly PS2_FRAME_MAX_US old (ps2_frame.h: "an edge gap over
+// PS2_BIT_TIMEOUT_US or a frame over PS2_FRAME_MAX_US").
+TEST(Ps2Tx, AnEdgeGapOrFrameAgeOfExactlyTheLimitIsInTime) {
+    ps2_tx_t tx;
+    std::uint8_t level = 0;
+    ps2_tx_begin(&tx, 0xF4, 0);
+    std::uint32_t t = 100;
+    EXPECT_EQ(ps2_tx_falling_edge(&tx, 1, t, &level), PS2_TX_BUSY);
+    t += PS2_BIT_TIMEOUT_US;
+    EXPECT_EQ(ps2_tx_falling_edge(&tx, 1, t, &level), PS2_TX_BUSY);  // exactly the limit
+    t += PS2_BIT_TIMEOUT_US + 1u;
+    EXPECT_EQ(ps2_tx_falling_edge(&tx, 1, t, &level), PS2_TX_E_TIMEOUT);  // one over
+
+    ps2_tx_begin(&tx, 0xF4, 0);
+    EXPECT_EQ(ps2_tx_falling_edge(&tx, 1, 100, &level), PS2_TX_BUSY);
+    EXPECT_EQ(ps2_tx_check_time(&tx, 100 + PS2_FRAME_MAX_US), PS2_TX_BUSY);  // exactly the limit
+    EXPECT_EQ(ps2_tx_check_time(&tx, 100 + PS2_FRAME_MAX_US + 1), PS2_TX_E_TIMEOUT);
+}

@@ -66,3 +66,30 @@ TEST(Ps2Assembler, FourBytePackets) {
     EXPECT_EQ(ps2_asm_push(&a, 0x01, 3, &p), PS2_ASM_PACKET);
     EXPECT_EQ(p.dz_counts, 1);
 }
+
+// Each overflow bit flags its own axis only (ps2_packet.h; the other test sets both at once).
+TEST(Ps2Packet, EachOverflowBitFlagsItsOwnAxisOnly) {
+    ps2_packet_t p;
+    std::uint8_t x_only[3] = {0x48, 0x01, 0x02};  // sync + X overflow
+    ps2_packet_decode(x_only, 3, &p);
+    EXPECT_EQ(p.flags, PS2_PKT_X_OVERFLOW);
+    std::uint8_t y_only[3] = {0x88, 0x01, 0x02};  // sync + Y overflow
+    ps2_packet_decode(y_only, 3, &p);
+    EXPECT_EQ(p.flags, PS2_PKT_Y_OVERFLOW);
+    EXPECT_EQ(p.dx_counts, 1);
+    EXPECT_EQ(p.dy_counts, 2);
+}
+
+// A gap of exactly PS2_PACKET_GAP_US inside a packet keeps it ("a gap > PS2_PACKET_GAP_US" drops it).
+TEST(Ps2Assembler, AGapOfExactlyTheLimitKeepsThePacket) {
+    ps2_assembler_t a;
+    ps2_asm_init(&a, 3);
+    ps2_packet_t p;
+    EXPECT_EQ(ps2_asm_push(&a, 0x08, 0, &p), PS2_ASM_MORE);
+    EXPECT_EQ(ps2_asm_push(&a, 0x05, PS2_PACKET_GAP_US, &p), PS2_ASM_MORE);
+    EXPECT_EQ(ps2_asm_push(&a, 0x06, 2 * PS2_PACKET_GAP_US, &p), PS2_ASM_PACKET);
+    EXPECT_EQ(p.dx_counts, 5);
+    EXPECT_EQ(p.dy_counts, 6);
+    EXPECT_EQ(ps2_asm_push(&a, 0x08, 3 * PS2_PACKET_GAP_US, &p), PS2_ASM_MORE);
+    EXPECT_EQ(ps2_asm_push(&a, 0x05, 4 * PS2_PACKET_GAP_US + 1, &p), PS2_ASM_E_GAP);  // one over: dropped
+}
