@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include "dr_calib.h"
@@ -396,3 +397,162 @@ TEST(SlipCore, TheLateralGainRoundsToNearestForBothSigns) {
 }
 
 }  // namespace
+
+namespace {
+
+// Feeds (left, right) pairs through dr_slip_step; returns each call's flags and emitted readings.
+struct SlipOut {
+    std::vector<dr_slip_flags_t> flags;
+    std::vector<dr_mouse_counts_t> use_l, use_r;
+};
+SlipOut feed_slip(const dr_slip_config_t& cfg, const std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>>& in) {
+    dr_slip_state_t st;
+    dr_slip_state_reset(&st);
+    SlipOut out;
+    for (const auto& lr : in) {
+        dr_mouse_counts_t ul, ur;
+        out.flags.push_back(dr_slip_step(&cfg, &st, &lr.first, &lr.second, &ul, &ur));
+        out.use_l.push_back(ul);
+        out.use_r.push_back(ur);
+    }
+    return out;
+}
+std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>> pairs_of(std::size_t n, dr_mouse_counts_t l, dr_mouse_counts_t r) {
+    return std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>>(n, {l, r});
+}
+
+}  // namespace
+
+// The carried remainder keeps the calibrated sum exact: after any run of samples (none clamped), carry + 2^24 * (sum
+// of the outputs) is exactly M * (sum of the raw readings) in Q24 (dr_cal_apply's contract: "the new remainder
+// kept"), and |carry| <= 2^23. Negative remainders included (an off-by-one there drifts too slowly for the float test).
+TEST(CalibCore, TheCarryKeepsTheCalibratedSumExact) {
+    dr_cal_t cal;
+    const dr_cal_params_t p = params(397.3, 402.9, 1.7, 401.2, 398.1, -2.3, 400, 0.4);
+    ASSERT_EQ(dr_cal_init(&cal, &p), DR_CAL_OK);
+    dr_cal_state_t st;
+    dr_cal_state_reset(&st);
+    std::mt19937_64 rng(17);
+    std::int64_t want[2][2] = {{0, 0}, {0, 0}};
+    std::int64_t out_sum[2][2] = {{0, 0}, {0, 0}};
+    for (int k = 0; k < 20000; ++k) {
+        const dr_mouse_counts_t raw[2] = {{static_cast<std::int16_t>(static_cast<int>(rng() % 601) - 300),
+                                           static_cast<std::int16_t>(static_cast<int>(rng() % 601) - 300)},
+                                          {static_cast<std::int16_t>(static_cast<int>(rng() % 601) - 300),
+                                           static_cast<std::int16_t>(static_cast<int>(rng() % 601) - 300)}};
+        dr_mouse_counts_t out[2];
+        ASSERT_EQ(dr_cal_apply(&cal, &st, &raw[0], &raw[1], &out[0], &out[1]), DR_CAL_APPLY_OK);
+        for (int i = 0; i < 2; ++i) {
+            want[i][0] += static_cast<std::int64_t>(cal.m_q24[i][0]) * raw[i].dx_counts + static_cast<std::int64_t>(cal.m_q24[i][1]) * raw[i].dy_counts;
+            want[i][1] += static_cast<std::int64_t>(cal.m_q24[i][2]) * raw[i].dx_counts + static_cast<std::int64_t>(cal.m_q24[i][3]) * raw[i].dy_counts;
+            out_sum[i][0] += out[i].dx_counts;
+            out_sum[i][1] += out[i].dy_counts;
+            for (int a = 0; a < 2; ++a) {
+                ASSERT_EQ(st.carry_q24[i][a] + out_sum[i][a] * (1 << 24), want[i][a]) << "k=" << k << " mouse " << i << " axis " << a;
+                ASSERT_LE(std::abs(st.carry_q24[i][a]), 1 << 23);
+            }
+        }
+    }
+}
+
+// Degraded mode on the right mouse (the left one lifted during a turn): the left reading is the rigid body's,
+// y_l = y_r + K x_r (docs/calibration.md: y = y_t -+ K x_t, dtheta D = -x D / o_y), so the turn is kept. The mirror
+// of SlipDuringATurn... (which covers the other mouse and the other sign).
+TEST(SlipCore, LiftOfTheLeftMouseDuringATurnKeepsTheRotationFromTheLateralReading) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    const double D = 1600;
+    cfg.lateral_gain_q16 = dr_slip_lateral_gain_q16(1600, 800);
+    std::vector<Motion> m(1000, Motion{10.0, 0.02});
+    const SlipRun r = run_slip(cfg, m, D, 800.0, 0.0, 400, 500, 0.0, true);
+    double dtheta_sum = 0.0;
+    for (std::size_t k = 400; k < 500; ++k) {
+        EXPECT_TRUE(r.flags[k] & DR_SLIP_DEGRADED_RIGHT_ONLY) << k;
+        EXPECT_EQ(r.use_l[k].dx_counts, r.use_r[k].dx_counts) << k;
+        dtheta_sum += (r.use_r[k].dy_counts - r.use_l[k].dy_counts) / D;
+    }
+    EXPECT_NEAR(dtheta_sum, 100 * 0.02, 0.01);
+}
+
+// A substituted reading is clamped to int16 and flagged DR_SLIP_SYNTH_SATURATED only when it does not fit: with
+// K = 4 (o_y = D / 4, the largest gain accepted) y_l = y_r + 4 x_r, exactly, for the right mouse trusted on a
+// residual (the left one reads no x).
+TEST(SlipCore, ASubstitutedReadingIsClampedAndFlaggedOnlyOutsideInt16) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    cfg.lateral_gain_q16 = dr_slip_lateral_gain_q16(1600, 400);
+    ASSERT_EQ(cfg.lateral_gain_q16, 4 * 65536);
+    struct Case {
+        std::int16_t x, y;
+        std::int16_t want;
+        bool sat;
+    };
+    const Case cases[] = {{8191, 3, 32767, false}, {8192, 3, 32767, true}, {-8192, 0, -32768, false}, {-8192, -3, -32768, true}};
+    for (const Case& c : cases) {
+        auto in = pairs_of(16, {0, 50}, {0, 50});
+        const auto big = pairs_of(16, {0, 50}, {c.x, c.y});
+        in.insert(in.end(), big.begin(), big.end());
+        const SlipOut out = feed_slip(cfg, in);
+        std::size_t seen = 0;
+        for (std::size_t k = 0; k < in.size(); ++k) {
+            if (out.use_r[k].dx_counts != c.x || (out.flags[k] & DR_SLIP_DEGRADED_RIGHT_ONLY) == 0) continue;
+            ++seen;
+            EXPECT_EQ(out.use_l[k].dy_counts, c.want) << c.x << "," << c.y;
+            EXPECT_EQ((out.flags[k] & DR_SLIP_SYNTH_SATURATED) != 0, c.sat) << c.x << "," << c.y;
+        }
+        EXPECT_GT(seen, 4u) << c.x << "," << c.y;
+    }
+}
+
+// The residual test is "above its threshold" (docs/calibration.md: |sum(x_r - x_l)| > floor + (motion_l + motion_r) >> 5).
+// Left (0, 10) and right (x, 10) with x repeating 3,3,3,3,3,2,2,2: every 8-sample window has sum x_r = 21 and
+// 16 + (80 + 101) >> 5 = 21, exactly the threshold: no flag. One more count (22 > 16 + 182 >> 5 = 21) is flagged.
+TEST(SlipCore, AResidualOfExactlyTheThresholdIsNotFlaggedAndOneMoreIs) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    for (const int extra : {0, 1}) {
+        std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>> in;
+        for (int k = 0; k < 200; ++k) {
+            const int j = k % 8;
+            const int x = (j < 5 + extra) ? 3 : 2;
+            in.push_back({{0, 10}, {static_cast<std::int16_t>(x), 10}});
+        }
+        const SlipOut out = feed_slip(cfg, in);
+        std::size_t residual = 0;
+        for (std::size_t k = 7; k < in.size(); ++k) residual += (out.flags[k] & DR_SLIP_RESIDUAL) != 0;
+        if (extra == 0) {
+            EXPECT_EQ(residual, 0u);
+        } else {
+            EXPECT_EQ(residual, in.size() - 7);
+        }
+    }
+}
+
+// "Still" is strict (docs/calibration.md: motion_A + still_floor < motion_B >> 4): a left mouse that slows from
+// (0, 20) to (0, 1) beside a right one at (0, 20) ends with 8 + 2 = 160 >> 4, not still, so no lift-off is
+// flagged; at (0, 0) it is still and, having moved before while the right mouse kept its motion, a lift-off.
+TEST(SlipCore, AMouseExactlyAtTheStillBoundaryIsNotStill) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    for (const std::int16_t slow : {std::int16_t{1}, std::int16_t{0}}) {
+        auto in = pairs_of(100, {0, 20}, {0, 20});
+        const auto after = pairs_of(100, {0, slow}, {0, 20});
+        in.insert(in.end(), after.begin(), after.end());
+        const SlipOut out = feed_slip(cfg, in);
+        std::size_t lift = 0;
+        for (auto f : out.flags) lift += (f & DR_SLIP_LIFT_LEFT) != 0;
+        if (slow == 1) {
+            EXPECT_EQ(lift, 0u);
+        } else {
+            EXPECT_GT(lift, 50u);
+        }
+    }
+}
+
+// K = D / o_y is used from |o_y| = D / 4 on (docs/calibration.md: "used when |o_y| >= D/4"); below it the gain is 0.
+TEST(SlipCore, TheLateralGainIsAcceptedFromAQuarterOfTheBaseline) {
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 400), 4 * 65536);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1600, -400), -4 * 65536);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 399), 0);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(16, 4), 4 * 65536);
+}
