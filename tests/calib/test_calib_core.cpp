@@ -556,3 +556,71 @@ TEST(SlipCore, TheLateralGainIsAcceptedFromAQuarterOfTheBaseline) {
     EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 399), 0);
     EXPECT_EQ(dr_slip_lateral_gain_q16(16, 4), 4 * 65536);
 }
+
+// The substitute's K x term is "K * x in counts (K Q16), rounded": to nearest, ties to even like every rounding
+// of the core. K = 1600 / 1100 in Q16 = 95325; the right mouse is trusted on a residual (the left reads no x).
+TEST(SlipCore, TheSubstitutesLateralTermIsKTimesXRoundedToNearest) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    cfg.lateral_gain_q16 = dr_slip_lateral_gain_q16(1600, 1100);
+    ASSERT_EQ(cfg.lateral_gain_q16, 95325);
+    for (const int sign : {+1, -1}) {
+        std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>> in = pairs_of(16, {0, 50}, {0, 50});
+        for (int k = 0; k < 200; ++k) in.push_back({{0, 50}, {static_cast<std::int16_t>(sign * (60 + k)), 7}});
+        const SlipOut out = feed_slip(cfg, in);
+        std::size_t seen = 0;
+        for (std::size_t k = 0; k < in.size(); ++k) {
+            if ((out.flags[k] & DR_SLIP_DEGRADED_RIGHT_ONLY) == 0 || out.use_r[k].dx_counts == 0) continue;
+            ++seen;
+            const std::int64_t kx = std::int64_t{95325} * out.use_r[k].dx_counts;
+            std::int64_t q = kx >= 0 ? kx / 65536 : -((-kx + 65535) / 65536);  // floor
+            const std::int64_t rem = kx - q * 65536;
+            if (2 * rem > 65536 || (2 * rem == 65536 && (q & 1) != 0)) ++q;
+            EXPECT_EQ(out.use_l[k].dy_counts, out.use_r[k].dy_counts + q) << "x=" << out.use_r[k].dx_counts;
+        }
+        EXPECT_GT(seen, 150u) << sign;
+    }
+}
+
+// "Still" also needs the mouse's path over the window to be at most 1/4 of the other's (docs/calibration.md): a left
+// mouse that goes back and forth by 5 counts (path 40 over 8 samples) beside a right one at (0, 20) (path 160) is
+// still at exactly 1/4, and after moving with the right one it is a lift-off; by 6 counts (path 48) it is not still.
+TEST(SlipCore, AReversingMouseIsStillWithAPathOfExactlyAQuarterOfTheOthers) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    for (const int a : {5, 6}) {
+        auto in = pairs_of(100, {0, 20}, {0, 20});
+        for (int k = 0; k < 100; ++k) in.push_back({{0, static_cast<std::int16_t>(k % 2 ? -a : a)}, {0, 20}});
+        const SlipOut out = feed_slip(cfg, in);
+        std::size_t lift = 0;
+        for (auto f : out.flags) lift += (f & DR_SLIP_LIFT_LEFT) != 0;
+        if (a == 5) {
+            EXPECT_GT(lift, 50u);
+        } else {
+            EXPECT_EQ(lift, 0u);
+        }
+    }
+}
+
+// Each time a mouse goes still it is judged anew: after a lift-off episode has ended (the mouse back on the floor,
+// degraded mode cleared), a later stop of the same mouse while the other changes its motion is a manoeuvre (a pivot
+// about it, docs/calibration.md), not flagged.
+TEST(SlipCore, AfterALiftOffHasEndedTheNextStopIsJudgedAnew) {
+    dr_slip_config_t cfg;
+    dr_slip_config_default(&cfg);
+    auto in = pairs_of(100, {0, 20}, {0, 20});
+    const auto lifted = pairs_of(60, {0, 0}, {0, 20});
+    const auto back = pairs_of(100, {0, 20}, {0, 20});
+    const auto pivot = pairs_of(100, {0, 0}, {0, 60});
+    in.insert(in.end(), lifted.begin(), lifted.end());
+    in.insert(in.end(), back.begin(), back.end());
+    const std::size_t pivot_from = in.size();
+    in.insert(in.end(), pivot.begin(), pivot.end());
+    const SlipOut out = feed_slip(cfg, in);
+    std::size_t lift_first = 0, lift_pivot = 0;
+    for (std::size_t k = 0; k < pivot_from; ++k) lift_first += (out.flags[k] & DR_SLIP_LIFT_LEFT) != 0;
+    for (std::size_t k = pivot_from; k < in.size(); ++k) lift_pivot += (out.flags[k] & DR_SLIP_LIFT_LEFT) != 0;
+    EXPECT_GT(lift_first, 40u);  // the lift-off itself is caught
+    EXPECT_EQ(out.flags[pivot_from - 1], 0);  // and over before the pivot
+    EXPECT_EQ(lift_pivot, 0u);
+}
