@@ -23,6 +23,12 @@ target_include_directories(test_core_as_cxx PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} 
 target_link_libraries(test_core_as_cxx PRIVATE dead_reckoning_cxx dr_oracle GTest::gtest_main)
 add_test(NAME core_as_cxx20 COMMAND test_core_as_cxx)
 set_tests_properties(core_as_cxx20 PROPERTIES LABELS core)
+# ... and the review tests too: their exact checks of the fast step's roundings then cover the branching forms.
+add_executable(test_core_review_as_cxx test_core_review.cpp)
+target_include_directories(test_core_review_as_cxx PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/common)
+target_link_libraries(test_core_review_as_cxx PRIVATE dead_reckoning_cxx dr_oracle GTest::gtest_main)
+add_test(NAME core_review_as_cxx20 COMMAND test_core_review_as_cxx)
+set_tests_properties(core_review_as_cxx20 PROPERTIES LABELS core)
 
 # Warning-free with gcc and clang, as C99 and as C++20 (the issue's flags, as errors).
 set(_dr_strict -pedantic -Wall -Wextra -Wconversion -Wsign-conversion -Werror -fsyntax-only)
