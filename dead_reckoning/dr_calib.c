@@ -194,7 +194,7 @@ int32_t dr_slip_lateral_gain_q16(uint16_t baseline_counts, int32_t offset_y_coun
     uint32_t num = (uint32_t)baseline_counts << 16;
     uint32_t q;
     uint32_t r;
-    if (a == 0u || a < ((uint32_t)baseline_counts >> 2)) {
+    if (a == 0u || a < (((uint32_t)baseline_counts + 3u) >> 2)) { /* 4 |o_y| < D: |o_y| < ceil(D / 4) */
         return 0;
     }
     q = num / a;

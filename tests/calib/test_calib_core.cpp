@@ -396,6 +396,17 @@ TEST(SlipCore, TheLateralGainRoundsToNearestForBothSigns) {
     EXPECT_EQ(dr_slip_lateral_gain_q16(1600, -1100), -95325);
 }
 
+// "0 when |o_y| < D / 4" exactly, for a D that 4 does not divide: 400 < 1601 / 4 = 400.25 (the bound was floor(D / 4),
+// which let K = 4.0025 through; found by mutation testing). |o_y| = D / 4 itself is used: K = 4.
+TEST(SlipCore, TheLateralGainIsZeroJustBelowAQuarterOfTheBaseline) {
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, 400), 0);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, -400), 0);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, 401), 261654);  // 1601 / 401 * 65536 = 261653.7
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 400), 4 * 65536);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1603, 400), 0);   // 400.75
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1603, 401), 261981);  // 1603 / 401 * 65536 = 261980.6
+}
+
 }  // namespace
 
 namespace {
