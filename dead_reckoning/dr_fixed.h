@@ -4,8 +4,10 @@
  * The per-sample path may use add, multiply, shift and small tables only: no float, no
  * 64-bit integer type (XC8 for PIC18 and the AVR are 8-bit machines) and no division.
  * Wide products are built here from 16 x 16 -> 32 bit multiplies, in a two-word
- * unsigned 64-bit value `dr_u64_t`. Every rounding shift rounds to nearest with ties
- * to even, so arithmetic error has no preferred sign and does not drift one way.
+ * unsigned 64-bit value `dr_u64_t`. Every rounding shift here rounds to nearest with ties
+ * to even, so arithmetic error has no preferred sign and does not drift one way. (The table
+ * interpolations in dead_reckoning.c round their terms to nearest with ties up, by adding
+ * half a unit: a tie there is one fraction value in 2^16 or more.)
  */
 #ifndef DR_FIXED_H
 #define DR_FIXED_H
@@ -42,8 +44,9 @@ dr_u64_t dr_u64_add(dr_u64_t a, dr_u64_t b);
 
 /* Value of the two's-complement 64-bit v divided by 2^shift (1 <= shift <= 62), rounded to
  * nearest, ties to even, as int32. Returns 0 and sets *overflow = 1 when the rounded
- * result does not fit int32 (the caller reports a saturation status); *overflow is left
- * alone otherwise. */
+ * result is outside the symmetric range -(2^31 - 1)..2^31 - 1 (-2^31 is refused too: the
+ * magnitude is rounded, and its negation always fits; the caller reports a saturation
+ * status); *overflow is left alone otherwise. */
 int32_t dr_s64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow);
 
 /* Unsigned variant: v / 2^shift rounded to nearest, ties to even, as uint32 (0 <= shift <= 63).

@@ -541,6 +541,12 @@ TEST(Fixed, SignedRoundingShiftFlagsPlusTwoToThe31) {
     EXPECT_EQ(ovf, 0u);
     EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 40) - 3 * 256), 9u, &ovf), INT32_MAX - 1);  // 2^31 - 1.5: even
     EXPECT_EQ(ovf, 0u);
+    // The range is symmetric (dr_fixed.h): -2^31 is refused too, -(2^31 - 1) is not.
+    EXPECT_EQ(dr_s64_shr_round(from_i64(-(std::int64_t{1} << 32)), 1u, &ovf), 0);
+    EXPECT_EQ(ovf, 1u);
+    ovf = 0;
+    EXPECT_EQ(dr_s64_shr_round(from_i64(-(std::int64_t{1} << 32) + 2), 1u, &ovf), -INT32_MAX);
+    EXPECT_EQ(ovf, 0u);
 }
 
 // dr_mul_u32_u16_shr16 is floor(a * b / 2^16), exactly (its contract: truncated, for the tables' interpolation).
