@@ -396,17 +396,6 @@ TEST(SlipCore, TheLateralGainRoundsToNearestForBothSigns) {
     EXPECT_EQ(dr_slip_lateral_gain_q16(1600, -1100), -95325);
 }
 
-// "0 when |o_y| < D / 4" exactly, for a D that 4 does not divide: 400 < 1601 / 4 = 400.25 (the bound was floor(D / 4),
-// which let K = 4.0025 through; found by mutation testing). |o_y| = D / 4 itself is used: K = 4.
-TEST(SlipCore, TheLateralGainIsZeroJustBelowAQuarterOfTheBaseline) {
-    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, 400), 0);
-    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, -400), 0);
-    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, 401), 261654);  // 1601 / 401 * 65536 = 261653.7
-    EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 400), 4 * 65536);
-    EXPECT_EQ(dr_slip_lateral_gain_q16(1603, 400), 0);   // 400.75
-    EXPECT_EQ(dr_slip_lateral_gain_q16(1603, 401), 261981);  // 1603 / 401 * 65536 = 261980.6
-}
-
 }  // namespace
 
 namespace {
@@ -539,6 +528,14 @@ TEST(SlipCore, AResidualOfExactlyTheThresholdIsNotFlaggedAndOneMoreIs) {
     }
 }
 
+// The samples flagged as a lift-off of the left mouse.
+std::size_t left_lifts(const dr_slip_config_t& cfg, const std::vector<std::pair<dr_mouse_counts_t, dr_mouse_counts_t>>& in) {
+    const SlipOut out = feed_slip(cfg, in);
+    std::size_t lift = 0;
+    for (auto f : out.flags) lift += (f & DR_SLIP_LIFT_LEFT) != 0;
+    return lift;
+}
+
 // "Still" is strict (docs/calibration.md: motion_A + still_floor < motion_B >> 4): a left mouse that slows from
 // (0, 20) to (0, 1) beside a right one at (0, 20) ends with 8 + 2 = 160 >> 4, not still, so no lift-off is
 // flagged; at (0, 0) it is still and, having moved before while the right mouse kept its motion, a lift-off.
@@ -549,9 +546,7 @@ TEST(SlipCore, AMouseExactlyAtTheStillBoundaryIsNotStill) {
         auto in = pairs_of(100, {0, 20}, {0, 20});
         const auto after = pairs_of(100, {0, slow}, {0, 20});
         in.insert(in.end(), after.begin(), after.end());
-        const SlipOut out = feed_slip(cfg, in);
-        std::size_t lift = 0;
-        for (auto f : out.flags) lift += (f & DR_SLIP_LIFT_LEFT) != 0;
+        const std::size_t lift = left_lifts(cfg, in);
         if (slow == 1) {
             EXPECT_EQ(lift, 0u);
         } else {
@@ -560,12 +555,19 @@ TEST(SlipCore, AMouseExactlyAtTheStillBoundaryIsNotStill) {
     }
 }
 
-// K = D / o_y is used from |o_y| = D / 4 on (docs/calibration.md: "used when |o_y| >= D/4"); below it the gain is 0.
+// K = D / o_y is used from |o_y| = D / 4 on (docs/calibration.md: "used when |o_y| >= D/4"); below it the gain is 0,
+// also for a D that 4 does not divide: 400 < 1601 / 4 = 400.25 (the bound was floor(D / 4), which let K = 4.0025
+// through; found by mutation testing).
 TEST(SlipCore, TheLateralGainIsAcceptedFromAQuarterOfTheBaseline) {
     EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 400), 4 * 65536);
     EXPECT_EQ(dr_slip_lateral_gain_q16(1600, -400), -4 * 65536);
     EXPECT_EQ(dr_slip_lateral_gain_q16(1600, 399), 0);
     EXPECT_EQ(dr_slip_lateral_gain_q16(16, 4), 4 * 65536);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, 400), 0);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, -400), 0);
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1601, 401), 261654);  // 1601 / 401 * 65536 = 261653.7
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1603, 400), 0);       // 400.75
+    EXPECT_EQ(dr_slip_lateral_gain_q16(1603, 401), 261981);  // 1603 / 401 * 65536 = 261980.6
 }
 
 // The substitute's K x term is "K * x in counts (K Q16), rounded": to nearest, ties to even like every rounding
@@ -602,9 +604,7 @@ TEST(SlipCore, AReversingMouseIsStillWithAPathOfExactlyAQuarterOfTheOthers) {
     for (const int a : {5, 6}) {
         auto in = pairs_of(100, {0, 20}, {0, 20});
         for (int k = 0; k < 100; ++k) in.push_back({{0, static_cast<std::int16_t>(k % 2 ? -a : a)}, {0, 20}});
-        const SlipOut out = feed_slip(cfg, in);
-        std::size_t lift = 0;
-        for (auto f : out.flags) lift += (f & DR_SLIP_LIFT_LEFT) != 0;
+        const std::size_t lift = left_lifts(cfg, in);
         if (a == 5) {
             EXPECT_GT(lift, 50u);
         } else {
