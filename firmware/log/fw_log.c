@@ -126,6 +126,8 @@ fw_log_status_t fw_log_header(fw_log_t *log, const fw_log_meta_t *meta) {
         return FW_LOG_E_FULL;
     }
     while (version[version_len] != '\0' && version_len < 24u) ++version_len;
+    /* Trailing blanks left out: a reader trims the line before its meta_crc8 check (docs/trace-format.md). */
+    while (version_len > 0u && (version[version_len - 1u] == ' ' || version[version_len - 1u] == '\t')) --version_len;
     /* Size of the whole block, to write all or nothing. */
     need = (uint16_t)(sizeof k_format_line - 1u);
     need = (uint16_t)(need + (sizeof k_firmware_key - 1u) + version_len + 1u);

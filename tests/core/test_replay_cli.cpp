@@ -538,18 +538,47 @@ TEST_F(ReplayCli, AMetaCrc8ThatDoesNotMatchItsBlockIsAnErrorAtItsLineOrAWarning)
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("drtool: error: " + g + ":4: meta_crc8 = "), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("but the '#' lines from line 1 to the one before it give"), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("(in use: baseline_counts=1680, cpi=400)"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("; the block's values are not used (baseline_counts=1680, cpi=400)"), std::string::npos) << r.out;
+    // Skipping, none of the block's values is used: here the trace then has no D, and with one given it replays.
     r = run("replay --skip-bad-lines " + g);
-    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("drtool: warning: skipped " + g + ":4: meta_crc8 = "), std::string::npos) << r.out;
-    EXPECT_NE(r.out.find("D=1680 counts): 5 samples, 2 segments"), std::string::npos) << r.out;
-    // a comment added by hand inside the second block is covered too
+    EXPECT_NE(r.out.find("no '# baseline_counts=' metadata in the trace"), std::string::npos) << r.out;
+    r = run("replay --skip-bad-lines --baseline-counts 1600 " + g);
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_NE(r.out.find("D=1600 counts): 5 samples, 2 segments"), std::string::npos) << r.out;
+    // eval, plot and export read the block the same way
+    r = run("export " + g + " --format csv -o " + path("meta_export.csv"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find(g + ":4: meta_crc8 = "), std::string::npos) << r.out;
+    // A comment above the block, or between a segment's rows and the next block, is not covered: the block starts at
+    // its `# format=` line. One added inside the block is covered, and fails it.
+    std::string noted = "# run 3, carpet\n" + good;
+    noted.insert(noted.rfind("# format="), "# --- reset here ---\n");
+    r = run("replay " + write("meta_noted.csv", noted));
+    EXPECT_EQ(r.code, 0) << r.out;
+    r = run("export " + path("meta_noted.csv") + " --format csv -o " + path("meta_noted_export.csv"));
+    EXPECT_EQ(r.code, 0) << r.out;
     std::string annotated = good;
     annotated.insert(annotated.rfind("# cpi=400"), "# pushed by hand from here\n");
     r = run("replay " + write("meta_annotated.csv", annotated));
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("meta_annotated.csv:13: meta_crc8 = "), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("the '#' lines from line 9 to the one before it"), std::string::npos) << r.out;
+    // The board reset in the middle of a row: `# format=` glued onto the cut row, which is skipped; the block that
+    // starts there is whole and passes.
+    std::string glued = good;
+    const std::size_t second = glued.rfind("# format=");
+    glued.replace(glued.rfind("2,0,10,0,10\n", second), std::string("2,0,10,0,10\n").size(), "2,0,1");
+    r = run("replay --skip-bad-lines " + write("meta_glued.csv", glued));
+    EXPECT_EQ(r.code, 0) << r.out;
+    EXPECT_EQ(r.out.find("meta_crc8"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("1 line skipped"), std::string::npos) << r.out;
+    // A capture cut inside the first block's meta_crc8 line: left out, and the trace has no header row.
+    r = run("replay " + write("meta_cut.csv", block + "# meta_crc8=" + crc_line(block).substr(12, 1)));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("no header row"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("a capture stopped in the middle of it; left out"), std::string::npos) << r.out;
     // not two lower-case hex digits
     r = run("replay " + write("meta_case.csv", block + "# meta_crc8=A7\n" + header + rows1));
     EXPECT_EQ(r.code, 1) << r.out;

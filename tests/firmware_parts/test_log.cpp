@@ -84,11 +84,12 @@ std::vector<fw_log_sample_t> random_samples(std::size_t n, std::uint32_t seed) {
 }
 
 // The UART's output for the header block and one line per sample, each drained before the next (from a reset host).
-std::string logged(const std::vector<fw_log_sample_t>& samples) {
+std::string logged(const std::vector<fw_log_sample_t>& samples, const char* version = nullptr) {
     hal_host::reset();
     fw_log_t log;
     fw_log_init(&log);
-    const fw_log_meta_t m = meta();
+    fw_log_meta_t m = meta();
+    if (version != nullptr) m.firmware_version = version;
     EXPECT_EQ(fw_log_header(&log, &m), FW_LOG_OK);
     for (const auto& s : samples) {
         EXPECT_EQ(fw_log_sample(&log, &s), FW_LOG_OK);
@@ -292,7 +293,7 @@ TEST(Log, TheMetadataBlocksCrcCatchesEveryOneCharacterChangeThatWouldChangeAValu
                                              ", but the '#' lines from line 1 to the one before it give "),
                   std::string::npos)
             << e.what();
-        EXPECT_NE(std::string(e.what()).find("(in use: baseline_counts=1680, cpi=400, sample_hz=100)"), std::string::npos)
+        EXPECT_NE(std::string(e.what()).find("; the block's values are not used (baseline_counts=1680, cpi=400, sample_hz=100)"), std::string::npos)
             << e.what();
     }
     lines[2] = d_line;
@@ -332,6 +333,22 @@ TEST(Log, TheMetadataBlocksCrcCatchesEveryOneCharacterChangeThatWouldChangeAValu
     }
     std::printf("[meta_crc8] one-character changes of the block: %lu refused, %lu harmless\n", refused, harmless);
     EXPECT_GT(refused, 7u * harmless);
+    std::filesystem::remove(path);
+}
+
+// A version string with trailing blanks (FW_VERSION_STRING set through DEFS) is written without them: the reader trims
+// each line before its meta_crc8 check, so the block the firmware checksummed must be the block the reader sees.
+TEST(Log, AVersionWithTrailingBlanksKeepsTheMetaCrcValid) {
+    const auto samples = random_samples(2, 3);
+    const std::string out = logged(samples, "0.9.1 \t ");
+    EXPECT_NE(out.find("# firmware=0.9.1\n"), std::string::npos) << out;
+    const std::string path = write_temp(out, "fw_log_version_blanks");
+    drtool::TraceReader r(path);
+    drtool::TraceSample row;
+    std::size_t rows = 0;
+    while (r.next(row)) ++rows;
+    EXPECT_EQ(rows, samples.size());
+    EXPECT_EQ(r.metadata().values.at("firmware"), "0.9.1");
     std::filesystem::remove(path);
 }
 

@@ -167,12 +167,16 @@ TraceReader::TraceReader(const std::string& path, std::size_t block_bytes, bool 
                 parse_comment(v);
                 continue;
             }
-            meta_crc_from_ = 0;  // a header row, or a line before it: the next '#' line starts what meta_crc8 covers
+            meta_crc_.other_line();  // a header row, or a line before it
             parse_header(v);
             header_line_ = src_.line_number();
             note_before();
             return;
         } catch (const InputError& e) {
+            if (!skip_bad_ && v.front() == '#' && src_.line_unterminated()) {
+                skip(cut_last_line_note(e.what()));  // a metadata line cut by the end of the capture (as in next())
+                continue;
+            }
             if (!skip_bad_) throw;
             if (v.front() == '#') {
                 skip(e.what());
@@ -267,11 +271,7 @@ void TraceReader::parse_comment(std::string_view line) {
         check_meta_crc(value, line);
         return;
     }
-    if (meta_crc_from_ == 0) {
-        meta_crc_from_ = src_.line_number();
-        meta_crc_ = 0;
-    }
-    meta_crc_ = crc8_smbus("\n", crc8_smbus(line, meta_crc_));
+    meta_crc_.add(line, is_metadata && key == "format", src_.line_number(), meta_);
     if (!is_metadata) return;
     // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints only after a
     // reset: it starts a segment even if the header row after it is garbled beyond recognition.
@@ -301,28 +301,49 @@ void TraceReader::parse_comment(std::string_view line) {
     meta_ = std::move(m);
 }
 
-void TraceReader::check_meta_crc(std::string_view value, std::string_view line) {
-    const unsigned long from = std::exchange(meta_crc_from_, 0);
-    const unsigned got = from != 0 ? meta_crc_ : 0u;  // no '#' line before it: the CRC of no text
+void MetaCrcCheck::add(std::string_view line, bool format_line, unsigned long line_no, const TraceMetadata& meta) {
+    if (from_ == 0 || format_line) {
+        from_ = line_no;
+        crc_ = 0;
+        before_ = meta;
+    }
+    crc_ = crc8_smbus("\n", crc8_smbus(line, crc_));
+}
+
+std::string MetaCrcCheck::check(std::string_view value, const TraceMetadata& meta, TraceMetadata* before) {
+    const unsigned long from = std::exchange(from_, 0);
+    const unsigned got = from != 0 ? crc_ : 0u;  // no '#' line before it: the CRC of no text
     unsigned want = 0;
-    if (!parse_hex2(value, &want))
-        throw InputError(where(src_.name(), src_.line_number(),
-                               std::string(kMetaCrcKey) + " is not two lower-case hex digits ('" + shown(value, 40) + "')",
-                               std::string(line)));
-    if (want == got) return;
-    // Which line was garbled is unknown: the message names the values in use, which may be the garbled ones.
-    std::string in_use;
-    auto add = [&](const char* k, const std::string& v) { in_use += (in_use.empty() ? "" : ", ") + std::string(k) + "=" + v; };
-    if (meta_.baseline_counts) add("baseline_counts", std::to_string(*meta_.baseline_counts));
-    if (meta_.cpi) add("cpi", number_text(*meta_.cpi));
-    if (meta_.sample_hz) add("sample_hz", number_text(*meta_.sample_hz));
+    if (!parse_hex2(value, &want)) {
+        *before = from != 0 ? before_ : meta;
+        return std::string(kMetaCrcKey) + " is not two lower-case hex digits ('" + shown(value, 40) + "')";
+    }
+    if (want == got) return std::string();
+    *before = from != 0 ? before_ : meta;
+    // Which line was garbled is unknown: the message names the block's values, any of which may be the garbled one.
+    std::string values;
+    auto add_value = [&](const char* k, const std::string& v) { values += (values.empty() ? "" : ", ") + std::string(k) + "=" + v; };
+    if (meta.baseline_counts) add_value("baseline_counts", std::to_string(*meta.baseline_counts));
+    if (meta.cpi) add_value("cpi", number_text(*meta.cpi));
+    if (meta.sample_hz) add_value("sample_hz", number_text(*meta.sample_hz));
     char buf[160];
     std::snprintf(buf, sizeof buf, "%s = %02x, but the '#' lines %s give %02x: a metadata line was garbled on the way", kMetaCrcKey,
-                  want,
-                  from != 0 ? ("from line " + std::to_string(from) + " to the one before it").c_str() : "(none) before it",
+                  want, from != 0 ? ("from line " + std::to_string(from) + " to the one before it").c_str() : "(none) before it",
                   got);
-    throw InputError(where(src_.name(), src_.line_number(),
-                           std::string(buf) + (in_use.empty() ? std::string() : " (in use: " + in_use + ")"), std::string(line)));
+    return std::string(buf) + (values.empty() ? std::string() : "; the block's values are not used (" + values + ")");
+}
+
+void TraceReader::check_meta_crc(std::string_view value, std::string_view line) {
+    TraceMetadata before;
+    const std::string bad = meta_crc_.check(value, meta_, &before);
+    if (bad.empty()) return;
+    meta_ = std::move(before);  // skipping, the replay goes on with the values from before the block
+    throw InputError(where(src_.name(), src_.line_number(), bad, std::string(line)));
+}
+
+void TraceReader::note_glued_format(std::string_view row) {
+    const std::size_t at = row.find("# format=");
+    if (at != std::string_view::npos && at > 0) meta_crc_.add(trim(row.substr(at)), true, src_.line_number(), meta_);
 }
 
 void TraceReader::parse_header(std::string_view line) {
@@ -657,7 +678,7 @@ bool TraceReader::next(TraceSample& s) {
         const bool comment = v.front() == '#';
         if (comment && comments_from_ == 0) comments_from_ = src_.line_number();
         const unsigned long block_from = comment ? 0 : std::exchange(comments_from_, 0);  // the comments just before
-        if (block_from != 0) meta_crc_from_ = 0;  // the '#' lines a meta_crc8 line covers end at any other line
+        if (block_from != 0) meta_crc_.other_line();  // the '#' lines a meta_crc8 line covers end at any other line
         if (comment || !parse_row_fast(v, s)) {
             // A comment, or the general path: any row the fast parse declined (blanks to trim, long or signed-plus
             // numbers, a repeated header, a bad row), with the reason of a bad one.
@@ -673,6 +694,7 @@ bool TraceReader::next(TraceSample& s) {
                 skip(cut_last_line_note(e.what()));
                 continue;
             } catch (const InputError& e) {
+                if (!comment) note_glued_format(v);
                 // a refused metadata line looks cut at the end of a capture; a data row when it has too few fields
                 refuse_row(e.what(), comment || static_cast<std::size_t>(std::count(v.begin(), v.end(), ',')) + 1 < columns_.size());
                 continue;

@@ -141,9 +141,29 @@ inline constexpr const char* kCrcColumn = "crc8";
 inline constexpr const char* kCrcFirstColumnReason = "'crc8' cannot be the first column (it covers the text before it)";
 std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc = 0);  // crc: continues from a previous text's CRC
 // The metadata block's checksum line, `# meta_crc8=xx` (the firmware writes it after its last metadata line): the
-// CRC-8 (as crc8) of the '#' lines since the previous data row, header row or meta_crc8 line, each as the reader
-// trims it, followed by '\n'. A garbled metadata value that is still in range is refused by it.
+// CRC-8 (as crc8) of the '#' lines since the block's `# format=` line (else since the previous data row, header row or
+// meta_crc8 line), each as the reader trims it, followed by '\n'. A garbled value that is still in range fails it.
 inline constexpr const char* kMetaCrcKey = "meta_crc8";
+
+// The meta_crc8 check for a reader that meets a trace's lines in order (TraceReader, and load_run for eval, plot and
+// export). add() every '#' line but meta_crc8 before its metadata is applied, other_line() at every other line, and
+// check() at a meta_crc8 line.
+class MetaCrcCheck {
+  public:
+    // A '#' line (trimmed), line number line_no; meta: the metadata before this line is applied. A `# format=` line,
+    // or the first '#' line after another line, starts what the next meta_crc8 covers.
+    void add(std::string_view line, bool format_line, unsigned long line_no, const TraceMetadata& meta);
+    void other_line() { from_ = 0; }
+    // A meta_crc8 line's value: "" when it matches the lines it covers, else why not, naming the block's values in
+    // meta; *before is then the metadata from before those lines (a reader that goes on uses none of the block's
+    // values). The next '#' line starts anew.
+    std::string check(std::string_view value, const TraceMetadata& meta, TraceMetadata* before);
+
+  private:
+    std::uint8_t crc_ = 0;
+    unsigned long from_ = 0;  // first line covered, 0: none since the last other line or meta_crc8 line
+    TraceMetadata before_;     // the metadata when the covered lines began
+};
 // "" when crc_field (of column crc_column, > 0) is the CRC-8 of row's text before it, else why not.
 std::string crc8_mismatch(std::string_view row, std::string_view crc_field, int crc_column);
 // The note for a row refused for `what` that is the input's last line and has no line end, left out.
@@ -194,6 +214,8 @@ class TraceReader {
   private:
     void parse_comment(std::string_view line);
     void check_meta_crc(std::string_view value, std::string_view line);  // a meta_crc8 line (kMetaCrcKey)
+    // A refused data row with a `# format=` glued on (the board reset in the middle of the row): the block starts there.
+    void note_glued_format(std::string_view row);
     void parse_header(std::string_view line);
     std::string header_text() const;  // the header row's columns, joined by commas
     // The columns of a header row, checked (names, duplicates, the required four); throws InputError otherwise.
@@ -234,9 +256,7 @@ class TraceReader {
     unsigned long header_line_ = 0;  // line of the (first) header row
     // First line of the run of comment lines read since the last other line (a reset's metadata block), 0 if none.
     unsigned long comments_from_ = 0;
-    // CRC-8 of the '#' lines since the last data or header row or meta_crc8 line, from line meta_crc_from_ (0: none).
-    std::uint8_t meta_crc_ = 0;
-    unsigned long meta_crc_from_ = 0;
+    MetaCrcCheck meta_crc_;
     bool skip_bad_ = false;
     unsigned long long skipped_ = 0;
     unsigned long long noted_ = 0;

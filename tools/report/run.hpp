@@ -198,15 +198,25 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         }
     };
 
+    drtool::MetaCrcCheck meta_crc;
     while (src.next(line)) {
         std::string_view v = drtool::trim(line);
         if (v.empty()) continue;
         if (v.front() == '#') {
-            // Metadata, with the trace reader's validation of the known keys.
+            // Metadata, with the trace reader's validation of the known keys and of the block's meta_crc8.
             std::string_view key, value;
-            if (drtool::split_metadata(v, key, value)) drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
+            const bool is_metadata = drtool::split_metadata(v, key, value);
+            if (is_metadata && key == drtool::kMetaCrcKey) {
+                drtool::TraceMetadata before;
+                const std::string bad = meta_crc.check(value, meta, &before);
+                if (!bad.empty()) throw InputError(where(run.name, src.line_number(), bad, std::string(v)));
+                continue;
+            }
+            meta_crc.add(v, is_metadata && key == "format", src.line_number(), meta);
+            if (is_metadata) drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
             continue;
         }
+        meta_crc.other_line();
         drtool::split_csv(v, f);
         bool is_header = cols.empty();
         for (auto fld : f) is_header = is_header || fld == "left_dx" || fld == "x_counts";
