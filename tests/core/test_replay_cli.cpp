@@ -579,6 +579,10 @@ TEST_F(ReplayCli, AMetaCrc8ThatDoesNotMatchItsBlockIsAnErrorAtItsLineOrAWarning)
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("no header row"), std::string::npos) << r.out;
     EXPECT_NE(r.out.find("a capture stopped in the middle of it; left out"), std::string::npos) << r.out;
+    r = run("export " + path("meta_cut.csv") + " --format csv -o " + path("meta_cut_export.csv"));
+    EXPECT_EQ(r.code, 1) << r.out;
+    EXPECT_NE(r.out.find("no header row"), std::string::npos) << r.out;
+    EXPECT_NE(r.out.find("a capture stopped in the middle of it; left out"), std::string::npos) << r.out;
     // not two lower-case hex digits
     r = run("replay " + write("meta_case.csv", block + "# meta_crc8=A7\n" + header + rows1));
     EXPECT_EQ(r.code, 1) << r.out;

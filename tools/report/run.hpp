@@ -203,17 +203,25 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         std::string_view v = drtool::trim(line);
         if (v.empty()) continue;
         if (v.front() == '#') {
-            // Metadata, with the trace reader's validation of the known keys and of the block's meta_crc8.
+            // Metadata, with the trace reader's validation of the known keys and of the block's meta_crc8. A refused
+            // line that is the input's last, without a line end, was cut by the end of the capture: left out, as the
+            // trace reader does.
             std::string_view key, value;
             const bool is_metadata = drtool::split_metadata(v, key, value);
-            if (is_metadata && key == drtool::kMetaCrcKey) {
-                drtool::TraceMetadata before;
-                const std::string bad = meta_crc.check(value, meta, &before);
-                if (!bad.empty()) throw InputError(where(run.name, src.line_number(), bad, std::string(v)));
-                continue;
+            try {
+                if (is_metadata && key == drtool::kMetaCrcKey) {
+                    drtool::TraceMetadata before;
+                    const std::string bad = meta_crc.check(value, meta, &before);
+                    if (!bad.empty()) throw InputError(where(run.name, src.line_number(), bad, std::string(v)));
+                    continue;
+                }
+                meta_crc.add(v, is_metadata && key == "format", src.line_number(), meta);
+                if (is_metadata) drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
+            } catch (const InputError& e) {
+                if (!src.line_unterminated()) throw;
+                run.left_out = drtool::cut_last_line_note(e.what());
+                break;
             }
-            meta_crc.add(v, is_metadata && key == "format", src.line_number(), meta);
-            if (is_metadata) drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
             continue;
         }
         meta_crc.other_line();
@@ -317,7 +325,9 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
         if (opt.progress) opt.progress(rows, opt.progress_ctx);
     }
     if (cols.empty())
-        throw InputError(run.name + ": no header row (empty file, or only comments): expected a trace or a replay CSV");
+        throw InputError(run.name + ": no header row (empty file, or only comments" +
+                         (run.left_out.empty() ? std::string() : "; skipped " + run.left_out) +
+                         "): expected a trace or a replay CSV");
     if (rows == 0)
         throw InputError(where(run.name, header_line,
                                "no data rows after the header: the run has no samples, so there is nothing to " + opt.purpose +
