@@ -87,6 +87,12 @@ static uint16_t put_str(char *dst, uint16_t at, const char *s) {
     return at;
 }
 
+/* ring_put, and the CRC-8 of the text put, continued from crc (the metadata block's meta_crc8). */
+static uint8_t ring_put_crc(fw_log_t *log, const char *s, uint16_t n, uint8_t crc) {
+    ring_put(log, s, n);
+    return fw_log_crc8(crc, s, (uint8_t)n);
+}
+
 /* One "# key=value\n" line into line[]; returns its length. */
 static uint16_t meta_line(char *line, const char *key, uint16_t value) {
     uint16_t n = put_str(line, 0u, "# ");
@@ -138,23 +144,16 @@ fw_log_status_t fw_log_header(fw_log_t *log, const fw_log_meta_t *meta) {
     need = (uint16_t)(need + (sizeof k_header_row - 1u));
     if (need > ring_free(log)) return FW_LOG_E_FULL;
 
-    ring_put(log, k_format_line, (uint16_t)(sizeof k_format_line - 1u));
-    crc = fw_log_crc8(0u, k_format_line, (uint8_t)(sizeof k_format_line - 1u));
-    ring_put(log, k_firmware_key, (uint16_t)(sizeof k_firmware_key - 1u));
-    crc = fw_log_crc8(crc, k_firmware_key, (uint8_t)(sizeof k_firmware_key - 1u));
-    ring_put(log, version, version_len);
-    crc = fw_log_crc8(crc, version, (uint8_t)version_len);
-    ring_put(log, "\n", 1u);
-    crc = fw_log_crc8(crc, "\n", 1u);
+    crc = ring_put_crc(log, k_format_line, (uint16_t)(sizeof k_format_line - 1u), 0u);
+    crc = ring_put_crc(log, k_firmware_key, (uint16_t)(sizeof k_firmware_key - 1u), crc);
+    crc = ring_put_crc(log, version, version_len, crc);
+    crc = ring_put_crc(log, "\n", 1u, crc);
     n = meta_line(line, "baseline_counts", meta->baseline_counts);
-    ring_put(log, line, n);
-    crc = fw_log_crc8(crc, line, (uint8_t)n);
+    crc = ring_put_crc(log, line, n, crc);
     n = meta_line(line, "cpi", meta->cpi);
-    ring_put(log, line, n);
-    crc = fw_log_crc8(crc, line, (uint8_t)n);
+    crc = ring_put_crc(log, line, n, crc);
     n = meta_line(line, "sample_hz", meta->sample_hz);
-    ring_put(log, line, n);
-    crc = fw_log_crc8(crc, line, (uint8_t)n);
+    crc = ring_put_crc(log, line, n, crc);
     ring_put(log, k_meta_crc_key, (uint16_t)(sizeof k_meta_crc_key - 1u));
     line[0] = k_hex[crc >> 4];
     line[1] = k_hex[crc & 0x0Fu];
