@@ -267,12 +267,9 @@ bool parse_hex2(std::string_view text, unsigned* v) {
 void TraceReader::parse_comment(std::string_view line) {
     std::string_view key, value;
     const bool is_metadata = split_metadata(line, key, value);
-    if (is_metadata && key == kMetaCrcKey) {
-        check_meta_crc(value, line);
+    if (meta_crc_.comment(line, is_metadata ? key : std::string_view(), value, meta_, src_.name(), src_.line_number()) ||
+        !is_metadata)
         return;
-    }
-    meta_crc_.add(line, is_metadata && key == "format", src_.line_number(), meta_);
-    if (!is_metadata) return;
     // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints only after a
     // reset: it starts a segment even if the header row after it is garbled beyond recognition.
     if (skip_bad_ && rows_ > 0 && key == "format") pending_segment_ = true;
@@ -301,49 +298,47 @@ void TraceReader::parse_comment(std::string_view line) {
     meta_ = std::move(m);
 }
 
-void MetaCrcCheck::add(std::string_view line, bool format_line, unsigned long line_no, const TraceMetadata& meta) {
-    if (from_ == 0 || format_line) {
-        from_ = line_no;
-        crc_ = 0;
-        before_ = meta;
+bool MetaCrcCheck::comment(std::string_view line, std::string_view key, std::string_view value, TraceMetadata& meta,
+                           const std::string& file, unsigned long line_no) {
+    if (key != kMetaCrcKey) {
+        if (from_ == 0 || key == "format") {
+            from_ = line_no;
+            crc_ = 0;
+            before_ = meta;
+        }
+        crc_ = crc8_smbus("\n", crc8_smbus(line, crc_));
+        return false;
     }
-    crc_ = crc8_smbus("\n", crc8_smbus(line, crc_));
-}
-
-std::string MetaCrcCheck::check(std::string_view value, const TraceMetadata& meta, TraceMetadata* before) {
     const unsigned long from = std::exchange(from_, 0);
     const unsigned got = from != 0 ? crc_ : 0u;  // no '#' line before it: the CRC of no text
     unsigned want = 0;
-    if (!parse_hex2(value, &want)) {
-        *before = from != 0 ? before_ : meta;
-        return std::string(kMetaCrcKey) + " is not two lower-case hex digits ('" + shown(value, 40) + "')";
-    }
-    if (want == got) return std::string();
-    *before = from != 0 ? before_ : meta;
+    const bool hex = parse_hex2(value, &want);
+    if (hex && want == got) return true;
     // Which line was garbled is unknown: the message names the block's values, any of which may be the garbled one.
     std::string values;
     auto add_value = [&](const char* k, const std::string& v) { values += (values.empty() ? "" : ", ") + std::string(k) + "=" + v; };
     if (meta.baseline_counts) add_value("baseline_counts", std::to_string(*meta.baseline_counts));
     if (meta.cpi) add_value("cpi", number_text(*meta.cpi));
     if (meta.sample_hz) add_value("sample_hz", number_text(*meta.sample_hz));
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "%s = %02x, but the '#' lines %s give %02x: a metadata line was garbled on the way", kMetaCrcKey,
-                  want, from != 0 ? ("from line " + std::to_string(from) + " to the one before it").c_str() : "(none) before it",
-                  got);
-    return std::string(buf) + (values.empty() ? std::string() : "; the block's values are not used (" + values + ")");
-}
-
-void TraceReader::check_meta_crc(std::string_view value, std::string_view line) {
-    TraceMetadata before;
-    const std::string bad = meta_crc_.check(value, meta_, &before);
-    if (bad.empty()) return;
-    meta_ = std::move(before);  // skipping, the replay goes on with the values from before the block
-    throw InputError(where(src_.name(), src_.line_number(), bad, std::string(line)));
+    std::string why;
+    if (!hex) {
+        why = std::string(kMetaCrcKey) + " is not two lower-case hex digits ('" + shown(value, 40) + "')";
+    } else {
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "%s = %02x, but the '#' lines %s give %02x: a metadata line was garbled on the way",
+                      kMetaCrcKey, want,
+                      from != 0 ? ("from line " + std::to_string(from) + " to the one before it").c_str() : "(none) before it",
+                      got);
+        why = std::string(buf) + (values.empty() ? std::string() : "; the block's values are not used (" + values + ")");
+    }
+    if (from != 0) meta = before_;  // skipping, a reader goes on with the values from before the block
+    throw InputError(where(file, line_no, why, std::string(line)));
 }
 
 void TraceReader::note_glued_format(std::string_view row) {
     const std::size_t at = row.find("# format=");
-    if (at != std::string_view::npos && at > 0) meta_crc_.add(trim(row.substr(at)), true, src_.line_number(), meta_);
+    if (at != std::string_view::npos && at > 0)
+        (void)meta_crc_.comment(trim(row.substr(at)), "format", std::string_view(), meta_, src_.name(), src_.line_number());
 }
 
 void TraceReader::parse_header(std::string_view line) {
@@ -366,7 +361,6 @@ std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc0) {
     }
     return static_cast<std::uint8_t>(crc);
 }
-
 
 std::string crc8_mismatch(std::string_view v, std::string_view fld, int crc_column) {
     unsigned want = 0;

@@ -146,18 +146,17 @@ std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc = 0);  // crc: c
 inline constexpr const char* kMetaCrcKey = "meta_crc8";
 
 // The meta_crc8 check for a reader that meets a trace's lines in order (TraceReader, and load_run for eval, plot and
-// export). add() every '#' line but meta_crc8 before its metadata is applied, other_line() at every other line, and
-// check() at a meta_crc8 line.
+// export): comment() at every '#' line, before its metadata is applied, and other_line() at every other line.
 class MetaCrcCheck {
   public:
-    // A '#' line (trimmed), line number line_no; meta: the metadata before this line is applied. A `# format=` line,
-    // or the first '#' line after another line, starts what the next meta_crc8 covers.
-    void add(std::string_view line, bool format_line, unsigned long line_no, const TraceMetadata& meta);
+    // A '#' line (trimmed) at line line_no of file, as split_metadata split it (key empty for a plain comment).
+    // A meta_crc8 line is checked: true when it matches the lines it covers; when it does not, meta is put back to
+    // what it was before those lines (a reader that goes on uses none of the block's values) and InputError says
+    // why, naming the block's values. Any other line is added to what the next meta_crc8 covers (a `# format=` line,
+    // or the first '#' line after other_line(), starts it anew), and false is returned.
+    bool comment(std::string_view line, std::string_view key, std::string_view value, TraceMetadata& meta,
+                 const std::string& file, unsigned long line_no);
     void other_line() { from_ = 0; }
-    // A meta_crc8 line's value: "" when it matches the lines it covers, else why not, naming the block's values in
-    // meta; *before is then the metadata from before those lines (a reader that goes on uses none of the block's
-    // values). The next '#' line starts anew.
-    std::string check(std::string_view value, const TraceMetadata& meta, TraceMetadata* before);
 
   private:
     std::uint8_t crc_ = 0;
@@ -213,7 +212,6 @@ class TraceReader {
 
   private:
     void parse_comment(std::string_view line);
-    void check_meta_crc(std::string_view value, std::string_view line);  // a meta_crc8 line (kMetaCrcKey)
     // A refused data row with a `# format=` glued on (the board reset in the middle of the row): the block starts there.
     void note_glued_format(std::string_view row);
     void parse_header(std::string_view line);

@@ -209,14 +209,9 @@ inline Run load_run(const std::string& path, const LoadOptions& opt = {}) {
             std::string_view key, value;
             const bool is_metadata = drtool::split_metadata(v, key, value);
             try {
-                if (is_metadata && key == drtool::kMetaCrcKey) {
-                    drtool::TraceMetadata before;
-                    const std::string bad = meta_crc.check(value, meta, &before);
-                    if (!bad.empty()) throw InputError(where(run.name, src.line_number(), bad, std::string(v)));
-                    continue;
-                }
-                meta_crc.add(v, is_metadata && key == "format", src.line_number(), meta);
-                if (is_metadata) drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
+                if (!meta_crc.comment(v, is_metadata ? key : std::string_view(), value, meta, run.name, src.line_number()) &&
+                    is_metadata)
+                    drtool::apply_metadata(meta, key, value, run.name, src.line_number(), v);
             } catch (const InputError& e) {
                 if (!src.line_unterminated()) throw;
                 run.left_out = drtool::cut_last_line_note(e.what());
