@@ -68,15 +68,15 @@ struct Unplug {
 const std::string kUnplugShape = "PORT:T0:T1 (PORT 0 = left or 1 = right; T0, T1 seconds after power-on in 0.." +
                                  number_text(kMaxDurationS) + ", T1 after T0)";
 
-// PORT:T0:T1, its numbers read as every option's (checks::parse_number); nullopt if it is not one.
+// PORT:T0:T1, its numbers read as every option's (parse_double); nullopt if it is not one.
 std::optional<Unplug> parse_unplug(const std::string& s) {
     const std::size_t c1 = s.find(':'), c2 = c1 == std::string::npos ? c1 : s.find(':', c1 + 1);
     if (c2 == std::string::npos) return std::nullopt;
     const std::string port = s.substr(0, c1);
     Unplug u{};
     u.port = port == "0" ? 0 : port == "1" ? 1 : -1;
-    if (u.port < 0 || !checks::parse_number(s.substr(c1 + 1, c2 - c1 - 1), u.t0_s) ||
-        !checks::parse_number(s.substr(c2 + 1), u.t1_s) || u.t0_s < 0 || u.t1_s > kMaxDurationS || !(u.t1_s > u.t0_s))
+    if (u.port < 0 || !parse_double(s.substr(c1 + 1, c2 - c1 - 1), u.t0_s) ||
+        !parse_double(s.substr(c2 + 1), u.t1_s) || u.t0_s < 0 || u.t1_s > kMaxDurationS || !(u.t1_s > u.t0_s))
         return std::nullopt;
     return u;
 }

@@ -45,11 +45,9 @@ std::vector<Subcommand>& subcommand_registry();
 // takes "-1" as 2^64-1. The validators have no description, so the help shows the value as N (main.cpp).
 namespace checks {
 
-// How every option value is read: as the trace reader reads a number (parse_double, parse_i64: trace.hpp), so that
-// a value means the same on the command line and in a file. Decimal only, an optional sign, nothing around it:
-// "0x10", " 400 ", "inf" and "nan" are not numbers (strtod, which took hexadecimal and leading blanks, is not used).
-inline bool parse_number(const std::string& text, double& v) { return parse_double(text, v); }
-inline bool parse_integer(const std::string& text, long long& v) { return parse_i64(text, v); }
+// Every option value is read as the trace reader reads a number (parse_double, parse_i64: trace.hpp), so that a value
+// means the same on the command line and in a file. Decimal only, an optional sign, nothing around it: "0x10",
+// " 400 ", "inf" and "nan" are not numbers (strtod, which took hexadecimal and leading blanks, is not used).
 // An unsigned integer: decimal digits, an optional '+' (no '-', which an unsigned conversion would wrap).
 inline bool parse_unsigned(const std::string& text, unsigned long long& v) {
     const char* b = text.c_str() + ((!text.empty() && text[0] == '+') ? 1 : 0);
@@ -65,7 +63,7 @@ inline std::string range_text(double lo, double hi) { return number_text(lo) + "
 // "" when text is a finite number in [lo, hi] (lo_open: lo itself excluded), else "must be WHAT, not 'TEXT'".
 inline std::string number_error(const std::string& text, double lo, double hi, bool lo_open, const std::string& what) {
     double v = 0.0;
-    if (!parse_number(text, v) || v > hi || v < lo || (lo_open && v == lo)) return "must be " + what + ", not '" + text + "'";
+    if (!parse_double(text, v) || v > hi || v < lo || (lo_open && v == lo)) return "must be " + what + ", not '" + text + "'";
     return std::string();
 }
 
@@ -78,14 +76,14 @@ inline CLI::Validator positive_upto(double hi) { return number(0.0, hi, true, "a
 inline CLI::Validator non_negative() { return number(0.0, HUGE_VAL, false, "a number >= 0"); }
 inline CLI::Validator range(double lo, double hi) { return number(lo, hi, false, "a number in " + range_text(lo, hi)); }
 
-// The comma-separated fields of text, each as parse_number() reads it (0 where it reads none): for a list that a
+// The comma-separated fields of text, each as parse_double() reads it (0 where it reads none): for a list that a
 // number_list() check has passed.
 inline std::vector<double> split_numbers(const std::string& text) {
     std::vector<double> v;
     for (std::size_t b = 0;;) {
         const std::size_t comma = text.find(',', b);
         double x = 0.0;
-        v.push_back(parse_number(text.substr(b, comma - b), x) ? x : 0.0);
+        v.push_back(parse_double(text.substr(b, comma - b), x) ? x : 0.0);
         if (comma == std::string::npos) return v;
         b = comma + 1;
     }
@@ -112,7 +110,7 @@ inline CLI::Validator integer(long long lo, long long hi, std::string what = std
     return CLI::Validator(
         [lo, hi, what](std::string& text) -> std::string {
             long long v = 0;
-            if (!parse_integer(text, v) || v < lo || v > hi) return "must be " + what + ", not '" + text + "'";
+            if (!parse_i64(text, v) || v < lo || v > hi) return "must be " + what + ", not '" + text + "'";
             text = std::to_string(v);  // CLI11 then converts this: it would read '01600' as octal (896)
             return std::string();
         },
