@@ -198,10 +198,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_option("--units", o->units, "Lengths in counts, in or mm (default in when the cpi is known, else counts)")
         ->check(CLI::IsMember({"counts", "in", "mm"}));
     sub.add_flag("--reference", o->reference, "Evaluate the float64 Equations 1-18 instead of the fixed-point core");
-    sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts, an integer in " + checks::baseline_counts_range_text() +
-                       " (overrides the metadata)")
-        ->transform(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
+    add_run_metadata_options(sub, o->baseline_counts, o->cpi);
     run = [o] { return run_eval(*o); };
 }
 

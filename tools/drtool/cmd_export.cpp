@@ -126,10 +126,7 @@ void setup(CLI::App& sub, Runner& run) {
                    "needed for TUM when the run has more than one)")
         ->transform(checks::integer(1, 1000000000))
         ->type_name("N");
-    sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts, an integer in " + checks::baseline_counts_range_text() +
-                       " (overrides the metadata)")
-        ->transform(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
+    add_run_metadata_options(sub, o->baseline_counts, o->cpi);
     run = [o] { return run_export(*o); };
 }
 

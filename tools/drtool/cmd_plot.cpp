@@ -163,10 +163,7 @@ void setup(CLI::App& sub, Runner& run) {
     sub.add_flag("--no-truth", o->no_truth, "Do not draw the ground truth");
     sub.add_option("--heading-every", o->heading_every, "A heading tick every N samples (default: about 40 per run; 0 = none)")
         ->transform(checks::unsigned_integer());
-    sub.add_option("--baseline-counts", o->baseline_counts, "Distance D between the mice in counts, an integer in " + checks::baseline_counts_range_text() +
-                       " (overrides the metadata)")
-        ->transform(checks::baseline_counts());
-    sub.add_option("--cpi", o->cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
+    add_run_metadata_options(sub, o->baseline_counts, o->cpi);
     run = [o] { return run_plot(*o); };
 }
 

@@ -20,6 +20,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -168,6 +169,15 @@ inline void warn(const std::string& what) { std::fprintf(stderr, "drtool: warnin
 // eval, plot, export: the note of a last line that load_run() left out (a capture cut in the middle of it), if any.
 inline void warn_left_out(const std::string& note) {
     if (!note.empty()) warn("skipped " + note);
+}
+
+// --baseline-counts and --cpi of the subcommands that read a run (eval, plot, export): overrides of its metadata.
+inline void add_run_metadata_options(CLI::App& sub, std::optional<int>& baseline_counts, std::optional<double>& cpi) {
+    sub.add_option("--baseline-counts", baseline_counts,
+                   "Distance D between the mice in counts, an integer in " + checks::baseline_counts_range_text() +
+                       " (overrides the metadata)")
+        ->transform(checks::baseline_counts());
+    sub.add_option("--cpi", cpi, "Counts per inch (overrides the metadata; 1..100000)")->check(checks::cpi());
 }
 
 struct SubcommandRegistrar {
