@@ -115,6 +115,16 @@ class AvrCore {
         return st;
     }
 
+    // Steps that the assembly fast step handed to the C step since the last configure(); -1 when the image does
+    // not count them (every image but tests/avr's avr_harness_asm.elf).
+    std::int64_t hand_overs() {
+        sim_.put_u8(DR_AVR_CMD_HAND_OVERS);
+        sim_.run_until_output(5);
+        sim_.expect_ok("hand-overs");
+        const std::uint32_t n = sim_.get_u32();
+        return n == 0xFFFFFFFFu ? -1 : static_cast<std::int64_t>(n);
+    }
+
     void set_pose(const dr_pose_t& p) {
         sim_.put_u8(DR_AVR_CMD_SET_POSE);
         sim_.put_u32(static_cast<std::uint32_t>(p.x.counts));

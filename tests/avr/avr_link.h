@@ -39,6 +39,9 @@ enum {
     DR_AVR_CMD_EMPTY_MARKS = 'E',
     /* 'I' -> OK, u8 sizeof(int), u8 sizeof(long), u8 sizeof(void *): proves the image is an 8-bit build. */
     DR_AVR_CMD_INFO = 'I',
+    /* 'H' -> OK, u32 steps the assembly fast step handed to the C code since the last 'C' (0xFFFFFFFF: the image
+     * does not count them; only the image with DR_AVR_COUNT_HAND_OVERS does). */
+    DR_AVR_CMD_HAND_OVERS = 'H',
     /* 'Q' -> OK, then sleeps with interrupts off: simavr stops (cpu_Done). */
     DR_AVR_CMD_QUIT = 'Q'
 };

@@ -5,7 +5,7 @@
 #   DR_AVR_MISSING     what is missing, with the Debian package names (for the failing test's message)
 #   DR_AVR_MCU         the simulated MCU (must match DR_AVR_MCU_NAME in avr_link.h)
 #   dr_avr_sim         host library: one AVR image run in libsimavr (avr_sim.hpp)
-#   dr_add_avr_image(<target> OUTPUT <elf> SOURCES <c files> [INCLUDES <dirs>] [LIBS <-l...>])
+#   dr_add_avr_image(<target> OUTPUT <elf> SOURCES <c and .S files> [INCLUDES <dirs>] [DEFINES <-D...>] [LIBS <-l...>])
 #                      builds an AVR ELF image with avr-gcc -Os from CMake (one avr-gcc invocation).
 # Included by both directories (the variables are per directory; the library target is made once).
 
@@ -60,7 +60,7 @@ set(DR_AVR_CFLAGS -mmcu=${DR_AVR_MCU} -Os -std=c99 -pedantic ${DR_C_WARNINGS} -W
     -ffunction-sections -fdata-sections)
 
 function(dr_add_avr_image target)
-  cmake_parse_arguments(PARSE_ARGV 1 A "" "OUTPUT" "SOURCES;INCLUDES;DEPENDS;LIBS")
+  cmake_parse_arguments(PARSE_ARGV 1 A "" "OUTPUT" "SOURCES;INCLUDES;DEFINES;DEPENDS;LIBS")
   set(_inc "")
   foreach(d IN LISTS A_INCLUDES)
     list(APPEND _inc -I${d})
@@ -72,7 +72,7 @@ function(dr_add_avr_image target)
   endforeach()
   add_custom_command(
     OUTPUT ${A_OUTPUT}
-    COMMAND ${DR_AVR_GCC} ${DR_AVR_CFLAGS} ${_inc} ${A_SOURCES} -Wl,--gc-sections ${A_LIBS} -o ${A_OUTPUT}
+    COMMAND ${DR_AVR_GCC} ${DR_AVR_CFLAGS} ${A_DEFINES} ${_inc} ${A_SOURCES} -Wl,--gc-sections ${A_LIBS} -o ${A_OUTPUT}
     COMMAND ${DR_AVR_SIZE} ${A_OUTPUT}
     DEPENDS ${A_SOURCES} ${_headers} ${A_DEPENDS}
     COMMENT "avr-gcc -Os -mmcu=${DR_AVR_MCU}: ${target}"

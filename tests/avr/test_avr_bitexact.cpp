@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,11 @@
 
 #ifndef DR_AVR_HARNESS_ELF
 #error "DR_AVR_HARNESS_ELF (path of the AVR harness image) must be defined by the build"
+#endif
+// DR_AVR_ASM_IMAGE=1: the image runs the assembly fast step (dead_reckoning/avr/dr_step_avr.S) and counts the steps
+// it hands to the C code; 0: the portable C core.
+#ifndef DR_AVR_ASM_IMAGE
+#error "DR_AVR_ASM_IMAGE (1 for the image with the assembly step, else 0) must be defined by the build"
 #endif
 
 namespace dr_avr {
@@ -189,6 +195,124 @@ TEST_F(AvrBitExact, StepWithoutReport) {
             << "step " << i << ", " << describe(samples[i]) << ": host " << describe_pose(pose) << ", avr "
             << describe_pose(avr_out[i].second);
     }
+}
+
+// A position near one of the places where the fast step's position update changes: the top byte 0x7E/0x7F/0x80/0x81
+// edges (the C step takes its saturating path from 0x7F and 0x80), the int32 limits, 0 and the byte carries.
+std::int32_t position_near_an_edge(std::mt19937_64& rng) {
+    static const std::uint32_t centres[] = {0u,          0xFFFFFFFFu, 0x7F000000u, 0x7EFFFFFFu, 0x80FFFFFFu,
+                                            0x81000000u, 0x7FFFFFFFu, 0x80000000u, 0x00FFFFFFu, 0xFF000000u,
+                                            0x0000FFFFu, 0xFFFF0000u};
+    const std::uint32_t c = centres[rng() % (sizeof centres / sizeof centres[0])];
+    const auto off = static_cast<std::uint32_t>(static_cast<std::int32_t>(rng() % 601) - 300);
+    return static_cast<std::int32_t>(c + off);
+}
+
+// Readings that straddle every bound of the fast step (each reading -255..256, |S_x| + |S_y| <= 255, the exact
+// small-root table's |y_r - y_l| <= 63 and |x_r - x_l| <= 7, x_r = x_l, y_r = y_l, |dtheta| < pi/16 at small D) as
+// well as plain random ones.
+Sample reading_near_a_bound(std::mt19937_64& rng) {
+    auto pick = [&](std::initializer_list<int> v) { return *(v.begin() + static_cast<std::ptrdiff_t>(rng() % v.size())); };
+    auto uni = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1)); };
+    int xl = 0, yl = 0, xr = 0, yr = 0;
+    switch (rng() % 6) {
+    case 0:  // anything near the reading range
+        xl = uni(-260, 260), yl = uni(-260, 260), xr = uni(-260, 260), yr = uni(-260, 260);
+        break;
+    case 1:  // single readings at the range's edges
+        xl = pick({-257, -256, -255, 0, 255, 256, 257}), yl = uni(-30, 30);
+        xr = uni(-30, 30), yr = pick({-257, -256, -255, -1, 1, 255, 256, 257});
+        if (rng() % 2) std::swap(xl, yr);
+        break;
+    case 2: {  // the table's edges: |y_r - y_l| 62..65, |x_r - x_l| 0..9
+        const int a = pick({0, 1, 2, 62, 63, 64, 65, 100, 511}) * (rng() % 2 ? 1 : -1);
+        const int b = pick({0, 1, 6, 7, 8, 9, 40}) * (rng() % 2 ? 1 : -1);
+        xl = uni(-100, 100), yl = uni(-100, 100), xr = xl + b, yr = yl + a;
+        break;
+    }
+    case 3: {  // |S_x| + |S_y| at 254..257
+        const int total = pick({253, 254, 255, 256, 257});
+        const int sx = uni(0, total), sy = total - sx;
+        const int dx = uni(-3, 3), dy = uni(-6, 6);
+        xl = ((rng() % 2 ? sx : -sx) - dx) / 2, xr = (rng() % 2 ? sx : -sx) - xl;
+        yl = ((rng() % 2 ? sy : -sy) - dy) / 2, yr = (rng() % 2 ? sy : -sy) - yl;
+        break;
+    }
+    case 4:  // a rigid pair (x_r = x_l), any turn
+        xl = xr = uni(-120, 120), yl = uni(-120, 120), yr = yl + uni(-250, 250);
+        break;
+    default:  // a realistic sample: noise of +-2 on x, a small turn
+        xl = uni(-60, 60), xr = xl + uni(-2, 2), yl = uni(-120, 120), yr = yl + uni(-40, 40);
+        break;
+    }
+    return Sample{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl), static_cast<std::int16_t>(xr),
+                  static_cast<std::int16_t>(yr)};
+}
+
+TEST_F(AvrBitExact, RandomStatesAtTheFastStepsBounds) {
+    // One step from a random state: a baseline, a pose near a position edge and any heading (with the fraction at
+    // the psi rounding's 0x8000), readings near a bound of the fast step. With a report and without one.
+    std::mt19937_64 rng(0xa5e3b1u);
+    const std::uint16_t baselines[] = {16, 17, 100, 400, 1600, 2999, 40000, 65535};
+    constexpr int kCases = 12000;
+    int compared = 0;
+    std::int64_t handed_over = 0;
+    for (const std::uint16_t d : baselines) {
+        configure(d);
+        for (int k = 0; k < kCases / 8; ++k) {
+            dr_pose_t p{};
+            p.x.counts = (rng() % 4 == 0) ? static_cast<std::int32_t>(rng()) : position_near_an_edge(rng);
+            p.y.counts = (rng() % 4 == 0) ? static_cast<std::int32_t>(rng()) : position_near_an_edge(rng);
+            p.x.frac_q16 = static_cast<std::uint16_t>(rng());
+            p.y.frac_q16 = static_cast<std::uint16_t>(rng());
+            p.heading_bam32 = static_cast<std::uint32_t>(rng());
+            p.heading_frac_q16 = (rng() % 4 == 0) ? static_cast<std::uint16_t>(0x7FFFu + rng() % 2) : static_cast<std::uint16_t>(rng());
+            const std::vector<Sample> one{reading_near_a_bound(rng)};
+            avr_->set_pose(p);
+            host_pose_ = p;
+            if (k % 4 == 3) {
+                std::vector<std::pair<std::uint8_t, dr_pose_t>> out;
+                avr_->steps_no_report(one, out);
+                const dr_mouse_counts_t l{one[0].left_dx, one[0].left_dy};
+                const dr_mouse_counts_t r{one[0].right_dx, one[0].right_dy};
+                const dr_step_status_t st = dr_step(&host_cfg_, &host_pose_, &l, &r, nullptr);
+                ASSERT_EQ(out.at(0).first, st) << "D=" << d << " case " << k << ", " << describe(one[0]);
+                ASSERT_TRUE(same_pose(out.at(0).second, host_pose_))
+                    << "D=" << d << " case " << k << ", " << describe(one[0]) << " from " << describe_pose(p)
+                    << ": host " << describe_pose(host_pose_) << ", avr " << describe_pose(out.at(0).second);
+                ++compared;
+            } else {
+                ASSERT_EQ(compare("from " + describe_pose(p), one), 1u) << "case " << k;
+                ++compared;
+            }
+        }
+        handed_over += avr_->hand_overs();
+    }
+    EXPECT_EQ(compared, kCases);
+    if (DR_AVR_ASM_IMAGE) {
+        // Both of the assembly's outcomes are exercised: taken, and handed to the C step.
+        EXPECT_GT(handed_over, kCases / 10);
+        EXPECT_LT(handed_over, kCases * 9 / 10);
+    }
+}
+
+TEST_F(AvrBitExact, TheImageCountsHandOversOnlyWithTheAssemblyStep) {
+    configure(1600);
+    const auto samples = curvy(0x5eed1600u, 5000, 1600);
+    EXPECT_EQ(compare("curvy", samples), samples.size());
+    const std::int64_t n = avr_->hand_overs();
+    if (!DR_AVR_ASM_IMAGE) {
+        EXPECT_EQ(n, -1) << "the C image has no assembly step to count";
+        return;
+    }
+    // The assembly takes the common steps itself: on a realistic drive only the few with |y_r - y_l| > 63 or
+    // |x_r - x_l| > 7 (outside its exact root table) go to the C step.
+    EXPECT_GE(n, 0);
+    EXPECT_LT(n, static_cast<std::int64_t>(samples.size() / 10)) << n << " of " << samples.size() << " steps handed over";
+    // A step outside the fast range always goes to the C step (readings of 300 counts).
+    const std::int64_t before = avr_->hand_overs();
+    EXPECT_EQ(compare("fast", std::vector<Sample>{Sample{0, 300, 0, 300}}), 1u);
+    EXPECT_EQ(avr_->hand_overs(), before + 1);
 }
 
 }  // namespace

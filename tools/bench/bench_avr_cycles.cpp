@@ -3,10 +3,13 @@
 // fixed-point core and of the same Equations 1-18 written with float (tools/bench/avr/dr_float.c), over
 // the same realistic curvy trace. Cycles are simavr's exact cycle counter read at two MARK writes around
 // the call (minus the cost of one MARK, measured with two MARKs back to back): docs/benchmarks.md. The trace runs
-// twice: with a report (the headline figure) and with report = NULL as the firmware calls the core.
+// twice: with a report (the headline figure) and with report = NULL as the firmware calls the core. FIXED_ELF is
+// the core as the AVR build runs it (with its assembly fast step, dead_reckoning/avr/dr_step_avr.S); --c-image
+// measures the portable C core too (the code XC8 builds for the PIC18), printed as fixed_c_*.
 //
 //   bench_avr_cycles FIXED_ELF FLOAT_ELF [--samples N] [--baseline-counts D] [--seed S] [--profile NM_FILE]
 //                    [--profile-pcs OUT]   (OUT: "byte_address cycles_per_update" per instruction, for avr-objdump -d)
+//                    [--c-image C_ELF]
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
@@ -108,14 +111,14 @@ void print_profile(const std::vector<std::uint64_t>& prof, const std::string& nm
 int main(int argc, char** argv) {
     if (argc < 3) {
         std::fprintf(stderr, "usage: bench_avr_cycles FIXED_ELF FLOAT_ELF [--samples N] [--baseline-counts D] [--seed S] "
-                             "[--profile NM_FILE] [--profile-pcs OUT]\n");
+                             "[--profile NM_FILE] [--profile-pcs OUT] [--c-image C_ELF]\n");
         return 2;
     }
     const std::string fixed_elf = argv[1], float_elf = argv[2];
     std::size_t n = 20000;
     unsigned long baseline = 1600;
     std::uint64_t seed = 0xbe7c4u;
-    std::string nm_file, pcs_file;
+    std::string nm_file, pcs_file, c_elf;
     for (int i = 3; i < argc; ++i) {
         const std::string a = argv[i];
         if (i + 1 >= argc) {
@@ -127,6 +130,7 @@ int main(int argc, char** argv) {
         else if (a == "--seed") seed = std::strtoull(argv[++i], nullptr, 0);
         else if (a == "--profile") nm_file = argv[++i];
         else if (a == "--profile-pcs") pcs_file = argv[++i];
+        else if (a == "--c-image") c_elf = argv[++i];
         else {
             std::fprintf(stderr, "bench_avr_cycles: unknown option %s\n", a.c_str());
             return 2;
@@ -151,34 +155,45 @@ int main(int argc, char** argv) {
         std::printf("# MCU: %s in simavr, avr-gcc -Os; cycles = simavr cycle counter, MARK to MARK around the call\n",
                     DR_AVR_MCU_NAME);
 
-        // Fixed point.
-        dr_avr::AvrCore fixed(fixed_elf);
-        dr_config_t cfg{};
-        if (fixed.configure(d, cfg) != DR_CONFIG_OK) throw dr_avr::SimError("dr_config_init failed on the AVR");
-        const std::uint64_t overhead = fixed.mark_overhead();
-        if (!nm_file.empty() || !pcs_file.empty()) fixed.sim().enable_profile(true);
-        std::vector<dr_avr::StepState> states;
-        std::vector<std::uint64_t> fixed_cycles;
-        for (std::size_t b = 0; b < n; b += 4096) fixed.steps(trace, b, std::min(n, b + 4096), states, &fixed_cycles);
-
-        // The same trace as the firmware calls the core (firmware/app/fw_app.c: report = NULL), on a fresh image
-        // without the profiler; it must end at the same pose.
-        std::vector<std::uint64_t> no_report_cycles;
-        {
-            dr_avr::AvrCore fw(fixed_elf);
+        // Fixed point: the trace with a report (the headline), then again as the firmware calls the core
+        // (firmware/app/fw_app.c: report = NULL) on a fresh image without the profiler; both must end at the same pose.
+        struct FixedRun {
+            std::vector<dr_avr::StepState> states;
+            std::vector<std::uint64_t> cycles, no_report_cycles;
+            std::uint64_t overhead = 0;
+        };
+        auto run_fixed = [&](const std::string& elf, bool profile, dr_avr::AvrCore& core) {
+            FixedRun r;
+            dr_config_t cfg{};
+            if (core.configure(d, cfg) != DR_CONFIG_OK) throw dr_avr::SimError("dr_config_init failed on the AVR");
+            r.overhead = core.mark_overhead();
+            if (profile) core.sim().enable_profile(true);
+            for (std::size_t b = 0; b < n; b += 4096) core.steps(trace, b, std::min(n, b + 4096), r.states, &r.cycles);
+            dr_avr::AvrCore fw(elf);
             dr_config_t fcfg{};
             if (fw.configure(d, fcfg) != DR_CONFIG_OK) throw dr_avr::SimError("dr_config_init failed on the AVR");
             std::vector<std::pair<std::uint8_t, dr_pose_t>> out;
             for (std::size_t b = 0; b < n; b += 4096) {
                 out.clear();
-                fw.steps_no_report(trace, b, std::min(n, b + 4096), out, &no_report_cycles);
+                fw.steps_no_report(trace, b, std::min(n, b + 4096), out, &r.no_report_cycles);
             }
-            const dr_pose_t& a = out.back().second;
-            const dr_pose_t& w = states.back().pose;
-            if (a.x.counts != w.x.counts || a.x.frac_q16 != w.x.frac_q16 || a.y.counts != w.y.counts ||
-                a.y.frac_q16 != w.y.frac_q16 || a.heading_bam32 != w.heading_bam32 ||
-                a.heading_frac_q16 != w.heading_frac_q16)
-                throw dr_avr::SimError("the steps without a report ended at another pose than those with one");
+            if (!dr_avr::same_pose(out.back().second, r.states.back().pose))
+                throw dr_avr::SimError(elf + ": the steps without a report ended at another pose than those with one");
+            return r;
+        };
+        dr_avr::AvrCore fixed(fixed_elf);
+        const FixedRun main_run = run_fixed(fixed_elf, !nm_file.empty() || !pcs_file.empty(), fixed);
+        const std::vector<dr_avr::StepState>& states = main_run.states;
+        const std::vector<std::uint64_t>& fixed_cycles = main_run.cycles;
+        const std::vector<std::uint64_t>& no_report_cycles = main_run.no_report_cycles;
+        const std::uint64_t overhead = main_run.overhead;
+        // The portable C core (no assembly step), when given: the same trace, the same pose at the end.
+        FixedRun c_run;
+        if (!c_elf.empty()) {
+            dr_avr::AvrCore c_core(c_elf);
+            c_run = run_fixed(c_elf, false, c_core);
+            if (!dr_avr::same_pose(c_run.states.back().pose, states.back().pose))
+                throw dr_avr::SimError(c_elf + ": the C core ended at another pose than " + fixed_elf);
         }
 
         // The general path, for the record: readings around 300 counts (outside the fast step's range).
@@ -279,8 +294,18 @@ int main(int argc, char** argv) {
                     std::fprintf(out, "%zx %.2f\n", pc, static_cast<double>(prof[pc]) / static_cast<double>(n));
             std::fclose(out);
         }
+        if (!c_elf.empty()) {
+            const Figures ca = figures(c_run.cycles), c_eq = figures(c_run.cycles, residual, false),
+                          c_ne = figures(c_run.cycles, residual, true);
+            std::printf("# portable C core (%s): min %" PRIu64 " max %" PRIu64 "; x_r == x_l: mean %.1f; x_r != x_l: mean %.1f\n",
+                        c_elf.c_str(), ca.min, ca.max, c_eq.mean, c_ne.mean);
+        }
         std::printf("fixed_cycles_per_update=%.0f\n", fa.mean);
         std::printf("fixed_no_report_cycles_per_update=%.0f\n", figures(no_report_cycles).mean);
+        if (!c_elf.empty()) {
+            std::printf("fixed_c_cycles_per_update=%.0f\n", figures(c_run.cycles).mean);
+            std::printf("fixed_c_no_report_cycles_per_update=%.0f\n", figures(c_run.no_report_cycles).mean);
+        }
         std::printf("float_cycles_per_update=%.0f\n", ga.mean);
         std::printf("speedup=%.2f\n", ga.mean / fa.mean);
         std::printf("# targets: fixed <= 1000 cycles: %s; speedup >= 20: %s\n", fa.mean <= 1000.0 ? "met" : "MISSED",
