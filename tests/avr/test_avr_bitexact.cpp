@@ -8,6 +8,8 @@
 #include <cstdlib>
 #include <limits>
 #include <memory>
+#include <algorithm>
+#include <iterator>
 #include <random>
 #include <string>
 #include <vector>
@@ -313,6 +315,126 @@ TEST_F(AvrBitExact, TheImageCountsHandOversOnlyWithTheAssemblyStep) {
     const std::int64_t before = avr_->hand_overs();
     EXPECT_EQ(compare("fast", std::vector<Sample>{Sample{0, 300, 0, 300}}), 1u);
     EXPECT_EQ(avr_->hand_overs(), before + 1);
+}
+
+}  // namespace
+}  // namespace dr_avr
+
+namespace dr_avr {
+namespace {
+
+// Whether the assembly fast step (dead_reckoning/avr/dr_step_avr.S) takes this step itself from this pose: the C
+// fast step's bounds plus the assembly's own (x_r = x_l or the exact root table, a position whose top byte is not
+// 0x7F or 0x80). Everything else must reach dr_step_c.
+bool assembly_takes(const dr_config_t& cfg, const dr_pose_t& pose, const Sample& s) {
+    const int xl = s.left_dx, yl = s.left_dy, xr = s.right_dx, yr = s.right_dy;
+    for (int v : {xl, yl, xr, yr})
+        if (v < -255 || v > 256) return false;
+    if (std::abs(xl + xr) + std::abs(yl + yr) > 255) return false;
+    for (std::int32_t c : {pose.x.counts, pose.y.counts}) {
+        const unsigned top = static_cast<std::uint32_t>(c) >> 24;
+        if (top == 0x7Fu || top == 0x80u) return false;
+    }
+    const int dx = xr - xl, dy = yr - yl;
+    if (dy != 0 && dx != 0 && (std::abs(dx) > 7 || std::abs(dy) > 63)) return false;
+    std::uint8_t sat = 0;
+    const std::int32_t dtheta = dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat);
+    const std::uint32_t mag = dtheta < 0 ? 0u - static_cast<std::uint32_t>(dtheta) : static_cast<std::uint32_t>(dtheta);
+    return sat == 0 && mag < 0x08000000u;
+}
+
+class AvrAsmSweep : public AvrBitExact {
+  protected:
+    // As compare(), and on the assembly image also checks, batch by batch, that the number of steps handed to the
+    // C step is the number assembly_takes() predicts (a step the assembly takes that the C fast step declines, or
+    // one it declines without reason, changes the count).
+    std::size_t compare_and_count(const std::string& name, const std::vector<Sample>& samples) {
+        std::size_t compared = 0;
+        std::vector<StepState> avr_states;
+        for (std::size_t begin = 0; begin < samples.size(); begin += kBatch) {
+            const std::size_t end = std::min(samples.size(), begin + kBatch);
+            avr_states.clear();
+            const std::int64_t before = DR_AVR_ASM_IMAGE ? avr_->hand_overs() : 0;
+            avr_->steps(samples, begin, end, avr_states);
+            std::int64_t predicted = 0;
+            for (std::size_t i = begin; i < end; ++i) {
+                if (!assembly_takes(host_cfg_, host_pose_, samples[i])) ++predicted;
+                const StepState host = host_step(host_cfg_, host_pose_, samples[i]);
+                const StepState& avr = avr_states[i - begin];
+                if (!(avr == host)) {
+                    ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), step " << i << ", "
+                                  << describe(samples[i]) << ":\n  host: " << describe(host) << "\n  avr:  " << describe(avr);
+                    return compared;
+                }
+                ++compared;
+            }
+            if (DR_AVR_ASM_IMAGE) {
+                const std::int64_t got = avr_->hand_overs() - before;
+                if (got != predicted) {
+                    ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), steps " << begin << ".." << end
+                                  << ": " << got << " handed over, " << predicted << " predicted";
+                    return compared;
+                }
+            }
+        }
+        return compared;
+    }
+    static int scale() {
+        const char* s = std::getenv("DR_AVR_SWEEP_SCALE");
+        return (s != nullptr && *s != '\0') ? std::atoi(s) : 1;
+    }
+};
+
+// Every reading difference of the exact root table and around it (|x_r - x_l| <= 8, |y_r - y_l| <= 64), several
+// reading sums (|S_x| + |S_y| at 0, small, 254..256), at headings across all four quadrants and the psi rounding's
+// edges, at baselines from the smallest to the largest.
+TEST_F(AvrAsmSweep, EveryDifferenceInTheRootTableBox) {
+    const int sc = scale();
+    // DR_AVR_SWEEP_SCALE=2 (or more): 11 baselines, 10 headings, 14 sums (1.9 million steps, 10 minutes or more:
+    // at small D most steps take the C general path); default: 2 x 4 x 4 (70,000 steps).
+    std::vector<std::uint16_t> baselines = {81, 65535};
+    if (sc > 1) baselines.insert(baselines.end(), {16, 17, 23, 40, 100, 400, 1600, 2999, 40000});
+    const std::uint32_t headings[] = {0x00000000u, 0x3FFFFFF0u, 0x40000000u, 0x7FFFFFEFu, 0xBFFFFFF0u,
+                                      0xC0000000u, 0xFFFFFFF0u, 0x12345678u, 0x9ABCDEF0u, 0xFFFFFFEFu};
+    const int sums[][2] = {{1, 0}, {-127, 128}, {0, -255}, {255, 1}, {0, 0}, {0, -1}, {-7, 12}, {100, -100},
+                           {254, 0}, {-255, 0}, {128, 127}, {-200, -55}, {1, -255}, {128, -128}};
+    const std::size_t n_sums = sc > 1 ? std::size(sums) : 4u;
+    const std::size_t pick_headings[] = {0, 3, 5, 6, 1, 2, 4, 7, 8, 9};  // the first four: all four quadrants
+    std::size_t total = 0;
+    std::mt19937_64 rng(0x5eeb0cu);
+    for (const std::uint16_t d : baselines) {
+        configure(d);
+        for (std::size_t hk = 0; hk < (sc > 1 ? std::size(headings) : 4u); ++hk) {
+            const std::size_t h = pick_headings[hk];
+            std::vector<Sample> samples;
+            for (std::size_t si = 0; si < n_sums; ++si) {
+                const auto& s = sums[si];
+                for (int dx = -8; dx <= 8; ++dx) {
+                    for (int dy = -64; dy <= 64; ++dy) {
+                        // S = 2 l + D: S and D have the same parity; move S by one where they do not
+                        const int sx = s[0] + (((s[0] ^ dx) & 1) ? (s[0] > 0 ? -1 : 1) : 0);
+                        const int sy = s[1] + (((s[1] ^ dy) & 1) ? (s[1] > 0 ? -1 : 1) : 0);
+                        const int xl = (sx - dx) / 2, yl = (sy - dy) / 2;
+                        samples.push_back(Sample{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl),
+                                                 static_cast<std::int16_t>(xl + dx), static_cast<std::int16_t>(yl + dy)});
+                    }
+                }
+            }
+            std::shuffle(samples.begin(), samples.end(), rng);
+            dr_pose_t p{};
+            p.x.counts = static_cast<std::int32_t>(rng() % 2000) - 1000;
+            p.y.counts = 0x7EFFFF00 + static_cast<std::int32_t>(rng() % 100);  // top byte 0x7E, crossing to 0x7F
+            p.x.frac_q16 = static_cast<std::uint16_t>(rng());
+            p.y.frac_q16 = static_cast<std::uint16_t>(rng());
+            p.heading_bam32 = headings[h];
+            p.heading_frac_q16 = (h % 2) ? 0x8000u : 0x7FFFu;
+            avr_->set_pose(p);
+            host_pose_ = p;
+            ASSERT_EQ(compare_and_count("root table box", samples), samples.size()) << "heading " << headings[h];
+            total += samples.size();
+        }
+    }
+    EXPECT_GT(total, 0u);
 }
 
 }  // namespace
