@@ -439,3 +439,78 @@ TEST_F(AvrAsmSweep, EveryDifferenceInTheRootTableBox) {
 
 }  // namespace
 }  // namespace dr_avr
+
+namespace dr_avr {
+namespace {
+
+// The pi/16 bound right at its edge: every (D, x_r - x_l, y_r - y_l) the assembly computes itself (x_r = x_l, or
+// the exact root table) whose |dtheta| before the rounding is within 2^16 binary-angle units of 2^27, both signs
+// of the turn. The assembly must take those that round below 2^27 and hand over the others.
+TEST_F(AvrAsmSweep, RotationsAtThePiOver16Edge) {
+    struct Edge {
+        std::uint16_t d;
+        int dx, dy;
+    };
+    std::vector<Edge> edges;
+    dr_config_t cfg{};
+    for (std::uint32_t d = 16; d <= 65535; ++d) {
+        ASSERT_EQ(dr_config_init(&cfg, static_cast<std::uint16_t>(d)), DR_CONFIG_OK);
+        for (int dx = 0; dx <= 7; ++dx) {
+            for (int dy = 1; dy <= (dx != 0 ? 63 : 511); ++dy) {
+                std::uint8_t sat = 0;
+                const dr_u64_t m = dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
+                if (m.hi >= 0x1000u) continue;
+                const std::uint32_t hi = (m.hi << 16) | (m.lo >> 16);
+                if (hi >= 0x07FF0000u && hi <= 0x0800FFFFu) edges.push_back(Edge{static_cast<std::uint16_t>(d), dx, dy});
+            }
+        }
+    }
+    ASSERT_GT(edges.size(), 100u);
+    std::size_t taken = 0;
+    for (std::size_t k = 0; k < edges.size();) {
+        const std::uint16_t d = edges[k].d;
+        configure(d);
+        std::vector<Sample> samples;
+        for (; k < edges.size() && edges[k].d == d; ++k) {
+            for (int sign : {1, -1}) {
+                const int dx = edges[k].dx * sign, dy = edges[k].dy * sign;
+                // a small forward sum, S_x + D_x even: x_l = (S_x - D_x) / 2
+                const int xl = (dx & 1) ? (1 - dx) / 2 : -dx / 2, yl = (dy & 1) ? (41 - dy) / 2 : (40 - dy) / 2;
+                const Sample s{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl), static_cast<std::int16_t>(xl + dx),
+                               static_cast<std::int16_t>(yl + dy)};
+                if (assembly_takes(host_cfg_, host_pose_, s)) ++taken;
+                samples.push_back(s);
+            }
+        }
+        ASSERT_EQ(compare_and_count("pi/16 edge", samples), samples.size());
+    }
+    EXPECT_GT(taken, 0u);
+}
+
+// Every interval of the sine table in every quadrant, at the interval's start and just before its end (psi + 16
+// rounds across it), with the heading fraction on both sides of 0x8000.
+TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
+    configure(1600);
+    std::mt19937_64 rng(0x51e0u);
+    std::vector<Sample> one(1);
+    for (std::uint32_t q = 0; q < 4; ++q) {
+        for (std::uint32_t i = 0; i < 512; ++i) {
+            for (std::uint32_t off : {0u, 0x1FFFEFu, 0x1FFFF0u}) {
+                dr_pose_t p{};
+                p.x.counts = static_cast<std::int32_t>(rng() % 100000);
+                p.y.counts = -static_cast<std::int32_t>(rng() % 100000);
+                p.heading_bam32 = (q << 30) | (i << 21) | off;
+                p.heading_frac_q16 = (rng() % 2) ? 0x8000u : 0x7FFFu;
+                const int xl = static_cast<int>(rng() % 121) - 60, yl = static_cast<int>(rng() % 121) - 60;
+                one[0] = Sample{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl), static_cast<std::int16_t>(xl),
+                                static_cast<std::int16_t>(yl + (rng() % 3) - 1)};
+                avr_->set_pose(p);
+                host_pose_ = p;
+                ASSERT_EQ(compare_and_count("sine interval", one), 1u) << "heading " << p.heading_bam32;
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace dr_avr
