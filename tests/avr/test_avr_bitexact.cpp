@@ -514,3 +514,59 @@ TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
 
 }  // namespace
 }  // namespace dr_avr
+
+namespace dr_avr {
+namespace {
+
+// Random steps over the whole region the assembly takes (x_r = x_l with |y_r - y_l| <= 511, or the exact root
+// table), any baseline and heading, positions anywhere but mostly near 0, every |S_x| + |S_y| up to 256.
+// DR_AVR_SWEEP_SCALE=N runs N x 20,000 steps.
+TEST_F(AvrAsmSweep, RandomStepsTheAssemblyTakes) {
+    std::mt19937_64 rng(0xa53a53u);
+    const int n = 20000 * scale();
+    auto uni = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1)); };
+    std::size_t taken = 0;
+    for (int done = 0; done < n;) {
+        const auto d = static_cast<std::uint16_t>((rng() % 3 == 0) ? uni(16, 400) : uni(16, 65535));
+        configure(d);
+        dr_pose_t p{};
+        p.x.counts = static_cast<std::int32_t>(rng() % 4 ? uni(-100000, 100000) : static_cast<int>(rng()));
+        p.y.counts = static_cast<std::int32_t>(rng() % 4 ? uni(-100000, 100000) : static_cast<int>(rng()));
+        p.x.frac_q16 = static_cast<std::uint16_t>(rng());
+        p.y.frac_q16 = static_cast<std::uint16_t>(rng());
+        p.heading_bam32 = static_cast<std::uint32_t>(rng());
+        p.heading_frac_q16 = static_cast<std::uint16_t>(rng());
+        avr_->set_pose(p);
+        host_pose_ = p;
+        std::vector<Sample> samples;
+        for (int k = 0; k < 1000; ++k) {
+            const int total = uni(0, 256);
+            const int sx_abs = uni(0, total);
+            const int sx = rng() % 2 ? sx_abs : -sx_abs, sy = rng() % 2 ? total - sx_abs : sx_abs - total;
+            int dx = 0, dy = 0;
+            if (rng() % 2) {
+                dy = uni(-511, 511);
+            } else {
+                dx = uni(-7, 7), dy = uni(-63, 63);
+            }
+            // S_x = 2 x_l + D_x: make the parities agree by moving D by one towards 0 where they do not
+            if ((sx ^ dx) & 1) dx += (dx > 0) ? -1 : 1;
+            if ((sy ^ dy) & 1) dy += (dy > 0) ? -1 : 1;
+            const int xl = (sx - dx) / 2, yl = (sy - dy) / 2;
+            const Sample s{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl), static_cast<std::int16_t>(xl + dx),
+                           static_cast<std::int16_t>(yl + dy)};
+            samples.push_back(s);
+        }
+        dr_pose_t probe = host_pose_;
+        for (const Sample& s : samples) {
+            if (assembly_takes(host_cfg_, probe, s)) ++taken;
+            host_step(host_cfg_, probe, s);
+        }
+        ASSERT_EQ(compare_and_count("random taken-region steps", samples), samples.size()) << "from " << describe_pose(p);
+        done += static_cast<int>(samples.size());
+    }
+    EXPECT_GT(taken, static_cast<std::size_t>(n) / 4);
+}
+
+}  // namespace
+}  // namespace dr_avr
