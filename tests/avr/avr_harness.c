@@ -41,6 +41,11 @@ dr_step_status_t __wrap_dr_step_c(const dr_config_t *c, dr_pose_t *p, const dr_m
 }
 #endif
 
+#if defined(DR_AVR_ABI_PROBE)
+uint16_t dr_avr_abi_call(const dr_config_t *c, dr_pose_t *p, const dr_mouse_counts_t *l, const dr_mouse_counts_t *r,
+                         dr_step_report_t *rep);
+#endif
+
 static uint8_t in_u8(void)
 {
     return LINK_IN;
@@ -192,6 +197,25 @@ int main(void)
             out_u32(0xFFFFFFFFu);
 #endif
             break;
+        case DR_AVR_CMD_STEP_ABI: {
+            uint8_t with_report = in_u8();
+            in_readings();
+#if defined(DR_AVR_ABI_PROBE)
+            {
+                uint16_t r = dr_avr_abi_call(&cfg, &pose, &left, &right, with_report ? &report : (dr_step_report_t *)0);
+                out_u8(DR_AVR_REPLY_OK);
+                out_u8((uint8_t)(r & 0xFFu));
+                out_u8((uint8_t)(r >> 8));
+            }
+#else
+            (void)with_report;
+            out_u8(DR_AVR_REPLY_OK);
+            out_u8(0u);
+            out_u8(0xFFu);
+#endif
+            out_pose();
+            break;
+        }
         case DR_AVR_CMD_QUIT:
             out_u8(DR_AVR_REPLY_OK);
             cli();

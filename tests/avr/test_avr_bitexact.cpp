@@ -570,3 +570,53 @@ TEST_F(AvrAsmSweep, RandomStepsTheAssemblyTakes) {
 
 }  // namespace
 }  // namespace dr_avr
+
+namespace dr_avr {
+namespace {
+
+// dr_step keeps the avr-gcc ABI on every path: the harness's own calls keep nothing in the callee-saved registers,
+// so a step that changed r2-r17 or r28-r29, left SP off or r1 non-zero would pass every other test. Steps the
+// assembly takes, with and without a report, and steps it hands over at each of its decisions.
+TEST_F(AvrBitExact, StepKeepsTheCalleeSavedRegistersSpAndR1) {
+    const std::vector<Sample> samples = {
+        {3, 40, 3, 44},       // x_r = x_l: the exact product
+        {3, 40, 5, 44},       // the root table
+        {3, 40, 3, 40},       // no rotation
+        {10, 0, 10, 0},       // no rotation, sideways
+        {0, 300, 0, 300},     // a reading out of range
+        {200, 0, 100, 0},     // |S_x| + |S_y| > 255
+        {0, 40, 9, 44},       // |x_r - x_l| > 7: outside the table
+        {0, 0, 1, 100},       // |y_r - y_l| > 63: outside the table
+        {0, -120, 0, 120},    // x_r = x_l, |dtheta| >= pi/16 at D = 100
+        {0, 10, 3, 20},       // the root table, the shift test at D = 16
+        {0, -100, 0, -90}};   // x_r = x_l, turning the other way
+    for (const std::uint16_t d : {16, 100, 1600}) {
+        configure(d);
+        for (const bool with_report : {true, false}) {
+            for (const Sample& s : samples) {
+                std::uint8_t st = 0;
+                dr_pose_t p{};
+                const std::uint8_t faults = avr_->step_abi_checked(s, with_report, st, p);
+                ASSERT_EQ(faults, 0u) << "D=" << d << ", " << describe(s) << (with_report ? "" : ", no report")
+                                      << ": bit 0 r2-r15/r28-r29, 1 r17:r16, 2 SP, 3 r1";
+                dr_step_report_t rep{};
+                const dr_mouse_counts_t l{s.left_dx, s.left_dy};
+                const dr_mouse_counts_t r{s.right_dx, s.right_dy};
+                const dr_step_status_t host_st = dr_step(&host_cfg_, &host_pose_, &l, &r, with_report ? &rep : nullptr);
+                ASSERT_EQ(st, host_st);
+                ASSERT_TRUE(same_pose(p, host_pose_)) << "D=" << d << ", " << describe(s);
+            }
+        }
+    }
+    // the position's top byte 0x7F: the assembly hands over there too
+    dr_pose_t edge{};
+    edge.x.counts = 0x7F000000;
+    avr_->set_pose(edge);
+    host_pose_ = edge;
+    std::uint8_t st = 0;
+    dr_pose_t p{};
+    EXPECT_EQ(avr_->step_abi_checked(Sample{3, 40, 3, 44}, true, st, p), 0u) << "top byte 0x7F";
+}
+
+}  // namespace
+}  // namespace dr_avr
