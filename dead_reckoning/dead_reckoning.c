@@ -612,6 +612,12 @@ DR_ASM_AGREES(sin_last, DR_SIN_TABLE_SIZE - 2u == DR_AVR_SIN_LAST_INTERVAL);
 DR_ASM_AGREES(omk_c1, DR_OMK_C1 == DR_AVR_OMK_C1);
 DR_ASM_AGREES(omk_c2, DR_OMK_C2 == DR_AVR_OMK_C2);
 DR_ASM_AGREES(omk_c4_from, DR_OMK_C4_FROM == DR_AVR_OMK_C4_FROM);
+/* ... and the sizes it reads and writes: a one-byte status (r24, and one byte of the report), 4-byte table entries
+ * (dr_sin_q24, dr_hyp_mant_q30) and one-byte exponents (dr_hyp_exp). */
+DR_ASM_AGREES(status_size, sizeof(dr_step_status_t) == 1u);
+DR_ASM_AGREES(sin_entry, sizeof(dr_sin_q24[0]) == 4u);
+DR_ASM_AGREES(hyp_mant_entry, sizeof(dr_hyp_mant_q30[0]) == 4u);
+DR_ASM_AGREES(hyp_exp_entry, sizeof(dr_hyp_exp[0]) == 1u);
 #else
 #define DR_STEP_C dr_step
 #endif

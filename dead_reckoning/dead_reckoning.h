@@ -106,7 +106,8 @@ dr_config_status_t dr_config_init(dr_config_t *cfg, uint16_t baseline_counts);
 void dr_pose_reset(dr_pose_t *pose);
 
 /* One sample: moves *pose by the arc that the two readings imply (Eqs. 1-18).
- * report may be NULL. Returns the DR_STEP_* flags (also in report->status). */
+ * report may be NULL. Returns the DR_STEP_* flags (also in report->status). The five objects must not overlap
+ * (the step reads the readings and the pose while it writes the pose and the report). */
 dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
                          const dr_mouse_counts_t *right, dr_step_report_t *report);
 

@@ -1,12 +1,13 @@
 /* SPDX-License-Identifier: MIT */
 /* dr_step_avr.S: dr_step() for 8-bit AVR cores with MUL (avr-gcc ABI), built only when DR_STEP_ASM is set.
  *
- * It is the fast step of dead_reckoning.c written by hand: the same arithmetic, operation for operation, so it
- * gives the same bits as the C code (tests/avr compares the two on every step, and with the host build). It
+ * It is the fast step of dead_reckoning.c written by hand: the same arithmetic, so it gives the same bits as the C
+ * code (two places use an equivalent form: x_r = x_l's rotation is the exact 56-bit product, tested against pi/16
+ * after the rounding, where C tests its top word first; Q24 -> Q16 is the branch-free rounding) (tests/avr compares the two on every step, and with the host build). It
  * takes the common case only: readings -255..256, |S_x| + |S_y| <= 255, |dtheta| < pi/16, x_r = x_l or a
  * small c^2 from dr_hyp_mant_q30 (|x_r - x_l| <= 7, |y_r - y_l| <= 63), and a position whose top byte is not
- * 0x7F or 0x80. Any other step it hands, untouched, to the portable C dr_step (named dr_step_c in this build)
- * by a jump with the arguments as they came. Eq. numbers as in dead_reckoning.c; docs/avr.md.
+ * 0x7F or 0x80. Any other step it hands to the portable C dr_step (named dr_step_c in this build) by a jump
+ * with the arguments as they came, having written nothing. Eq. numbers as in dead_reckoning.c; docs/avr.md.
  *
  * Why: avr-gcc -Os keeps each 32-bit intermediate in four registers, calls a helper for every 16 x 16 product
  * and turns shifts into loops; this file does the step's 16 x 8 and 16 x 16 products inline and carries only
@@ -18,6 +19,10 @@
  * avr-gcc ABI: arguments in r25:r24 (cfg), r23:r22 (pose), r21:r20 (left), r19:r18 (right), r17:r16 (report);
  * result in r24; r2-r17 and r28-r29 are saved by the callee; r1 is zero on entry and on exit. */
 #include "dr_step_avr.h" /* dead_reckoning/, on the include path */
+
+#if !defined(__AVR_HAVE_MUL__) || !defined(__AVR_HAVE_JMP_CALL__)
+#error "dr_step_avr.S needs an AVR core with MUL and JMP (ATmega): build this MCU without DR_STEP_ASM"
+#endif
 
     .section .text.dr_step, "ax", @progbits
     .global dr_step
@@ -123,18 +128,7 @@ dr_step:
     cpi  r26, 2
     brsh 6f
     rjmp .Lhand_over
-6:  /* report->residual_x_counts = D_x now (if the step is handed over, the C code writes every field again) */
-    movw r30, r16
-    sbiw r30, 0
-    breq 7f
-    std  Z + DR_AVR_REPORT_RESIDUAL, r6
-    std  Z + DR_AVR_REPORT_RESIDUAL + 1, r7
-    mov  r0, r7
-    lsl  r0
-    sbc  r0, r0
-    std  Z + DR_AVR_REPORT_RESIDUAL + 2, r0
-    std  Z + DR_AVR_REPORT_RESIDUAL + 3, r0
-7:  /* Eqs. 3-6 (continuous form): |dtheta| = |reading difference| * 2^48 / (2 pi D), sign of y_r - y_l */
+6:  /* Eqs. 3-6 (continuous form): |dtheta| = |reading difference| * 2^48 / (2 pi D), sign of y_r - y_l */
     bst  r9, 7                         /* T = D_y < 0 */
     movw r26, r8                       /* a = |D_y| <= 511 */
     brtc 8f
@@ -406,7 +400,26 @@ dr_step:
 /* Phase 2: the step is taken; r18-r27, r30, r31 are free but Y (pose) and r17:r16 (report). */
 .Ltaken:
     movw r24, r30                      /* dabs = r25 r24 r27 r26 */
-    movw r28, r22                      /* Y = pose */
+    /* report->residual_x_counts = x_r - x_l, read again (D_x is gone on the root path): nothing is written before
+     * the step is known to be taken, so a report that shares memory with the readings hands over as in C */
+    movw r30, r16
+    sbiw r30, 0
+    breq 1f
+    movw r28, r20                      /* Y = left */
+    ld   r8, Y
+    ldd  r9, Y + 1
+    movw r28, r18                      /* Y = right */
+    ld   r0, Y
+    sub  r0, r8
+    std  Z + DR_AVR_REPORT_RESIDUAL, r0
+    ldd  r0, Y + 1
+    sbc  r0, r9
+    std  Z + DR_AVR_REPORT_RESIDUAL + 1, r0
+    lsl  r0
+    sbc  r0, r0
+    std  Z + DR_AVR_REPORT_RESIDUAL + 2, r0
+    std  Z + DR_AVR_REPORT_RESIDUAL + 3, r0
+1:  movw r28, r22                      /* Y = pose */
     /* q = |dtheta| >> 11 (bits 11-26, dabs < 2^27) -> r7:r6, for 1 - k */
     mov  r6, r27
     mov  r7, r24

@@ -17,6 +17,7 @@
 #include "avr_core.hpp"
 #include "dead_reckoning.h"
 #include "dr_avr_traces.hpp"
+#include "dr_tables.h"
 
 #ifndef DR_AVR_HARNESS_ELF
 #error "DR_AVR_HARNESS_ELF (path of the AVR harness image) must be defined by the build"
@@ -86,6 +87,15 @@ class AvrBitExact : public ::testing::Test {
     std::size_t pose_saturated_steps_ = 0;      // steps compared that flagged DR_STEP_POSE_SATURATED
     std::size_t rotation_saturated_steps_ = 0;  // ... DR_STEP_ROTATION_SATURATED
 };
+
+TEST(AvrAssemblyAssumptions, TheSineTableHoldsWhatTheAssemblyReads) {
+    // dr_step_avr.S reads ps[0] = dr_sin_q24[i] (i <= 511) as three bytes and the interpolation step as 16 bits.
+    for (unsigned i = 0; i + 1 < DR_SIN_TABLE_SIZE; ++i) {
+        ASSERT_LT(dr_sin_q24[i], 1u << 24) << "entry " << i;
+        ASSERT_LT(dr_sin_q24[i + 1] - dr_sin_q24[i], 1u << 16) << "entry " << i;
+    }
+    EXPECT_EQ(dr_sin_q24[DR_SIN_TABLE_SIZE - 1], 1u << 24);
+}
 
 TEST_F(AvrBitExact, ImageIsAnEightBitBuildWithSixteenBitInt) {
     const AvrCore::Info i = avr_->info();
@@ -503,7 +513,7 @@ TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
                 p.heading_frac_q16 = (rng() % 2) ? 0x8000u : 0x7FFFu;
                 const int xl = static_cast<int>(rng() % 121) - 60, yl = static_cast<int>(rng() % 121) - 60;
                 one[0] = Sample{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl), static_cast<std::int16_t>(xl),
-                                static_cast<std::int16_t>(yl + (rng() % 3) - 1)};
+                                static_cast<std::int16_t>(yl + static_cast<int>(rng() % 3) - 1)};
                 avr_->set_pose(p);
                 host_pose_ = p;
                 ASSERT_EQ(compare_and_count("sine interval", one), 1u) << "heading " << p.heading_bam32;
@@ -590,7 +600,7 @@ TEST_F(AvrBitExact, StepKeepsTheCalleeSavedRegistersSpAndR1) {
         {0, -120, 0, 120},    // x_r = x_l, |dtheta| >= pi/16 at D = 100
         {0, 10, 3, 20},       // the root table, the shift test at D = 16
         {0, -100, 0, -90}};   // x_r = x_l, turning the other way
-    for (const std::uint16_t d : {16, 100, 1600}) {
+    for (const std::uint16_t d : {std::uint16_t{16}, std::uint16_t{100}, std::uint16_t{1600}}) {
         configure(d);
         for (const bool with_report : {true, false}) {
             for (const Sample& s : samples) {
