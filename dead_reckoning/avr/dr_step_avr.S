@@ -24,6 +24,174 @@
 #error "dr_step_avr.S needs an AVR core with MUL and JMP (ATmega): build this MCU without DR_STEP_ASM"
 #endif
 
+/* The registers dr_step saves on entry (r2-r15, r28-r29: callee-saved in the avr-gcc ABI), restored on both exits. */
+.macro RESTORE_SAVED
+    pop  r29
+    pop  r28
+    pop  r15
+    pop  r14
+    pop  r13
+    pop  r12
+    pop  r11
+    pop  r10
+    pop  r9
+    pop  r8
+    pop  r7
+    pop  r6
+    pop  r5
+    pop  r4
+    pop  r3
+    pop  r2
+.endm
+
+/* Blocks used twice (for sin and cos, for x and y), as macros: the same instructions as written out. r9 = 0. */
+
+/* (t + 1) >> 1 for t = t3 t2 t1 t0 <= 2^24 + 1: the result, <= 2^23, in t2 t1 t0. */
+.macro HALVE_UP t0, t1, t2, t3
+    lsr  \t3
+    ror  \t2
+    ror  \t1
+    ror  \t0
+    adc  \t0, r9
+    adc  \t1, r9
+    adc  \t2, r9
+.endm
+
+/* dr_gain_q23: k t = (t - corr + 1) >> 1 for t = t3 t2 t1 t0 (Q24, <= 2^24) -> t2 t1 t0 (Q23), corr = ((t16 omk +
+ * omk / 2) >> 16, + 1) >> 1, t16 = t's top 16 bits of 24 (0xFFFF for t = 2^24). omk in r15:r14, omk / 2 in
+ * r13:r12; uses r24, r27 (t16), r7 r6 r11 r10 (t16 omk). */
+.macro GAIN t0, t1, t2, t3
+    mov  r24, \t1
+    mov  r27, \t2
+    tst  \t3
+    breq 1f
+    ldi  r24, 0xFF
+    ldi  r27, 0xFF
+1:  mul  r27, r15
+    movw r6, r0
+    mul  r24, r14
+    movw r10, r0
+    mul  r24, r15
+    add  r11, r0
+    adc  r6, r1
+    adc  r7, r9
+    mul  r27, r14
+    add  r11, r0
+    adc  r6, r1
+    adc  r7, r9
+    add  r10, r12                      /* + omk / 2 */
+    adc  r11, r13
+    adc  r6, r9
+    adc  r7, r9
+    lsr  r7                            /* corr = (hi16 + 1) >> 1 */
+    ror  r6
+    adc  r6, r9
+    adc  r7, r9
+    sub  \t0, r6                       /* (t - corr + 1) >> 1 */
+    sbc  \t1, r7
+    sbc  \t2, r9
+    sbc  \t3, r9
+    HALVE_UP \t0, \t1, \t2, \t3
+.endm
+
+/* r31 r30 r27 r26 = k2 k1 k0 (24 bits) * m (a byte), then added to a3 a2 a1 a0 when bit 7 of sgn is clear and
+ * subtracted when it is set (op = add), or the other way round (op = sub). */
+.macro PRODUCT_INTO op, k0, k1, k2, m, sgn, a0, a1, a2, a3
+    mul  \k0, \m
+    movw r26, r0
+    mul  \k2, \m
+    movw r30, r0
+    mul  \k1, \m
+    add  r27, r0
+    adc  r30, r1
+    adc  r31, r9
+    sbrc \sgn, 7
+    rjmp 1f
+.ifc \op, add
+    add  \a0, r26
+    adc  \a1, r27
+    adc  \a2, r30
+    adc  \a3, r31
+.else
+    sub  \a0, r26
+    sbc  \a1, r27
+    sbc  \a2, r30
+    sbc  \a3, r31
+.endif
+    rjmp 2f
+1:
+.ifc \op, add
+    sub  \a0, r26
+    sbc  \a1, r27
+    sbc  \a2, r30
+    sbc  \a3, r31
+.else
+    add  \a0, r26
+    adc  \a1, r27
+    adc  \a2, r30
+    adc  \a3, r31
+.endif
+2:
+.endm
+
+/* dr_shr_round8 of a3 a2 a1 a0 (Q24): + 0x7F + bit 8 carries out exactly for the values to round up; d_q16 =
+ * sgn a3 a2 a1 (sgn: the sign byte, a high register; tmp: a high register). Then the position at Y + frac / Y +
+ * counts += d_q16 / 2^16, a 48-bit add of d_q16 sign-extended. */
+.macro ROUND8_ADD_TO_POS a0, a1, a2, a3, sgn, tmp, frac, counts
+    mov  \sgn, \a3
+    lsl  \sgn
+    sbc  \sgn, \sgn
+    ldi  \tmp, 0x7F
+    mov  r0, \a1
+    lsr  r0
+    adc  \tmp, \a0
+    adc  \a1, r9
+    adc  \a2, r9
+    adc  \a3, r9
+    adc  \sgn, r9
+    ldd  r0, Y + \frac
+    add  r0, \a1
+    std  Y + \frac, r0
+    ldd  r0, Y + \frac + 1
+    adc  r0, \a2
+    std  Y + \frac + 1, r0
+    ldd  r0, Y + \counts
+    adc  r0, \a3
+    std  Y + \counts, r0
+    ldd  r0, Y + \counts + 1
+    adc  r0, \sgn
+    std  Y + \counts + 1, r0
+    ldd  r0, Y + \counts + 2
+    adc  r0, \sgn
+    std  Y + \counts + 2, r0
+    ldd  r0, Y + \counts + 3
+    adc  r0, \sgn
+    std  Y + \counts + 3, r0
+.endm
+
+/* dr_shr_round2 of d_q16 = a3 a2 a1 a0 (+ 1 + bit 2, then >> 2, arithmetic), stored at Z + at. r24 = 1. */
+.macro ROUND2_STORE a0, a1, a2, a3, at
+    clc
+    sbrc \a0, 2
+    sec
+    adc  \a0, r24
+    adc  \a1, r9
+    adc  \a2, r9
+    adc  \a3, r9
+    asr  \a3
+    ror  \a2
+    ror  \a1
+    ror  \a0
+    asr  \a3
+    ror  \a2
+    ror  \a1
+    ror  \a0
+    std  Z + \at, \a0
+    std  Z + \at + 1, \a1
+    std  Z + \at + 2, \a2
+    std  Z + \at + 3, \a3
+.endm
+
     .section .text.dr_step, "ax", @progbits
     .global dr_step
     .type dr_step, @function
@@ -379,22 +547,7 @@ dr_step:
 .Lhand_over:
     /* The C step takes it: the registers as they came (r16-r25 were not written), r1 = 0. */
     clr  r1
-    pop  r29
-    pop  r28
-    pop  r15
-    pop  r14
-    pop  r13
-    pop  r12
-    pop  r11
-    pop  r10
-    pop  r9
-    pop  r8
-    pop  r7
-    pop  r6
-    pop  r5
-    pop  r4
-    pop  r3
-    pop  r2
+    RESTORE_SAVED
     jmp  dr_step_c
 
 /* Phase 2: the step is taken; r18-r27, r30, r31 are free but Y (pose) and r17:r16 (report). */
@@ -647,100 +800,14 @@ dr_step:
     movw r12, r14
     lsr  r13
     ror  r12
-    /* ks from s (r23..r20) -> r22 r21 r20 */
-    mov  r24, r21
-    mov  r27, r22
-    tst  r23
-    breq 1f
-    ldi  r24, 0xFF
-    ldi  r27, 0xFF
-1:  mul  r27, r15                      /* t16 omk -> r7 r6 r11 r10 */
-    movw r6, r0
-    mul  r24, r14
-    movw r10, r0
-    mul  r24, r15
-    add  r11, r0
-    adc  r6, r1
-    adc  r7, r9
-    mul  r27, r14
-    add  r11, r0
-    adc  r6, r1
-    adc  r7, r9
-    add  r10, r12                      /* + omk / 2 */
-    adc  r11, r13
-    adc  r6, r9
-    adc  r7, r9
-    lsr  r7                            /* corr = (hi16 + 1) >> 1 */
-    ror  r6
-    adc  r6, r9
-    adc  r7, r9
-    sub  r20, r6                       /* (t - corr + 1) >> 1 */
-    sbc  r21, r7
-    sbc  r22, r9
-    sbc  r23, r9
-    lsr  r23
-    ror  r22
-    ror  r21
-    ror  r20
-    adc  r20, r9
-    adc  r21, r9
-    adc  r22, r9
-    /* kc from c (r26 r25 r19 r18) -> r25 r19 r18 */
-    mov  r24, r19
-    mov  r27, r25
-    tst  r26
-    breq 2f
-    ldi  r24, 0xFF
-    ldi  r27, 0xFF
-2:  mul  r27, r15
-    movw r6, r0
-    mul  r24, r14
-    movw r10, r0
-    mul  r24, r15
-    add  r11, r0
-    adc  r6, r1
-    adc  r7, r9
-    mul  r27, r14
-    add  r11, r0
-    adc  r6, r1
-    adc  r7, r9
-    add  r10, r12
-    adc  r11, r13
-    adc  r6, r9
-    adc  r7, r9
-    lsr  r7
-    ror  r6
-    adc  r6, r9
-    adc  r7, r9
-    sub  r18, r6
-    sbc  r19, r7
-    sbc  r25, r9
-    sbc  r26, r9
-    lsr  r26
-    ror  r25
-    ror  r19
-    ror  r18
-    adc  r18, r9
-    adc  r19, r9
-    adc  r25, r9
+    GAIN r20, r21, r22, r23            /* ks from s (r23..r20) -> r22 r21 r20 */
+    GAIN r18, r19, r25, r26            /* kc from c (r26 r25 r19 r18) -> r25 r19 r18 */
     rjmp .Lrotate
 
 .Lgain_one:
     /* 1 - k = 0: k t = (t + 1) >> 1 */
-    lsr  r23
-    ror  r22
-    ror  r21
-    ror  r20
-    adc  r20, r9
-    adc  r21, r9
-    adc  r22, r9
-    lsr  r26
-    ror  r25
-    ror  r19
-    ror  r18
-    adc  r18, r9
-    adc  r19, r9
-    adc  r25, r9
+    HALVE_UP r20, r21, r22, r23
+    HALVE_UP r18, r19, r25, r26
 
 .Lrotate:
     /* Eqs. 16-17 within the quadrant, Q24 (ks, kc in Q23 times S = 2 m): dx = kc S_x - ks S_y -> r13..r10,
@@ -755,209 +822,24 @@ dr_step:
     clr  r15
     clr  r6
     clr  r7
-    /* kc |S_x| */
-    mul  r18, r2
-    movw r26, r0
-    mul  r25, r2
-    movw r30, r0
-    mul  r19, r2
-    add  r27, r0
-    adc  r30, r1
-    adc  r31, r9
-    sbrc r3, 7
-    rjmp 1f
-    add  r10, r26
-    adc  r11, r27
-    adc  r12, r30
-    adc  r13, r31
-    rjmp 2f
-1:  sub  r10, r26
-    sbc  r11, r27
-    sbc  r12, r30
-    sbc  r13, r31
-2:  /* ks |S_y| */
-    mul  r20, r4
-    movw r26, r0
-    mul  r22, r4
-    movw r30, r0
-    mul  r21, r4
-    add  r27, r0
-    adc  r30, r1
-    adc  r31, r9
-    sbrc r5, 7
-    rjmp 3f
-    sub  r10, r26
-    sbc  r11, r27
-    sbc  r12, r30
-    sbc  r13, r31
-    rjmp 4f
-3:  add  r10, r26
-    adc  r11, r27
-    adc  r12, r30
-    adc  r13, r31
-4:  /* ks |S_x| */
-    mul  r20, r2
-    movw r26, r0
-    mul  r22, r2
-    movw r30, r0
-    mul  r21, r2
-    add  r27, r0
-    adc  r30, r1
-    adc  r31, r9
-    sbrc r3, 7
-    rjmp 5f
-    add  r14, r26
-    adc  r15, r27
-    adc  r6, r30
-    adc  r7, r31
-    rjmp 6f
-5:  sub  r14, r26
-    sbc  r15, r27
-    sbc  r6, r30
-    sbc  r7, r31
-6:  /* kc |S_y| */
-    mul  r18, r4
-    movw r26, r0
-    mul  r25, r4
-    movw r30, r0
-    mul  r19, r4
-    add  r27, r0
-    adc  r30, r1
-    adc  r31, r9
+    PRODUCT_INTO add, r18, r19, r25, r2, r3, r10, r11, r12, r13   /* dx += kc S_x */
+    PRODUCT_INTO sub, r20, r21, r22, r4, r5, r10, r11, r12, r13   /* dx -= ks S_y */
+    PRODUCT_INTO add, r20, r21, r22, r2, r3, r14, r15, r6, r7     /* dy += ks S_x */
+    PRODUCT_INTO add, r18, r19, r25, r4, r5, r14, r15, r6, r7     /* dy += kc S_y */
     clr  r1
-    sbrc r5, 7
-    rjmp 7f
-    add  r14, r26
-    adc  r15, r27
-    adc  r6, r30
-    adc  r7, r31
-    rjmp 8f
-7:  sub  r14, r26
-    sbc  r15, r27
-    sbc  r6, r30
-    sbc  r7, r31
-8:  /* Q24 -> Q16, to nearest, ties to even (dr_shr_round8: + 0x7F + bit 8 carries out exactly for the values to
-     * round up), then pos += d_q16 / 2^16 as a 48-bit add of d_q16 sign-extended; x: */
-    mov  r26, r13                      /* sign byte of dx */
-    lsl  r26
-    sbc  r26, r26
-    ldi  r27, 0x7F
-    mov  r0, r11
-    lsr  r0
-    adc  r27, r10
-    adc  r11, r9                       /* dx_q16 = r26 r13 r12 r11 */
-    adc  r12, r9
-    adc  r13, r9
-    adc  r26, r9
-    ldd  r0, Y + DR_AVR_POSE_X_FRAC
-    add  r0, r11
-    std  Y + DR_AVR_POSE_X_FRAC, r0
-    ldd  r0, Y + DR_AVR_POSE_X_FRAC + 1
-    adc  r0, r12
-    std  Y + DR_AVR_POSE_X_FRAC + 1, r0
-    ldd  r0, Y + DR_AVR_POSE_X_COUNTS
-    adc  r0, r13
-    std  Y + DR_AVR_POSE_X_COUNTS, r0
-    ldd  r0, Y + DR_AVR_POSE_X_COUNTS + 1
-    adc  r0, r26
-    std  Y + DR_AVR_POSE_X_COUNTS + 1, r0
-    ldd  r0, Y + DR_AVR_POSE_X_COUNTS + 2
-    adc  r0, r26
-    std  Y + DR_AVR_POSE_X_COUNTS + 2, r0
-    ldd  r0, Y + DR_AVR_POSE_X_COUNTS + 3
-    adc  r0, r26
-    std  Y + DR_AVR_POSE_X_COUNTS + 3, r0
-    /* y: */
-    mov  r27, r7
-    lsl  r27
-    sbc  r27, r27
-    ldi  r24, 0x7F
-    mov  r0, r15
-    lsr  r0
-    adc  r24, r14
-    adc  r15, r9                       /* dy_q16 = r27 r7 r6 r15 */
-    adc  r6, r9
-    adc  r7, r9
-    adc  r27, r9
-    ldd  r0, Y + DR_AVR_POSE_Y_FRAC
-    add  r0, r15
-    std  Y + DR_AVR_POSE_Y_FRAC, r0
-    ldd  r0, Y + DR_AVR_POSE_Y_FRAC + 1
-    adc  r0, r6
-    std  Y + DR_AVR_POSE_Y_FRAC + 1, r0
-    ldd  r0, Y + DR_AVR_POSE_Y_COUNTS
-    adc  r0, r7
-    std  Y + DR_AVR_POSE_Y_COUNTS, r0
-    ldd  r0, Y + DR_AVR_POSE_Y_COUNTS + 1
-    adc  r0, r27
-    std  Y + DR_AVR_POSE_Y_COUNTS + 1, r0
-    ldd  r0, Y + DR_AVR_POSE_Y_COUNTS + 2
-    adc  r0, r27
-    std  Y + DR_AVR_POSE_Y_COUNTS + 2, r0
-    ldd  r0, Y + DR_AVR_POSE_Y_COUNTS + 3
-    adc  r0, r27
-    std  Y + DR_AVR_POSE_Y_COUNTS + 3, r0
+    /* Q24 -> Q16, to nearest, ties to even, into the position: dx_q16 = r26 r13 r12 r11, dy_q16 = r27 r7 r6 r15 */
+    ROUND8_ADD_TO_POS r10, r11, r12, r13, r26, r27, DR_AVR_POSE_X_FRAC, DR_AVR_POSE_X_COUNTS
+    ROUND8_ADD_TO_POS r14, r15, r6, r7, r27, r24, DR_AVR_POSE_Y_FRAC, DR_AVR_POSE_Y_COUNTS
     /* report: dx, dy in Q14 (dr_shr_round2: + 1 + bit 2, then >> 2), status OK */
     movw r30, r16
     sbiw r30, 0
     breq .Ldone
-    clc
-    sbrc r11, 2
-    sec
     ldi  r24, 1
-    adc  r11, r24
-    adc  r12, r9
-    adc  r13, r9
-    adc  r26, r9
-    asr  r26
-    ror  r13
-    ror  r12
-    ror  r11
-    asr  r26
-    ror  r13
-    ror  r12
-    ror  r11
-    std  Z + DR_AVR_REPORT_DX, r11
-    std  Z + DR_AVR_REPORT_DX + 1, r12
-    std  Z + DR_AVR_REPORT_DX + 2, r13
-    std  Z + DR_AVR_REPORT_DX + 3, r26
-    clc
-    sbrc r15, 2
-    sec
-    adc  r15, r24
-    adc  r6, r9
-    adc  r7, r9
-    adc  r27, r9
-    asr  r27
-    ror  r7
-    ror  r6
-    ror  r15
-    asr  r27
-    ror  r7
-    ror  r6
-    ror  r15
-    std  Z + DR_AVR_REPORT_DY, r15
-    std  Z + DR_AVR_REPORT_DY + 1, r6
-    std  Z + DR_AVR_REPORT_DY + 2, r7
-    std  Z + DR_AVR_REPORT_DY + 3, r27
+    ROUND2_STORE r11, r12, r13, r26, DR_AVR_REPORT_DX
+    ROUND2_STORE r15, r6, r7, r27, DR_AVR_REPORT_DY
     std  Z + DR_AVR_REPORT_STATUS, r9
 .Ldone:
     clr  r24                           /* DR_STEP_OK */
-    pop  r29
-    pop  r28
-    pop  r15
-    pop  r14
-    pop  r13
-    pop  r12
-    pop  r11
-    pop  r10
-    pop  r9
-    pop  r8
-    pop  r7
-    pop  r6
-    pop  r5
-    pop  r4
-    pop  r3
-    pop  r2
+    RESTORE_SAVED
     ret
     .size dr_step, . - dr_step

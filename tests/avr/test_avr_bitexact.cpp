@@ -33,6 +33,26 @@ namespace {
 
 constexpr std::size_t kBatch = 2048;
 
+// Whether the assembly fast step (dead_reckoning/avr/dr_step_avr.S) takes this step itself from this pose: the C
+// fast step's bounds plus the assembly's own (x_r = x_l or the exact root table, a position whose top byte is not
+// 0x7F or 0x80). Everything else must reach dr_step_c.
+bool assembly_takes(const dr_config_t& cfg, const dr_pose_t& pose, const Sample& s) {
+    const int xl = s.left_dx, yl = s.left_dy, xr = s.right_dx, yr = s.right_dy;
+    for (int v : {xl, yl, xr, yr})
+        if (v < -255 || v > 256) return false;
+    if (std::abs(xl + xr) + std::abs(yl + yr) > 255) return false;
+    for (std::int32_t c : {pose.x.counts, pose.y.counts}) {
+        const unsigned top = static_cast<std::uint32_t>(c) >> 24;
+        if (top == 0x7Fu || top == 0x80u) return false;
+    }
+    const int dx = xr - xl, dy = yr - yl;
+    if (dy != 0 && dx != 0 && (std::abs(dx) > 7 || std::abs(dy) > 63)) return false;
+    std::uint8_t sat = 0;
+    const std::int32_t dtheta = dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat);
+    const std::uint32_t mag = dtheta < 0 ? 0u - static_cast<std::uint32_t>(dtheta) : static_cast<std::uint32_t>(dtheta);
+    return sat == 0 && mag < 0x08000000u;
+}
+
 class AvrBitExact : public ::testing::Test {
   protected:
     // DR_AVR_IMAGE=path runs the check against another harness image (e.g. a modified core), docs/avr.md.
@@ -57,15 +77,21 @@ class AvrBitExact : public ::testing::Test {
     }
 
     // Runs the trace through both builds from the current pose; fails at the first step that differs.
-    // Returns the number of steps compared.
-    std::size_t compare(const std::string& name, const std::vector<Sample>& samples) {
+    // Returns the number of steps compared. With count_hand_overs, on the assembly image, it also checks batch by
+    // batch that the number of steps handed to the C step is the number assembly_takes() predicts (a step the
+    // assembly takes that the C fast step declines, or one it declines without reason, changes the count).
+    std::size_t compare(const std::string& name, const std::vector<Sample>& samples, bool count_hand_overs = false) {
+        const bool count = count_hand_overs && DR_AVR_ASM_IMAGE;
         std::size_t compared = 0;
         std::vector<StepState> avr_states;
         for (std::size_t begin = 0; begin < samples.size(); begin += kBatch) {
             const std::size_t end = std::min(samples.size(), begin + kBatch);
             avr_states.clear();
+            const std::int64_t before = count ? avr_->hand_overs() : 0;
             avr_->steps(samples, begin, end, avr_states);
+            std::int64_t predicted = 0;
             for (std::size_t i = begin; i < end; ++i) {
+                if (count && !assembly_takes(host_cfg_, host_pose_, samples[i])) ++predicted;
                 const StepState host = host_step(host_cfg_, host_pose_, samples[i]);
                 const StepState& avr = avr_states[i - begin];
                 if (!(avr == host)) {
@@ -76,6 +102,14 @@ class AvrBitExact : public ::testing::Test {
                 if (host.returned & DR_STEP_POSE_SATURATED) ++pose_saturated_steps_;
                 if (host.returned & DR_STEP_ROTATION_SATURATED) ++rotation_saturated_steps_;
                 ++compared;
+            }
+            if (count) {
+                const std::int64_t got = avr_->hand_overs() - before;
+                if (got != predicted) {
+                    ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), steps " << begin << ".." << end
+                                  << ": " << got << " handed over, " << predicted << " predicted";
+                    return compared;
+                }
             }
         }
         return compared;
@@ -333,62 +367,8 @@ TEST_F(AvrBitExact, TheImageCountsHandOversOnlyWithTheAssemblyStep) {
 namespace dr_avr {
 namespace {
 
-// Whether the assembly fast step (dead_reckoning/avr/dr_step_avr.S) takes this step itself from this pose: the C
-// fast step's bounds plus the assembly's own (x_r = x_l or the exact root table, a position whose top byte is not
-// 0x7F or 0x80). Everything else must reach dr_step_c.
-bool assembly_takes(const dr_config_t& cfg, const dr_pose_t& pose, const Sample& s) {
-    const int xl = s.left_dx, yl = s.left_dy, xr = s.right_dx, yr = s.right_dy;
-    for (int v : {xl, yl, xr, yr})
-        if (v < -255 || v > 256) return false;
-    if (std::abs(xl + xr) + std::abs(yl + yr) > 255) return false;
-    for (std::int32_t c : {pose.x.counts, pose.y.counts}) {
-        const unsigned top = static_cast<std::uint32_t>(c) >> 24;
-        if (top == 0x7Fu || top == 0x80u) return false;
-    }
-    const int dx = xr - xl, dy = yr - yl;
-    if (dy != 0 && dx != 0 && (std::abs(dx) > 7 || std::abs(dy) > 63)) return false;
-    std::uint8_t sat = 0;
-    const std::int32_t dtheta = dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat);
-    const std::uint32_t mag = dtheta < 0 ? 0u - static_cast<std::uint32_t>(dtheta) : static_cast<std::uint32_t>(dtheta);
-    return sat == 0 && mag < 0x08000000u;
-}
-
 class AvrAsmSweep : public AvrBitExact {
   protected:
-    // As compare(), and on the assembly image also checks, batch by batch, that the number of steps handed to the
-    // C step is the number assembly_takes() predicts (a step the assembly takes that the C fast step declines, or
-    // one it declines without reason, changes the count).
-    std::size_t compare_and_count(const std::string& name, const std::vector<Sample>& samples) {
-        std::size_t compared = 0;
-        std::vector<StepState> avr_states;
-        for (std::size_t begin = 0; begin < samples.size(); begin += kBatch) {
-            const std::size_t end = std::min(samples.size(), begin + kBatch);
-            avr_states.clear();
-            const std::int64_t before = DR_AVR_ASM_IMAGE ? avr_->hand_overs() : 0;
-            avr_->steps(samples, begin, end, avr_states);
-            std::int64_t predicted = 0;
-            for (std::size_t i = begin; i < end; ++i) {
-                if (!assembly_takes(host_cfg_, host_pose_, samples[i])) ++predicted;
-                const StepState host = host_step(host_cfg_, host_pose_, samples[i]);
-                const StepState& avr = avr_states[i - begin];
-                if (!(avr == host)) {
-                    ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), step " << i << ", "
-                                  << describe(samples[i]) << ":\n  host: " << describe(host) << "\n  avr:  " << describe(avr);
-                    return compared;
-                }
-                ++compared;
-            }
-            if (DR_AVR_ASM_IMAGE) {
-                const std::int64_t got = avr_->hand_overs() - before;
-                if (got != predicted) {
-                    ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), steps " << begin << ".." << end
-                                  << ": " << got << " handed over, " << predicted << " predicted";
-                    return compared;
-                }
-            }
-        }
-        return compared;
-    }
     static int scale() {
         const char* s = std::getenv("DR_AVR_SWEEP_SCALE");
         return (s != nullptr && *s != '\0') ? std::atoi(s) : 1;
@@ -440,7 +420,7 @@ TEST_F(AvrAsmSweep, EveryDifferenceInTheRootTableBox) {
             p.heading_frac_q16 = (h % 2) ? 0x8000u : 0x7FFFu;
             avr_->set_pose(p);
             host_pose_ = p;
-            ASSERT_EQ(compare_and_count("root table box", samples), samples.size()) << "heading " << headings[h];
+            ASSERT_EQ(compare("root table box", samples, true), samples.size()) << "heading " << headings[h];
             total += samples.size();
         }
     }
@@ -492,7 +472,7 @@ TEST_F(AvrAsmSweep, RotationsAtThePiOver16Edge) {
                 samples.push_back(s);
             }
         }
-        ASSERT_EQ(compare_and_count("pi/16 edge", samples), samples.size());
+        ASSERT_EQ(compare("pi/16 edge", samples, true), samples.size());
     }
     EXPECT_GT(taken, 0u);
 }
@@ -516,7 +496,7 @@ TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
                                 static_cast<std::int16_t>(yl + static_cast<int>(rng() % 3) - 1)};
                 avr_->set_pose(p);
                 host_pose_ = p;
-                ASSERT_EQ(compare_and_count("sine interval", one), 1u) << "heading " << p.heading_bam32;
+                ASSERT_EQ(compare("sine interval", one, true), 1u) << "heading " << p.heading_bam32;
             }
         }
     }
@@ -572,7 +552,7 @@ TEST_F(AvrAsmSweep, RandomStepsTheAssemblyTakes) {
             if (assembly_takes(host_cfg_, probe, s)) ++taken;
             host_step(host_cfg_, probe, s);
         }
-        ASSERT_EQ(compare_and_count("random taken-region steps", samples), samples.size()) << "from " << describe_pose(p);
+        ASSERT_EQ(compare("random taken-region steps", samples, true), samples.size()) << "from " << describe_pose(p);
         done += static_cast<int>(samples.size());
     }
     EXPECT_GT(taken, static_cast<std::size_t>(n) / 4);
