@@ -162,7 +162,8 @@ int main(int argc, char** argv) {
             std::vector<std::uint64_t> cycles, no_report_cycles;
             std::uint64_t overhead = 0;
         };
-        auto run_fixed = [&](const std::string& elf, bool profile, dr_avr::AvrCore& core) {
+        auto run_fixed = [&](bool profile, dr_avr::AvrCore& core) {
+            const std::string& elf = core.sim().elf_path();
             FixedRun r;
             dr_config_t cfg{};
             if (core.configure(d, cfg) != DR_CONFIG_OK) throw dr_avr::SimError("dr_config_init failed on the AVR");
@@ -182,7 +183,7 @@ int main(int argc, char** argv) {
             return r;
         };
         dr_avr::AvrCore fixed(fixed_elf);
-        const FixedRun main_run = run_fixed(fixed_elf, !nm_file.empty() || !pcs_file.empty(), fixed);
+        const FixedRun main_run = run_fixed(!nm_file.empty() || !pcs_file.empty(), fixed);
         const std::vector<dr_avr::StepState>& states = main_run.states;
         const std::vector<std::uint64_t>& fixed_cycles = main_run.cycles;
         const std::vector<std::uint64_t>& no_report_cycles = main_run.no_report_cycles;
@@ -191,7 +192,7 @@ int main(int argc, char** argv) {
         FixedRun c_run;
         if (!c_elf.empty()) {
             dr_avr::AvrCore c_core(c_elf);
-            c_run = run_fixed(c_elf, false, c_core);
+            c_run = run_fixed(false, c_core);
             if (!dr_avr::same_pose(c_run.states.back().pose, states.back().pose))
                 throw dr_avr::SimError(c_elf + ": the C core ended at another pose than " + fixed_elf);
         }
@@ -279,11 +280,9 @@ int main(int argc, char** argv) {
             std::printf("# general path (1,000 samples, readings 300 +- 40 counts, outside the fast range): mean %.0f, "
                         "min %" PRIu64 ", max %" PRIu64 " cycles\n", gp.mean, gp.min, gp.max);
         }
-        {
-            const Figures nr = figures(no_report_cycles);
-            std::printf("# fixed without a report (report = NULL, as firmware/app/fw_app.c calls it): mean %.1f, min %" PRIu64
-                        ", max %" PRIu64 "\n", nr.mean, nr.min, nr.max);
-        }
+        const Figures nr = figures(no_report_cycles);
+        std::printf("# fixed without a report (report = NULL, as firmware/app/fw_app.c calls it): mean %.1f, min %" PRIu64
+                    ", max %" PRIu64 "\n", nr.mean, nr.min, nr.max);
         if (!nm_file.empty()) print_profile(fixed.sim().profile(), nm_file, n);
         if (!pcs_file.empty()) {
             std::FILE* out = std::fopen(pcs_file.c_str(), "w");
@@ -294,17 +293,17 @@ int main(int argc, char** argv) {
                     std::fprintf(out, "%zx %.2f\n", pc, static_cast<double>(prof[pc]) / static_cast<double>(n));
             std::fclose(out);
         }
+        const Figures ca = figures(c_run.cycles), c_nr = figures(c_run.no_report_cycles);
         if (!c_elf.empty()) {
-            const Figures ca = figures(c_run.cycles), c_eq = figures(c_run.cycles, residual, false),
-                          c_ne = figures(c_run.cycles, residual, true);
+            const Figures c_eq = figures(c_run.cycles, residual, false), c_ne = figures(c_run.cycles, residual, true);
             std::printf("# portable C core (%s): min %" PRIu64 " max %" PRIu64 "; x_r == x_l: mean %.1f; x_r != x_l: mean %.1f\n",
                         c_elf.c_str(), ca.min, ca.max, c_eq.mean, c_ne.mean);
         }
         std::printf("fixed_cycles_per_update=%.0f\n", fa.mean);
-        std::printf("fixed_no_report_cycles_per_update=%.0f\n", figures(no_report_cycles).mean);
+        std::printf("fixed_no_report_cycles_per_update=%.0f\n", nr.mean);
         if (!c_elf.empty()) {
-            std::printf("fixed_c_cycles_per_update=%.0f\n", figures(c_run.cycles).mean);
-            std::printf("fixed_c_no_report_cycles_per_update=%.0f\n", figures(c_run.no_report_cycles).mean);
+            std::printf("fixed_c_cycles_per_update=%.0f\n", ca.mean);
+            std::printf("fixed_c_no_report_cycles_per_update=%.0f\n", c_nr.mean);
         }
         std::printf("float_cycles_per_update=%.0f\n", ga.mean);
         std::printf("speedup=%.2f\n", ga.mean / fa.mean);
