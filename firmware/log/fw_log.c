@@ -87,6 +87,12 @@ static uint16_t put_str(char *dst, uint16_t at, const char *s) {
     return at;
 }
 
+/* A CRC-8 as two lowercase hex digits at dst (the row's crc8 field and the block's meta_crc8 line). */
+static void put_hex2(char *dst, uint8_t v) {
+    dst[0] = k_hex[v >> 4];
+    dst[1] = k_hex[v & 0x0Fu];
+}
+
 /* ring_put, and the CRC-8 of the text put, continued from crc (the metadata block's meta_crc8). */
 static uint8_t ring_put_crc(fw_log_t *log, const char *s, uint16_t n, uint8_t crc) {
     ring_put(log, s, n);
@@ -155,8 +161,7 @@ fw_log_status_t fw_log_header(fw_log_t *log, const fw_log_meta_t *meta) {
     n = meta_line(line, "sample_hz", meta->sample_hz);
     crc = ring_put_crc(log, line, n, crc);
     ring_put(log, k_meta_crc_key, (uint16_t)(sizeof k_meta_crc_key - 1u));
-    line[0] = k_hex[crc >> 4];
-    line[1] = k_hex[crc & 0x0Fu];
+    put_hex2(line, crc);
     line[2] = '\n';
     ring_put(log, line, 3u);
     ring_put(log, k_header_row, (uint16_t)(sizeof k_header_row - 1u));
@@ -193,8 +198,8 @@ fw_log_status_t fw_log_sample(fw_log_t *log, const fw_log_sample_t *s) {
         /* crc8: of the text before its comma, two lowercase hex digits (a line garbled on the serial line). */
         uint8_t crc = fw_log_crc8(0u, line, n);
         line[n++] = ',';
-        line[n++] = k_hex[crc >> 4];
-        line[n++] = k_hex[crc & 0x0Fu];
+        put_hex2(&line[n], crc);
+        n = (uint8_t)(n + 2u);
     }
     line[n++] = '\n';
     if ((uint16_t)n > ring_free(log)) {
