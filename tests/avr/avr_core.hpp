@@ -129,12 +129,8 @@ class AvrCore {
     // checked after the return, with SP and r1): returns the faults (0: none; 0xFF: the image has no probe), sets
     // status and pose.
     std::uint8_t step_abi_checked(const Sample& s, bool with_report, std::uint8_t& status, dr_pose_t& pose) {
-        sim_.put_u8(DR_AVR_CMD_STEP_ABI);
+        put_readings(DR_AVR_CMD_STEP_ABI, s);
         sim_.put_u8(with_report ? 1u : 0u);
-        sim_.put_u16(static_cast<std::uint16_t>(s.left_dx));
-        sim_.put_u16(static_cast<std::uint16_t>(s.left_dy));
-        sim_.put_u16(static_cast<std::uint16_t>(s.right_dx));
-        sim_.put_u16(static_cast<std::uint16_t>(s.right_dy));
         sim_.run_until_output(3 + DR_AVR_POSE_BYTES);
         sim_.expect_ok("step with the ABI probe");
         status = sim_.get_u8();

@@ -198,8 +198,9 @@ int main(void)
 #endif
             break;
         case DR_AVR_CMD_STEP_ABI: {
-            uint8_t with_report = in_u8();
+            uint8_t with_report;
             in_readings();
+            with_report = in_u8();
 #if defined(DR_AVR_ABI_PROBE)
             {
                 uint16_t r = dr_avr_abi_call(&cfg, &pose, &left, &right, with_report ? &report : (dr_step_report_t *)0);
