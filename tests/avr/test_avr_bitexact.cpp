@@ -115,6 +115,30 @@ class AvrBitExact : public ::testing::Test {
         return compared;
     }
 
+    // As compare(), with report = NULL (as the firmware calls the core): the returned status and the pose at every
+    // step. Returns the number of steps that agreed.
+    std::size_t compare_no_report(const std::string& name, const std::vector<Sample>& samples) {
+        std::vector<std::pair<std::uint8_t, dr_pose_t>> avr_out;
+        avr_->steps_no_report(samples, avr_out);
+        if (avr_out.size() != samples.size()) {
+            ADD_FAILURE() << name << ": " << avr_out.size() << " replies for " << samples.size() << " steps";
+            return 0;
+        }
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const dr_mouse_counts_t l{samples[i].left_dx, samples[i].left_dy};
+            const dr_mouse_counts_t r{samples[i].right_dx, samples[i].right_dy};
+            const dr_step_status_t st = dr_step(&host_cfg_, &host_pose_, &l, &r, nullptr);
+            if (avr_out[i].first != st || !same_pose(avr_out[i].second, host_pose_)) {
+                ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), step " << i << " without a report, "
+                              << describe(samples[i]) << ":\n  host: returned=" << unsigned{st} << " "
+                              << describe_pose(host_pose_) << "\n  avr:  returned=" << unsigned{avr_out[i].first} << " "
+                              << describe_pose(avr_out[i].second);
+                return i;
+            }
+        }
+        return samples.size();
+    }
+
     std::unique_ptr<AvrCore> avr_;
     dr_config_t host_cfg_{};
     dr_pose_t host_pose_{};
@@ -228,19 +252,7 @@ TEST_F(AvrBitExact, PoseSaturationNearTheInt32Limits) {
 TEST_F(AvrBitExact, StepWithoutReport) {
     configure(1600);
     const auto samples = curvy(0x0eu, 2000, 1600);
-    std::vector<std::pair<std::uint8_t, dr_pose_t>> avr_out;
-    avr_->steps_no_report(samples, avr_out);
-    ASSERT_EQ(avr_out.size(), samples.size());
-    dr_pose_t pose{};
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-        const dr_mouse_counts_t l{samples[i].left_dx, samples[i].left_dy};
-        const dr_mouse_counts_t r{samples[i].right_dx, samples[i].right_dy};
-        const dr_step_status_t st = dr_step(&host_cfg_, &pose, &l, &r, nullptr);
-        ASSERT_EQ(avr_out[i].first, st) << "step " << i;
-        ASSERT_TRUE(same_pose(avr_out[i].second, pose))
-            << "step " << i << ", " << describe(samples[i]) << ": host " << describe_pose(pose) << ", avr "
-            << describe_pose(avr_out[i].second);
-    }
+    EXPECT_EQ(compare_no_report("curvy", samples), samples.size());
 }
 
 // A position near one of the places where the fast step's position update changes: the top byte 0x7E/0x7F/0x80/0x81
@@ -317,20 +329,11 @@ TEST_F(AvrBitExact, RandomStatesAtTheFastStepsBounds) {
             avr_->set_pose(p);
             host_pose_ = p;
             if (k % 4 == 3) {
-                std::vector<std::pair<std::uint8_t, dr_pose_t>> out;
-                avr_->steps_no_report(one, out);
-                const dr_mouse_counts_t l{one[0].left_dx, one[0].left_dy};
-                const dr_mouse_counts_t r{one[0].right_dx, one[0].right_dy};
-                const dr_step_status_t st = dr_step(&host_cfg_, &host_pose_, &l, &r, nullptr);
-                ASSERT_EQ(out.at(0).first, st) << "D=" << d << " case " << k << ", " << describe(one[0]);
-                ASSERT_TRUE(same_pose(out.at(0).second, host_pose_))
-                    << "D=" << d << " case " << k << ", " << describe(one[0]) << " from " << describe_pose(p)
-                    << ": host " << describe_pose(host_pose_) << ", avr " << describe_pose(out.at(0).second);
-                ++compared;
+                ASSERT_EQ(compare_no_report("from " + describe_pose(p), one), 1u) << "case " << k;
             } else {
                 ASSERT_EQ(compare("from " + describe_pose(p), one), 1u) << "case " << k;
-                ++compared;
             }
+            ++compared;
         }
         handed_over += avr_->hand_overs();
     }
