@@ -1,0 +1,418 @@
+// SPDX-License-Identifier: MIT
+// The core's step over a block in two passes, scalar and AVX2 (step_block.hpp). The AVX2 form is dr_step's fast
+// path (dead_reckoning/dead_reckoning.c: dr_step, dr_eq6_sqrt_fast, dr_displacement_fast_q16) written for 8 samples
+// at once, operation for operation; a sample outside the fast path, and the last n % 8, go through the core itself.
+#include "step_block.hpp"
+
+#include <cstdlib>
+
+#include "dr_tables.h"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#define DR_STEP_BLOCK_X86 1
+#endif
+
+namespace drtool::stepblock {
+
+namespace {
+
+std::uint64_t to_u64(dr_u64_t v) { return (static_cast<std::uint64_t>(v.hi) << 32) | v.lo; }
+
+// One sample through the core from the heading `heading48` and the position 0: its displacement (Q16 counts, exact
+// for a step that starts at 0) and status.
+dr_step_status_t step_one(const dr_config_t& cfg, const Rows& r, std::size_t i, std::uint64_t heading48, std::int64_t& dx,
+                          std::int64_t& dy) {
+    dr_pose_t p;
+    dr_pose_reset(&p);
+    p.heading_bam32 = static_cast<std::uint32_t>(heading48 >> 16);
+    p.heading_frac_q16 = static_cast<std::uint16_t>(heading48 & 0xFFFFu);
+    const dr_mouse_counts_t l{r.left_dx[i], r.left_dy[i]};
+    const dr_mouse_counts_t rr{r.right_dx[i], r.right_dy[i]};
+    const dr_step_status_t st = dr_step(&cfg, &p, &l, &rr, nullptr);
+    dx = static_cast<std::int64_t>(p.x.counts) * 65536 + p.x.frac_q16;
+    dy = static_cast<std::int64_t>(p.y.counts) * 65536 + p.y.frac_q16;
+    return st;
+}
+
+std::uint64_t abs64(std::int64_t v) { return v < 0 ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v); }
+
+// The scalar first pass of sample i (any readings): dr_eq6_dtheta_bam48, as dr_step applies it.
+void heading_one(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::size_t i, Headings& h) {
+    const std::int32_t dx = static_cast<std::int32_t>(r.right_dx[i]) - r.left_dx[i];
+    const std::int32_t dy = static_cast<std::int32_t>(r.right_dy[i]) - r.left_dy[i];
+    std::uint8_t sat = 0;
+    const std::uint64_t d = to_u64(dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat)) & kMask48;
+    s.dtheta48[i] = d;
+    s.dtheta32[i] = 0;
+    s.fast[i] = 0;
+    h.sum48 = (h.sum48 + d) & kMask48;
+    if (sat != 0) ++h.saturated;
+    const std::int32_t ad = std::abs(dx);
+    if (ad > h.max_abs_residual) h.max_abs_residual = ad;
+}
+
+Headings heading_changes_scalar(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::size_t from) {
+    Headings h;
+    for (std::size_t i = from; i < r.n; ++i) heading_one(cfg, r, s, i, h);
+    return h;
+}
+
+void add_displacement(Displacements& d, std::int64_t dx, std::int64_t dy) {
+    d.dx_q16 += dx;
+    d.dy_q16 += dy;
+    d.abs_dx_q16 += abs64(dx);
+    d.abs_dy_q16 += abs64(dy);
+}
+
+#if defined(DR_STEP_BLOCK_X86)
+
+#define DR_AVX2 __attribute__((target("avx2")))
+
+// dr_hyp_exp as 32-bit entries: a gather reads 4 bytes, and the byte table's last entries would read past its end.
+struct HypExp32 {
+    std::int32_t v[DR_HYP_TABLE_SIZE];
+    HypExp32() {
+        for (unsigned k = 0; k < DR_HYP_TABLE_SIZE; ++k) v[k] = dr_hyp_exp[k];
+    }
+};
+const HypExp32& hyp_exp32() {
+    static const HypExp32 t;
+    return t;
+}
+
+DR_AVX2 inline __m256i gather(const std::uint32_t* t, __m256i idx) {
+    return _mm256_i32gather_epi32(reinterpret_cast<const int*>(t), idx, 4);
+}
+DR_AVX2 inline __m256i k32(std::uint32_t v) { return _mm256_set1_epi32(static_cast<int>(v)); }
+DR_AVX2 inline __m256i load8(const std::int16_t* p) {
+    return _mm256_cvtepi16_epi32(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p)));
+}
+// a <= b as unsigned 32-bit lanes (all ones / zero)
+DR_AVX2 inline __m256i le_u32(__m256i a, __m256i b) { return _mm256_cmpeq_epi32(_mm256_min_epu32(a, b), a); }
+DR_AVX2 inline __m256i sel(__m256i mask, __m256i if_set, __m256i if_clear) { return _mm256_blendv_epi8(if_clear, if_set, mask); }
+// dr_mul_u32_u32_top32 per lane (a, b < 2^32)
+DR_AVX2 inline __m256i top32(__m256i a, std::uint32_t b) {
+    const __m256i lo16 = k32(0xFFFFu);
+    const __m256i ah = _mm256_srli_epi32(a, 16);
+    const __m256i al = _mm256_and_si256(a, lo16);
+    const __m256i bh = k32(b >> 16);
+    const __m256i bl = k32(b & 0xFFFFu);
+    const __m256i hl = _mm256_mullo_epi32(ah, bl);
+    const __m256i lh = _mm256_mullo_epi32(al, bh);
+    const __m256i mid = _mm256_add_epi32(_mm256_add_epi32(_mm256_and_si256(hl, lo16), _mm256_and_si256(lh, lo16)), k32(0xC000u));
+    __m256i r = _mm256_mullo_epi32(ah, bh);
+    r = _mm256_add_epi32(r, _mm256_srli_epi32(hl, 16));
+    r = _mm256_add_epi32(r, _mm256_srli_epi32(lh, 16));
+    return _mm256_add_epi32(r, _mm256_srli_epi32(mid, 16));
+}
+
+// The fast path's |dtheta| of 8 samples (dr_step up to the rounding of dabs): hi32 + lo16 / 2^16 binary-angle units,
+// and the lanes that take the fast path (all ones).
+struct Dtheta8 {
+    __m256i hi, lo16, dabs, fast, dyd, dxd, sum_x, sum_y;
+};
+DR_AVX2 inline Dtheta8 dtheta8(const dr_config_t& cfg, const Rows& r, std::size_t i) {
+    const __m256i xl = load8(r.left_dx + i), yl = load8(r.left_dy + i);
+    const __m256i xr = load8(r.right_dx + i), yr = load8(r.right_dy + i);
+    const __m256i zero = _mm256_setzero_si256();
+    const __m256i lo16 = k32(0xFFFFu);
+    Dtheta8 o;
+    // readings -255..256: reading + 255 in [0, 511] (as unsigned)
+    const __m256i c255 = k32(255u), c511 = k32(511u);
+    __m256i ok = le_u32(_mm256_add_epi32(xl, c255), c511);
+    ok = _mm256_and_si256(ok, le_u32(_mm256_add_epi32(yl, c255), c511));
+    ok = _mm256_and_si256(ok, le_u32(_mm256_add_epi32(xr, c255), c511));
+    ok = _mm256_and_si256(ok, le_u32(_mm256_add_epi32(yr, c255), c511));
+    o.dxd = _mm256_sub_epi32(xr, xl);
+    o.dyd = _mm256_sub_epi32(yr, yl);
+    o.sum_x = _mm256_add_epi32(xl, xr);
+    o.sum_y = _mm256_add_epi32(yl, yr);
+    ok = _mm256_and_si256(ok, le_u32(_mm256_add_epi32(_mm256_abs_epi32(o.sum_x), _mm256_abs_epi32(o.sum_y)), c255));
+    // outside the fast path a lane computes with a = b = 1, so that every table index stays in range
+    const __m256i one = k32(1u);
+    const __m256i a = sel(ok, _mm256_abs_epi32(o.dyd), one);
+    const __m256i b = sel(ok, _mm256_abs_epi32(o.dxd), one);
+    const __m256i a_zero = _mm256_cmpeq_epi32(a, zero);
+    const __m256i b_zero = _mm256_cmpeq_epi32(b, zero);
+    // x_r = x_l: |y_r - y_l| times the 48-bit constant, three products
+    const __m256i p0 = _mm256_mullo_epi32(a, k32(cfg.rot48[0]));
+    const __m256i p1 = _mm256_mullo_epi32(a, k32(cfg.rot48[1]));
+    const __m256i p2 = _mm256_mullo_epi32(a, k32(cfg.rot48[2]));
+    const __m256i ok_b0 = _mm256_cmpgt_epi32(k32(0x08000000u >> 16), p2);  // p2 < 2^11 (p2 < 2^25: signed compare)
+    const __m256i hi_b0 = _mm256_add_epi32(_mm256_add_epi32(_mm256_srli_epi32(p0, 16), p1), _mm256_slli_epi32(p2, 16));
+    const __m256i lo_b0 = _mm256_and_si256(p0, lo16);
+    // otherwise dr_eq6_sqrt_fast: the exact small roots, or the normalised square and the quadratic interpolation
+    const __m256i small = _mm256_andnot_si256(b_zero, _mm256_and_si256(le_u32(a, k32(DR_HYP_A_MAX)), le_u32(b, k32(DR_HYP_B_MAX))));
+    const __m256i k = sel(small, _mm256_or_si256(_mm256_slli_epi32(_mm256_sub_epi32(b, one), 6), a), zero);
+    const __m256i m_small = gather(dr_hyp_mant_q30, k);
+    const __m256i n_small = _mm256_i32gather_epi32(hyp_exp32().v, k, 4);
+    // a^2 + b^2 < 2^19 (0 when a = b = 0, taken as 1: that lane's value is not used)
+    __m256i rr = _mm256_max_epu32(_mm256_add_epi32(_mm256_mullo_epi32(a, a), _mm256_mullo_epi32(b, b)), one);
+    __m256i n = zero;
+    {
+        __m256i c = _mm256_cmpgt_epi32(k32(0x400u), rr);
+        rr = sel(c, _mm256_slli_epi32(rr, 16), rr);
+        n = _mm256_add_epi32(n, _mm256_and_si256(c, k32(8u)));
+        c = _mm256_cmpgt_epi32(k32(0x40000u), rr);
+        rr = sel(c, _mm256_slli_epi32(rr, 8), rr);
+        n = _mm256_add_epi32(n, _mm256_and_si256(c, k32(4u)));
+        c = _mm256_cmpgt_epi32(k32(0x400000u), rr);
+        rr = sel(c, _mm256_slli_epi32(rr, 4), rr);
+        n = _mm256_add_epi32(n, _mm256_and_si256(c, k32(2u)));
+        c = _mm256_cmpgt_epi32(k32(0x1000000u), rr);
+        rr = sel(c, _mm256_slli_epi32(rr, 2), rr);
+        n = _mm256_add_epi32(n, _mm256_and_si256(c, k32(1u)));
+    }
+    __m256i m_sqrt;
+    {
+        const __m256i w = _mm256_sub_epi32(rr, k32(0x1000000u));
+        const __m256i ti = _mm256_srli_epi32(w, 16);
+        const __m256i f = _mm256_and_si256(w, lo16);
+        const __m256i t0 = gather(dr_sqrt_q30, ti);
+        const __m256i t1 = gather(dr_sqrt_q30 + 1, ti);
+        const __m256i t2 = gather(dr_sqrt_q30 + 2, ti);
+        const __m256i d1 = _mm256_sub_epi32(t1, t0);
+        __m256i v = _mm256_add_epi32(t0, _mm256_mullo_epi32(_mm256_srli_epi32(d1, 16), f));
+        v = _mm256_add_epi32(v, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(d1, lo16), f), k32(0x8000u)), 16));
+        // f = 0 adds 0 here (g = 0), as the core's skipped term
+        const __m256i neg_d2 = _mm256_and_si256(_mm256_sub_epi32(d1, _mm256_sub_epi32(t2, t1)), lo16);
+        const __m256i nf = _mm256_and_si256(_mm256_sub_epi32(zero, f), lo16);
+        const __m256i g = _mm256_and_si256(_mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(f, nf), k32(0x8000u)), 16), lo16);
+        const __m256i t = _mm256_and_si256(_mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(neg_d2, g), k32(0x10000u)), 16), lo16);
+        m_sqrt = _mm256_add_epi32(v, _mm256_srli_epi32(t, 1));
+    }
+    const __m256i m = sel(small, m_small, m_sqrt);
+    n = sel(small, n_small, n);
+    const __m256i p = top32(m, cfg.rot_mant);
+    const __m256i shift = _mm256_sub_epi32(k32(30u - cfg.rot_shift), n);  // may be negative
+    const __m256i ok_shift = _mm256_cmpgt_epi32(k32(16u), shift);          // and shift >= 0:
+    const __m256i shift_ok = _mm256_and_si256(ok_shift, _mm256_cmpgt_epi32(shift, k32(0xFFFFFFFFu)));
+    const __m256i sh = _mm256_and_si256(shift, shift_ok);
+    const __m256i lo_sq = _mm256_and_si256(_mm256_sllv_epi32(_mm256_and_si256(p, lo16), sh), lo16);
+    const __m256i hi_sq = _mm256_srlv_epi32(p, _mm256_sub_epi32(k32(16u), sh));
+    o.hi = sel(b_zero, hi_b0, hi_sq);
+    o.lo16 = sel(b_zero, lo_b0, lo_sq);
+    ok = _mm256_and_si256(ok, _mm256_or_si256(a_zero, sel(b_zero, ok_b0, shift_ok)));  // a = 0: no rotation
+    o.hi = _mm256_andnot_si256(a_zero, o.hi);
+    o.lo16 = _mm256_andnot_si256(a_zero, o.lo16);
+    // dr_round_frac16, and |dtheta| < pi/16 after the rounding
+    o.dabs = _mm256_add_epi32(o.hi, _mm256_srli_epi32(_mm256_add_epi32(_mm256_add_epi32(o.lo16, k32(0x7FFFu)), _mm256_and_si256(o.hi, one)), 16));
+    ok = _mm256_and_si256(ok, _mm256_cmpgt_epi32(k32(0x08000000u), o.dabs));  // dabs < 2^27 (and not >= 2^31)
+    ok = _mm256_and_si256(ok, _mm256_cmpgt_epi32(o.dabs, k32(0xFFFFFFFFu)));
+    o.fast = ok;
+    return o;
+}
+
+DR_AVX2 Headings heading_changes_avx2(const dr_config_t& cfg, const Rows& r, const Scratch& s) {
+    Headings h;
+    const std::size_t n8 = r.n & ~std::size_t{7};
+    __m256i max_res = _mm256_setzero_si256();
+    __m256i sum_lo = _mm256_setzero_si256(), sum_hi = _mm256_setzero_si256();
+    const __m256i mask48 = _mm256_set1_epi64x(static_cast<long long>(kMask48));
+    std::uint64_t fix = 0;
+    for (std::size_t i = 0; i < n8; i += 8) {
+        const Dtheta8 d = dtheta8(cfg, r, i);
+        max_res = _mm256_max_epi32(max_res, _mm256_abs_epi32(d.dxd));
+        // 48-bit |dtheta| = hi * 2^16 + lo16, negated for y_r < y_l, modulo 2^48
+        const __m256i neg = _mm256_cmpgt_epi32(_mm256_setzero_si256(), d.dyd);
+        const __m256i m_lo = _mm256_add_epi64(_mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(d.hi)), 16),
+                                              _mm256_cvtepu32_epi64(_mm256_castsi256_si128(d.lo16)));
+        const __m256i m_hi = _mm256_add_epi64(_mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_extracti128_si256(d.hi, 1)), 16),
+                                              _mm256_cvtepu32_epi64(_mm256_extracti128_si256(d.lo16, 1)));
+        const __m256i neg_lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(neg));
+        const __m256i neg_hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(neg, 1));
+        const __m256i v_lo = _mm256_and_si256(sel(neg_lo, _mm256_sub_epi64(_mm256_setzero_si256(), m_lo), m_lo), mask48);
+        const __m256i v_hi = _mm256_and_si256(sel(neg_hi, _mm256_sub_epi64(_mm256_setzero_si256(), m_hi), m_hi), mask48);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta48 + i), v_lo);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta48 + i + 4), v_hi);
+        const __m256i d32 = sel(neg, _mm256_sub_epi32(_mm256_setzero_si256(), d.dabs), d.dabs);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta32 + i), d32);
+        const unsigned fast = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(d.fast)));
+        for (unsigned l = 0; l < 8; ++l) s.fast[i + l] = static_cast<std::uint8_t>((fast >> l) & 1u);
+        sum_lo = _mm256_add_epi64(sum_lo, v_lo);
+        sum_hi = _mm256_add_epi64(sum_hi, v_hi);
+        if (fast != 0xFFu) {
+            // the lanes outside the fast path: the core's own function (which also says whether they saturate)
+            for (unsigned l = 0; l < 8; ++l) {
+                if ((fast >> l) & 1u) continue;
+                const std::uint64_t vec = s.dtheta48[i + l];
+                Headings one;
+                heading_one(cfg, r, s, i + l, one);
+                h.saturated += one.saturated;
+                fix += s.dtheta48[i + l] - vec;  // modulo 2^64, masked at the end
+            }
+        }
+    }
+    alignas(32) std::uint64_t acc[8];
+    alignas(32) std::int32_t mr[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(acc), sum_lo);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(acc + 4), sum_hi);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(mr), max_res);
+    std::uint64_t sum = fix;
+    for (int l = 0; l < 8; ++l) {
+        sum += acc[l];
+        if (mr[l] > h.max_abs_residual) h.max_abs_residual = mr[l];
+    }
+    const Headings tail = heading_changes_scalar(cfg, r, s, n8);
+    h.sum48 = (sum + tail.sum48) & kMask48;
+    h.saturated += tail.saturated;
+    if (tail.max_abs_residual > h.max_abs_residual) h.max_abs_residual = tail.max_abs_residual;
+    return h;
+}
+
+// dr_gain_q23 per lane
+DR_AVX2 inline __m256i gain_q23(__m256i t_q24, __m256i omk_q25) {
+    const __m256i t_q16 = _mm256_min_epu32(_mm256_srli_epi32(t_q24, 8), k32(0xFFFFu));
+    const __m256i corr = _mm256_srli_epi32(
+        _mm256_and_si256(_mm256_srli_epi32(_mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(t_q16, omk_q25), _mm256_srli_epi32(omk_q25, 1)),
+                                                            k32(0x10000u)),
+                                           16),
+                         k32(0xFFFFu)),
+        1);
+    return _mm256_srli_epi32(_mm256_add_epi32(_mm256_sub_epi32(t_q24, corr), k32(1u)), 1);
+}
+// dr_shr_round8 per lane (arithmetic)
+DR_AVX2 inline __m256i shr_round8(__m256i x) {
+    return _mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(x, k32(0x7Fu)), _mm256_and_si256(_mm256_srli_epi32(x, 8), k32(1u))), 8);
+}
+DR_AVX2 inline void add_i32_as_i64(__m256i v, __m256i& sum, __m256i& abs_sum) {
+    const __m256i lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(v));
+    const __m256i hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(v, 1));
+    sum = _mm256_add_epi64(sum, _mm256_add_epi64(lo, hi));
+    const __m256i a = _mm256_abs_epi32(v);
+    abs_sum = _mm256_add_epi64(abs_sum, _mm256_add_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(a)),
+                                                         _mm256_cvtepu32_epi64(_mm256_extracti128_si256(a, 1))));
+}
+
+DR_AVX2 Displacements displacements_avx2(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::uint64_t heading48) {
+    Displacements out;
+    const std::size_t n8 = r.n & ~std::size_t{7};
+    __m256i sdx = _mm256_setzero_si256(), sdy = _mm256_setzero_si256();
+    __m256i adx = _mm256_setzero_si256(), ady = _mm256_setzero_si256();
+    const __m256i lo16 = k32(0xFFFFu);
+    std::uint64_t h = heading48;
+    alignas(32) std::uint32_t hb[8];
+    alignas(32) std::uint32_t hf[8];
+    for (std::size_t i = 0; i < n8; i += 8) {
+        unsigned fast = 0;
+        for (unsigned l = 0; l < 8; ++l) {
+            hb[l] = static_cast<std::uint32_t>(h >> 16);
+            hf[l] = static_cast<std::uint32_t>(h & 0xFFFFu);
+            fast |= static_cast<unsigned>(s.fast[i + l]) << l;
+            h = (h + s.dtheta48[i + l]) & kMask48;
+        }
+        if (fast != 0xFFu) {
+            for (unsigned l = 0; l < 8; ++l) {
+                if ((fast >> l) & 1u) continue;
+                std::int64_t dx = 0, dy = 0;
+                step_one(cfg, r, i + l, (static_cast<std::uint64_t>(hb[l]) << 16) | hf[l], dx, dy);
+                add_displacement(out, dx, dy);
+            }
+            if (fast == 0) continue;
+        }
+        const __m256i lanes = _mm256_sub_epi32(_mm256_setzero_si256(),
+                                               _mm256_and_si256(_mm256_srlv_epi32(k32(fast), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), k32(1u)));
+        const __m256i d32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.dtheta32 + i));
+        const __m256i dabs = _mm256_abs_epi32(d32);
+        const __m256i hbv = _mm256_load_si256(reinterpret_cast<const __m256i*>(hb));
+        const __m256i hfv = _mm256_load_si256(reinterpret_cast<const __m256i*>(hf));
+        // psi = theta + dtheta / 2 (Eqs. 16-17)
+        const __m256i psi = _mm256_add_epi32(_mm256_add_epi32(hbv, _mm256_srai_epi32(d32, 1)), _mm256_srli_epi32(hfv, 15));
+        __m256i sx = _mm256_add_epi32(load8(r.left_dx + i), load8(r.right_dx + i));
+        __m256i sy = _mm256_add_epi32(load8(r.left_dy + i), load8(r.right_dy + i));
+        // dr_displacement_fast_q16
+        const __m256i v = _mm256_add_epi32(psi, k32(16u));
+        const __m256i v2 = _mm256_slli_epi32(v, 2);
+        const __m256i ti = _mm256_and_si256(_mm256_srli_epi32(v2, 23), k32(0x1FFu));
+        const __m256i f = _mm256_and_si256(_mm256_srli_epi32(v2, 7), lo16);
+        {
+            const __m256i q1 = _mm256_cmpeq_epi32(_mm256_and_si256(v, k32(0x40000000u)), k32(0x40000000u));
+            const __m256i tx = sel(q1, _mm256_sub_epi32(_mm256_setzero_si256(), sy), sx);
+            sy = sel(q1, sx, sy);
+            sx = tx;
+            const __m256i q2 = _mm256_srai_epi32(v, 31);
+            sx = _mm256_sub_epi32(_mm256_xor_si256(sx, q2), q2);
+            sy = _mm256_sub_epi32(_mm256_xor_si256(sy, q2), q2);
+        }
+        const __m256i s0 = gather(dr_sin_q24, ti);
+        const __m256i s1 = gather(dr_sin_q24 + 1, ti);
+        const __m256i ci = _mm256_sub_epi32(k32(511u), ti);
+        const __m256i c0 = gather(dr_sin_q24, ci);
+        const __m256i c1 = gather(dr_sin_q24 + 1, ci);
+        const __m256i half = k32(0x8000u);
+        const __m256i s_q24 = _mm256_add_epi32(s0, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(_mm256_sub_epi32(s1, s0), lo16), f), half), 16));
+        const __m256i c_q24 = _mm256_sub_epi32(c1, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(_mm256_sub_epi32(c1, c0), lo16), f), half), 16));
+        // dr_chord_deficit_q25 (q2h * C2 / 2^16 is 0 below DR_OMK_C4_FROM, and the product 0 for q2h = 0: no branch)
+        const __m256i q = _mm256_and_si256(_mm256_srli_epi32(dabs, 11), lo16);
+        const __m256i q2h = _mm256_srli_epi32(_mm256_mullo_epi32(q, q), 16);
+        const __m256i c = _mm256_sub_epi32(k32(53901u), _mm256_srli_epi32(_mm256_mullo_epi32(q2h, k32(26u)), 16));
+        const __m256i omk = _mm256_and_si256(_mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(q2h, c), half), 16), lo16);
+        const __m256i ks = gain_q23(s_q24, omk);
+        const __m256i kc = gain_q23(c_q24, omk);
+        const __m256i k1 = _mm256_mullo_epi32(_mm256_add_epi32(kc, ks), sx);
+        const __m256i ax = _mm256_sub_epi32(k1, _mm256_mullo_epi32(ks, _mm256_add_epi32(sx, sy)));
+        const __m256i ay = _mm256_add_epi32(k1, _mm256_mullo_epi32(kc, _mm256_sub_epi32(sy, sx)));
+        const __m256i dx = _mm256_and_si256(shr_round8(ax), lanes);
+        const __m256i dy = _mm256_and_si256(shr_round8(ay), lanes);
+        add_i32_as_i64(dx, sdx, adx);
+        add_i32_as_i64(dy, sdy, ady);
+    }
+    alignas(32) std::int64_t a[4][4];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a[0]), sdx);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a[1]), sdy);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a[2]), adx);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(a[3]), ady);
+    for (int l = 0; l < 4; ++l) {
+        out.dx_q16 += a[0][l];
+        out.dy_q16 += a[1][l];
+        out.abs_dx_q16 += static_cast<std::uint64_t>(a[2][l]);
+        out.abs_dy_q16 += static_cast<std::uint64_t>(a[3][l]);
+    }
+    for (std::size_t i = n8; i < r.n; ++i) {
+        std::int64_t dx = 0, dy = 0;
+        step_one(cfg, r, i, h, dx, dy);
+        add_displacement(out, dx, dy);
+        h = (h + s.dtheta48[i]) & kMask48;
+    }
+    return out;
+}
+
+#endif  // DR_STEP_BLOCK_X86
+
+}  // namespace
+
+Isa best_isa() {
+#if defined(DR_STEP_BLOCK_X86)
+    if (__builtin_cpu_supports("avx2")) return Isa::kAvx2;
+#endif
+    return Isa::kScalar;
+}
+
+Headings heading_changes(const dr_config_t& cfg, const Rows& rows, const Scratch& s, Isa isa) {
+#if defined(DR_STEP_BLOCK_X86)
+    if (isa == Isa::kAvx2) return heading_changes_avx2(cfg, rows, s);
+#else
+    (void)isa;
+#endif
+    return heading_changes_scalar(cfg, rows, s, 0);
+}
+
+Displacements displacements(const dr_config_t& cfg, const Rows& rows, const Scratch& s, std::uint64_t heading48, Isa isa) {
+#if defined(DR_STEP_BLOCK_X86)
+    if (isa == Isa::kAvx2) return displacements_avx2(cfg, rows, s, heading48);
+#else
+    (void)isa;
+#endif
+    Displacements d;
+    std::uint64_t h = heading48;
+    for (std::size_t i = 0; i < rows.n; ++i) {
+        std::int64_t dx = 0, dy = 0;
+        step_one(cfg, rows, i, h, dx, dy);
+        add_displacement(d, dx, dy);
+        h = (h + s.dtheta48[i]) & kMask48;
+    }
+    return d;
+}
+
+}  // namespace drtool::stepblock
