@@ -6,6 +6,7 @@ add_library(drtool_common STATIC
   common/output_file.cpp
   common/trace.cpp
   common/replay.cpp
+  common/replay_fast.cpp
   common/step_block.cpp
   common/trace_prefetch.cpp)
 target_include_directories(drtool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)

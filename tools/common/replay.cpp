@@ -410,6 +410,18 @@ void Replayer::finish(const TraceReader* reader, std::FILE* out) {
     dr_slip_state_reset(&slip_state_);
 }
 
+void Replayer::adopt(const dr_pose_t& pose, unsigned long long samples, unsigned long long saturated,
+                     std::int32_t max_abs_residual) {
+    core_pose_ = pose;
+    pose_.x_counts = pos_to_counts(core_pose_.x);
+    pose_.y_counts = pos_to_counts(core_pose_.y);
+    pose_.theta_deg = bam32_to_deg(core_pose_.heading_bam32);
+    pose_.theta_unwrapped_rad = std::nan("");
+    samples_ = samples;
+    saturated_ = saturated;
+    max_abs_residual_ = max_abs_residual;
+}
+
 std::string Replayer::board_mismatch_text() const {
     return std::to_string(board_mismatches_) + " of " + std::to_string(board_checked_) +
            " samples differ from the on-board pose; first: " + first_mismatch_;

@@ -112,6 +112,10 @@ class Replayer {
     unsigned long long seq_breaks() const { return seq_breaks_; }
     const std::vector<std::string>& seq_notes() const { return seq_notes_; }
     void reset();
+    // Takes the result of a replay made elsewhere (replay_fast.hpp: the parallel replay of a file in its subset: one
+    // segment, no seq break, nothing skipped, no calibration, core not reference) as if step() had replayed it: the
+    // summary is then the one the sequential replay gives. The pose's theta_unwrapped_rad is not kept (NaN).
+    void adopt(const dr_pose_t& pose, unsigned long long samples, unsigned long long saturated, std::int32_t max_abs_residual);
 
   private:
     // Returns false when the calibrated path emitted no sample yet (detector priming).

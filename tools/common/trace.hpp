@@ -205,6 +205,8 @@ class TraceReader {
     std::vector<std::string> extra_columns() const;
     const std::string& name() const { return src_.name(); }
     unsigned long rows_read() const { return rows_; }
+    // The 1-based line number of the (first) header row: the data rows start on the next line.
+    unsigned long header_line() const { return header_line_; }
     bool is_regular_file() const { return src_.is_regular_file(); }
     // Rows whose seq was not the previous row's + 1 in the text the reader expected, so that their digits were
     // parsed (the first row, breaks, leading zeros, rows the fast parse declined): a measure of the fast path.

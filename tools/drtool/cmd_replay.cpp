@@ -2,6 +2,7 @@
 // drtool replay: a trace through the fixed-point core (or the float64 equations), streaming.
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -12,6 +13,7 @@
 #include "dr_oracle.hpp"
 #include "errors.hpp"
 #include "replay.hpp"
+#include "replay_fast.hpp"
 #include "subcommand.hpp"
 #include "trace.hpp"
 #include "trace_prefetch.hpp"
@@ -107,6 +109,34 @@ ExitCode run_replay(const ReplayOptions& o) {
         if (replayer.seq_breaks() > replayer.seq_notes().size())
             warn(count_text(replayer.seq_breaks() - replayer.seq_notes().size(), "more seq break", "more seq breaks") + " (not shown)");
     };
+
+    // The parallel replay (docs/replay-fast.md) for a file in its subset, all or nothing: with anything outside it the
+    // sequential replay below runs from the start, with its own messages. DRTOOL_REPLAY_SEQUENTIAL=1 in the environment
+    // keeps to the sequential replay (tests compare the two); DRTOOL_REPLAY_SHOW_PATH=1 says on stderr which one ran;
+    // DRTOOL_REPLAY_BLOCK_BYTES=N sets its block size (tests: many block boundaries in a small file).
+    const bool show_path = std::getenv("DRTOOL_REPLAY_SHOW_PATH") != nullptr;
+    const bool fast_allowed = std::getenv("DRTOOL_REPLAY_SEQUENTIAL") == nullptr;
+    if (fast_allowed && !out && o.trace != "-" && reader.is_regular_file() && !o.reference && !o.check_board &&
+        !o.skip_bad_lines && !settings.calib && reader.lines_skipped() == 0) {
+        dr_config_t cfg{};
+        dr_config_init(&cfg, settings.baseline_counts);  // the Replayer has checked the baseline
+        std::string why;
+        FastReplayOptions fo;
+        if (const char* b = std::getenv("DRTOOL_REPLAY_BLOCK_BYTES")) fo.block_bytes = std::strtoull(b, nullptr, 10);
+        if (const auto r = replay_fast(o.trace, reader.header_line(), reader.columns(), cfg, &why, fo)) {
+            if (show_path) std::cerr << "drtool: replay: parallel\n";
+            replayer.adopt(r->pose, r->samples, r->saturated, r->max_abs_residual);
+            // the progress line the sequential replay shows on a terminal (every 65,536 rows, then the count), at the end
+            for (unsigned long long m = 0x10000u; m <= r->samples; m += 0x10000u) progress.update(m);
+            progress.update(r->samples);
+            progress.finish();
+            if (!o.quiet) summary_out << replayer.summary(reader) << '\n';
+            return ExitCode::kOk;
+        }
+        if (show_path) std::cerr << "drtool: replay: sequential (" << why << ")\n";
+    } else if (show_path) {
+        std::cerr << "drtool: replay: sequential (options or input)\n";
+    }
 
     TraceSample s;
     unsigned long long rows = 0;
