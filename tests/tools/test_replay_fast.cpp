@@ -49,17 +49,22 @@ class ReplayFast : public TempDirTest {
     std::string compare(const std::string& file, const std::string& args = "", const std::string& block_bytes = "4096") {
         const std::string tail = " replay " + file + (args.empty() ? "" : " " + args);
         const Result seq = run_shell("DRTOOL_REPLAY_SEQUENTIAL=1 " + std::string(DRTOOL_PATH) + tail, dir_);
-        const Result par = run_shell("DRTOOL_REPLAY_SHOW_PATH=1 DRTOOL_REPLAY_BLOCK_BYTES=" + block_bytes + " " +
-                                         std::string(DRTOOL_PATH) + tail,
-                                     dir_);
-        const std::string first = "drtool: replay: ";
-        EXPECT_EQ(par.err.rfind(first, 0), 0u) << par.err;
-        const std::size_t nl = par.err.find('\n');
-        const std::string taken = par.err.substr(first.size(), nl - first.size());
-        EXPECT_EQ(par.out, seq.out) << taken;
-        EXPECT_EQ(par.err.substr(nl + 1), seq.err) << taken;
-        EXPECT_EQ(par.code, seq.code) << taken;
-        return taken;
+        std::string taken[2];
+        for (int simd = 0; simd < 2; ++simd) {  // the AVX2 parse and step where the CPU has them, and the scalar ones
+            const Result par = run_shell(std::string(simd ? "" : "DRTOOL_REPLAY_NO_SIMD=1 ") + "DRTOOL_REPLAY_SHOW_PATH=1 DRTOOL_REPLAY_BLOCK_BYTES=" +
+                                             block_bytes + " " + std::string(DRTOOL_PATH) + tail,
+                                         dir_);
+            const std::string first = "drtool: replay: ";
+            EXPECT_EQ(par.err.rfind(first, 0), 0u) << par.err;
+            const std::size_t nl = par.err.find('\n');
+            taken[simd] = par.err.substr(first.size(), nl - first.size());
+            EXPECT_EQ(par.out, seq.out) << taken[simd] << " simd " << simd;
+            EXPECT_EQ(par.err.substr(nl + 1), seq.err) << taken[simd] << " simd " << simd;
+            EXPECT_EQ(par.code, seq.code) << taken[simd] << " simd " << simd;
+        }
+        // both take the same path (the reason for a fallback may differ: each parse stops at its own first check)
+        EXPECT_EQ(taken[0] == "parallel", taken[1] == "parallel") << taken[0] << " / " << taken[1];
+        return taken[1];
     }
     std::string compare_text(const std::string& name, const std::string& text, const std::string& args = "") {
         return compare(write(name, text), args);

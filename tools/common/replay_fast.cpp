@@ -15,6 +15,10 @@
 #include "step_block.hpp"
 #include "trace.hpp"
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
 namespace drtool {
 
 namespace {
@@ -129,6 +133,176 @@ bool parse_block(const char* p, const char* end, const std::vector<signed char>&
     return true;
 }
 
+
+#if defined(__x86_64__) || defined(__i386__)
+#define DR_REPLAY_FAST_X86 1
+#define DR_AVX2 __attribute__((target("avx2,bmi,popcnt")))
+
+// An unsigned decimal of 1..8 ASCII digits at p (p[0] the most significant; 8 bytes readable from p), by SWAR: the
+// digits moved to the top bytes of a little-endian word (leading zero bytes), then pairs, quads and the eight summed.
+inline std::uint32_t digits8(const char* p, unsigned len) {
+    std::uint64_t x;
+    std::memcpy(&x, p, 8);
+    x <<= 8u * (8u - len);
+    x &= 0x0F0F0F0F0F0F0F0Fu;
+    x = (x * 2561u) >> 8;  // 10 * 2^8 + 1
+    x = ((x & 0x00FF00FF00FF00FFu) * 6553601u) >> 16;  // 100 * 2^16 + 1
+    return static_cast<std::uint32_t>(((x & 0x0000FFFF0000FFFFu) * 42949672960001u) >> 32);  // 10000 * 2^32 + 1
+}
+
+DR_AVX2 inline std::uint64_t byte_mask(__m256i lo, __m256i hi, char c) {
+    const __m256i k = _mm256_set1_epi8(c);
+    return static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(lo, k))) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(hi, k)))) << 32);
+}
+DR_AVX2 inline std::uint64_t digit_mask(__m256i lo, __m256i hi) {
+    const __m256i z = _mm256_set1_epi8('0'), nine = _mm256_set1_epi8(9);
+    const __m256i dl = _mm256_sub_epi8(lo, z), dh = _mm256_sub_epi8(hi, z);
+    return static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_min_epu8(dl, nine), dl))) |
+           (static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_min_epu8(dh, nine), dh)))) << 32);
+}
+
+// parse_block with AVX2 (the same rows, the same verdict), for the layouts seq + the four counts (seq first) and
+// the four counts alone, in any order. 64 bytes at a time, byte masks of the separators (',' and '\n'), digits, '-'
+// and '0' check the characters, the empty fields, the signs and the leading zeros for the whole chunk at once (with
+// the previous chunk's last bits carried), and the separators' offsets go into an index. Then each row's four counts
+// are converted together, from the index (so that rows do not wait for each other): their 8-byte words moved so that
+// the digits end the word, '0' and '-' subtracted with saturation (a sign and the bytes before the field become 0),
+// and digit pairs, quads and octets summed by multiply-adds. Needs 64 readable bytes after end (the caller pads the
+// file's last block).
+template <bool kSeqFirst>
+DR_AVX2 bool parse_block_avx2_n(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
+    constexpr std::size_t ncol = kSeqFirst ? 5 : 4;
+    constexpr std::size_t c0_field = kSeqFirst ? 1 : 0;  // the first count field
+    const std::size_t len = static_cast<std::size_t>(end - p);
+    // The separators' offsets, kIndexChunks chunks of 64 bytes at a time. idx[0] is the separator before the next row
+    // (the block's start counts as one at offset -1), then the ones not used by a row yet.
+    constexpr std::size_t kIndexChunks = 64;
+    std::uint32_t idx[1 + ncol + 64 * kIndexChunks + 8];
+    idx[0] = 0xFFFFFFFFu;
+    std::size_t have = 1;
+    std::size_t n = 0;
+    std::uint64_t seq = 0;
+    std::uint64_t newlines = 0;
+    std::uint64_t carry_sep = 1, carry_minus = 0, carry_lz = 0;  // a row starts the block: as after a separator
+    std::int16_t* col[4];
+    for (std::size_t j = 0; j < 4; ++j) col[j] = b.c[kinds[c0_field + j]].data();
+    const __m256i ascii0 = _mm256_set1_epi8('0');
+    const __m256i mul10 = _mm256_set1_epi16(0x010A);    // bytes 10, 1
+    const __m256i mul100 = _mm256_set1_epi32(0x00010064);  // words 100, 1
+    const __m128i one = _mm_set1_epi32(1);
+    const __m128i five = _mm_set1_epi32(5);
+    const __m256i minus64 = _mm256_set1_epi64x('-');
+    const __m256i byte0 = _mm256_set1_epi64x(0xFF);
+    const __m256i lim = _mm256_set1_epi64x(32767);
+    for (std::size_t c0 = 0; c0 < len; c0 += 64 * kIndexChunks) {
+        const std::size_t c_end = std::min(len, c0 + 64 * kIndexChunks);
+        for (std::size_t c = c0; c < c_end; c += 64) {
+            const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c));
+            const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c + 32));
+            const std::uint64_t valid = (len - c >= 64) ? ~std::uint64_t{0} : (std::uint64_t{1} << (len - c)) - 1u;
+            const std::uint64_t comma = byte_mask(lo, hi, ',') & valid;
+            const std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
+            const std::uint64_t minus = byte_mask(lo, hi, '-') & valid;
+            const std::uint64_t zero = byte_mask(lo, hi, '0') & valid;
+            const std::uint64_t digit = digit_mask(lo, hi) & valid;
+            std::uint64_t sep = comma | nl;
+            if ((digit | sep | minus) != valid) return false;  // any other character ('#', '\r', ' ', '+', ...)
+            const std::uint64_t after_sep = (sep << 1) | carry_sep;
+            const std::uint64_t after_minus = (minus << 1) | carry_minus;
+            if ((sep & after_sep) != 0) return false;               // an empty field (or a blank line)
+            if ((minus & ~after_sep) != 0) return false;            // '-' other than first in its field
+            if ((after_minus & valid & ~digit) != 0) return false;  // '-' without a digit after it
+            if ((after_minus & zero) != 0) return false;            // "-0..."
+            const std::uint64_t lz = zero & after_sep;
+            if ((digit & ((lz << 1) | carry_lz)) != 0) return false;  // a leading zero
+            carry_sep = sep >> 63;
+            carry_minus = minus >> 63;
+            carry_lz = lz >> 63;
+            newlines += static_cast<std::uint64_t>(_mm_popcnt_u64(nl));
+            // the separators' offsets, 8 at a time (fewer branches than one at a time)
+            const std::uint32_t base32 = static_cast<std::uint32_t>(c);
+            const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(sep));
+            std::uint32_t* out = idx + have;
+            for (std::size_t w = 0; w < cnt; w += 8) {
+                for (int u = 0; u < 8; ++u) {
+                    out[w + static_cast<std::size_t>(u)] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(sep));
+                    sep = _blsr_u64(sep);
+                }
+            }
+            have += cnt;
+        }
+        // the rows whose separators are all known: row i's are idx[k + 1 .. k + ncol], idx[k] the one before it
+        std::size_t k = 0;
+        for (; have - 1 - k >= ncol; k += ncol) {
+            const std::uint32_t* e = idx + k;
+            if (kSeqFirst) {
+                const char* f = p + static_cast<std::uint32_t>(e[0] + 1u);  // (e[0] + 1 wraps to 0 at the block start)
+                const unsigned l = e[1] - e[0] - 1u;
+                if (*f == '-' || l > 18u) return false;
+                std::uint64_t v;
+                if (l <= 8u) {
+                    v = digits8(f, l);
+                } else {
+                    v = static_cast<std::uint64_t>(digits8(f, l - 8u)) * 100000000u + digits8(f + (l - 8u), 8u);
+                }
+                if (n != 0 && v != seq + 1u) return false;
+                if (n == 0) r.first_seq = v;
+                seq = v;
+            }
+            // the four count fields: [e[c0 + j] + 1, e[c0 + j + 1])
+            const __m128i before = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + c0_field));
+            const __m128i after = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + c0_field + 1));
+            const __m128i start = _mm_add_epi32(before, one);
+            const __m128i flen = _mm_sub_epi32(after, start);  // 1..: with the sign
+            std::uint64_t w[4];
+            std::memcpy(&w[0], p + static_cast<std::uint32_t>(_mm_cvtsi128_si32(start)), 8);
+            std::memcpy(&w[1], p + static_cast<std::uint32_t>(_mm_extract_epi32(start, 1)), 8);
+            std::memcpy(&w[2], p + static_cast<std::uint32_t>(_mm_extract_epi32(start, 2)), 8);
+            std::memcpy(&w[3], p + static_cast<std::uint32_t>(_mm_extract_epi32(start, 3)), 8);
+            const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w));
+            const __m256i neg = _mm256_cmpeq_epi64(_mm256_and_si256(words, byte0), minus64);
+            const __m256i l64 = _mm256_cvtepu32_epi64(flen);
+            // digits (and a sign) in the top bytes: shift by 8 * (8 - len); a longer field fails the checks below
+            const __m256i shifted = _mm256_sllv_epi64(words, _mm256_slli_epi64(_mm256_sub_epi64(_mm256_set1_epi64x(8), l64), 3));
+            const __m256i d = _mm256_subs_epu8(shifted, ascii0);
+            const __m256i pairs = _mm256_maddubs_epi16(d, mul10);
+            const __m256i quads = _mm256_madd_epi16(pairs, mul100);
+            const __m256i v = _mm256_add_epi64(_mm256_mul_epu32(quads, _mm256_set1_epi64x(10000)), _mm256_srli_epi64(quads, 32));
+            // at most 5 digits after the sign, and within int16: v <= 32767 + neg
+            const __m128i digits = _mm_sub_epi32(flen, _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
+                                                           _mm256_and_si256(neg, _mm256_set1_epi64x(1)), _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6))));
+            const __m256i too_big = _mm256_cmpgt_epi64(v, _mm256_sub_epi64(lim, neg));
+            if (_mm256_movemask_epi8(too_big) != 0 || _mm_movemask_epi8(_mm_cmpgt_epi32(digits, five)) != 0) return false;
+            const __m256i sv = _mm256_sub_epi64(_mm256_xor_si256(v, neg), neg);
+            col[0][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 0));
+            col[1][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 4));
+            col[2][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 8));
+            col[3][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 12));
+            if (p[e[ncol]] != '\n') return false;  // with the count of '\n' below: one line, one row
+            ++n;
+        }
+        for (std::size_t j = k; j < have; ++j) idx[j - k] = idx[j];
+        have -= k;
+    }
+    if (have != 1 || newlines != n) return false;
+    r.rows = n;
+    r.last_seq = seq;
+    return true;
+}
+// The layouts parse_block_avx2 takes: seq first (or no seq) then the counts in any order.
+bool avx2_layout(const std::vector<signed char>& kinds) {
+    const std::size_t from = (kinds.size() == 5) ? 1u : 0u;
+    if (from == 1u && kinds[0] != kSeq) return false;
+    for (std::size_t j = from; j < kinds.size(); ++j)
+        if (kinds[j] == kSeq) return false;
+    return true;
+}
+bool parse_block_avx2(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
+    return kinds.size() == 5 ? parse_block_avx2_n<true>(p, end, kinds, b, r) : parse_block_avx2_n<false>(p, end, kinds, b, r);
+}
+#endif  // x86
+
 }  // namespace
 
 std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned long header_line, const std::vector<std::string>& columns,
@@ -179,6 +353,10 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
     if (threads == 0) threads = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, nblocks));
     const stepblock::Isa isa = opt.allow_simd ? stepblock::best_isa() : stepblock::Isa::kScalar;
+#if defined(DR_REPLAY_FAST_X86)
+    const bool simd_parse = isa == stepblock::Isa::kAvx2 && __builtin_cpu_supports("bmi") && __builtin_cpu_supports("popcnt") &&
+                            avx2_layout(kinds);
+#endif
 
     std::vector<BlockResult> results(nblocks);
     // The heading at each block's start, once known (a chain: block k's start and sum give block k + 1's start).
@@ -192,10 +370,29 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
 
     auto work = [&](unsigned t) {
         Buffers b(max_rows);
+        std::vector<char> tail;
         for (std::size_t k = t; k < nblocks; k += threads) {
             BlockResult& r = results[k];
             const std::size_t s = block_start(k), e = block_start(k + 1);
-            bool ok = s >= e || parse_block(base + s, base + e, kinds, b, r);
+            bool ok = true;
+            if (s < e) {
+#if defined(DR_REPLAY_FAST_X86)
+                if (simd_parse) {
+                    // the AVX2 parse reads up to 64 bytes past the block: the file's last block is copied with padding
+                    if (size - e >= 128) {
+                        ok = parse_block_avx2(base + s, base + e, kinds, b, r);
+                    } else {
+                        tail.assign(base + s, base + e);
+                        tail.resize(tail.size() + 128, '\0');
+                        ok = parse_block_avx2(tail.data(), tail.data() + (e - s), kinds, b, r);
+                    }
+                } else {
+                    ok = parse_block(base + s, base + e, kinds, b, r);
+                }
+#else
+                ok = parse_block(base + s, base + e, kinds, b, r);
+#endif
+            }
             const stepblock::Rows rows{b.c[0].data(), b.c[1].data(), b.c[2].data(), b.c[3].data(), r.rows};
             const stepblock::Scratch sc{b.dtheta48.data(), b.dtheta32.data(), b.fast.data()};
             if (ok) r.h = stepblock::heading_changes(cfg, rows, sc, isa);
