@@ -145,8 +145,15 @@ DR_AVX2 inline Dtheta8 dtheta8(const dr_config_t& cfg, const Rows& r, std::size_
     // otherwise dr_eq6_sqrt_fast: the exact small roots, or the normalised square and the quadratic interpolation
     const __m256i small = _mm256_andnot_si256(b_zero, _mm256_and_si256(le_u32(a, k32(DR_HYP_A_MAX)), le_u32(b, k32(DR_HYP_B_MAX))));
     const __m256i k = sel(small, _mm256_or_si256(_mm256_slli_epi32(_mm256_sub_epi32(b, one), 6), a), zero);
-    const __m256i m_small = gather(dr_hyp_mant_q30, k);
-    const __m256i n_small = _mm256_i32gather_epi32(hyp_exp32().v, k, 4);
+    // Each branch's gathers only when a lane needs them (a curvy drive's samples are nearly all small roots).
+    const __m256i rooted = _mm256_andnot_si256(_mm256_or_si256(a_zero, b_zero), ok);
+    const bool any_small = _mm256_testz_si256(_mm256_and_si256(small, rooted), _mm256_and_si256(small, rooted)) == 0;
+    const bool any_sqrt = _mm256_testz_si256(_mm256_andnot_si256(small, rooted), _mm256_andnot_si256(small, rooted)) == 0;
+    __m256i m_small = zero, n_small = zero;
+    if (any_small) {
+        m_small = gather(dr_hyp_mant_q30, k);
+        n_small = _mm256_i32gather_epi32(hyp_exp32().v, k, 4);
+    }
     // a^2 + b^2 < 2^19 (0 when a = b = 0, taken as 1: that lane's value is not used)
     __m256i rr = _mm256_max_epu32(_mm256_add_epi32(_mm256_mullo_epi32(a, a), _mm256_mullo_epi32(b, b)), one);
     __m256i n = zero;
@@ -164,8 +171,8 @@ DR_AVX2 inline Dtheta8 dtheta8(const dr_config_t& cfg, const Rows& r, std::size_
         rr = sel(c, _mm256_slli_epi32(rr, 2), rr);
         n = _mm256_add_epi32(n, _mm256_and_si256(c, k32(1u)));
     }
-    __m256i m_sqrt;
-    {
+    __m256i m_sqrt = zero;
+    if (any_sqrt) {
         const __m256i w = _mm256_sub_epi32(rr, k32(0x1000000u));
         const __m256i ti = _mm256_srli_epi32(w, 16);
         const __m256i f = _mm256_and_si256(w, lo16);
