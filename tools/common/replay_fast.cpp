@@ -255,12 +255,14 @@ DR_AVX2 bool parse_block_avx2_n(const char* p, const char* end, const std::vecto
             const __m128i after = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + c0_field + 1));
             const __m128i start = _mm_add_epi32(before, one);
             const __m128i flen = _mm_sub_epi32(after, start);  // 1..: with the sign
-            std::uint64_t w[4];
-            std::memcpy(&w[0], p + static_cast<std::uint32_t>(_mm_cvtsi128_si32(start)), 8);
-            std::memcpy(&w[1], p + static_cast<std::uint32_t>(_mm_extract_epi32(start, 1)), 8);
-            std::memcpy(&w[2], p + static_cast<std::uint32_t>(_mm_extract_epi32(start, 2)), 8);
-            std::memcpy(&w[3], p + static_cast<std::uint32_t>(_mm_extract_epi32(start, 3)), 8);
-            const __m256i words = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(w));
+            // (the four words straight into a vector: stored to memory and loaded as one, they would wait for the stores)
+            auto word = [p](std::uint32_t at) {
+                std::int64_t x;
+                std::memcpy(&x, p + at, 8);
+                return x;
+            };
+            const __m256i words = _mm256_set_epi64x(word(e[c0_field + 3] + 1u), word(e[c0_field + 2] + 1u),
+                                                    word(e[c0_field + 1] + 1u), word(e[c0_field] + 1u));
             const __m256i neg = _mm256_cmpeq_epi64(_mm256_and_si256(words, byte0), minus64);
             const __m256i l64 = _mm256_cvtepu32_epi64(flen);
             // digits (and a sign) in the top bytes: shift by 8 * (8 - len); a longer field fails the checks below
