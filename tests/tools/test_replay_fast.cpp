@@ -46,12 +46,14 @@ class ReplayFast : public TempDirTest {
     // Replays the file both ways (small blocks for the parallel one, so that many block boundaries are crossed
     // unless block_bytes is given) and checks they agree; returns the path the parallel run took ("parallel" or
     // "sequential (...)").
-    std::string compare(const std::string& file, const std::string& args = "", const std::string& block_bytes = "4096") {
+    // env: more variables for the parallel runs.
+    std::string compare(const std::string& file, const std::string& args = "", const std::string& block_bytes = "4096",
+                        const std::string& env = "") {
         const std::string tail = " replay " + file + (args.empty() ? "" : " " + args);
         const Result seq = run_shell("DRTOOL_REPLAY_SEQUENTIAL=1 " + std::string(DRTOOL_PATH) + tail, dir_);
         std::string taken[2];
         for (int simd = 0; simd < 2; ++simd) {  // the AVX2 parse and step where the CPU has them, and the scalar ones
-            const Result par = run_shell(std::string(simd ? "" : "DRTOOL_REPLAY_NO_SIMD=1 ") + "DRTOOL_REPLAY_SHOW_PATH=1 DRTOOL_REPLAY_BLOCK_BYTES=" +
+            const Result par = run_shell(env + (simd ? "" : "DRTOOL_REPLAY_NO_SIMD=1 ") + "DRTOOL_REPLAY_SHOW_PATH=1 DRTOOL_REPLAY_BLOCK_BYTES=" +
                                              block_bytes + " " + std::string(DRTOOL_PATH) + tail,
                                          dir_);
             const std::string first = "drtool: replay: ";
@@ -77,6 +79,8 @@ TEST_F(ReplayFast, CurvyTracesGiveTheSequentialSummary) {
         const std::string f = write("c.csv", trace_text(60000 + seed * 777, seed, curvy, 1600, true, seed * 1000));
         EXPECT_EQ(compare(f), "parallel");
         EXPECT_EQ(compare(f, "", "1000000"), "parallel");  // one block
+        EXPECT_EQ(compare(f, "", "4096", "DRTOOL_REPLAY_THREADS=1 "), "parallel");
+        EXPECT_EQ(compare(f, "", "4096", "DRTOOL_REPLAY_THREADS=3 "), "parallel");  // more threads than CPUs
         EXPECT_EQ(compare(f, "--baseline-counts 40"), "parallel");  // turns beyond the fast path's pi/16
         EXPECT_EQ(compare(f, "-q"), "parallel");
     }

@@ -114,7 +114,8 @@ ExitCode run_replay(const ReplayOptions& o) {
     // sequential replay below runs from the start, with its own messages. DRTOOL_REPLAY_SEQUENTIAL=1 in the environment
     // keeps to the sequential replay (tests compare the two); DRTOOL_REPLAY_SHOW_PATH=1 says on stderr which one ran;
     // DRTOOL_REPLAY_BLOCK_BYTES=N sets its block size (tests: many block boundaries in a small file);
-    // DRTOOL_REPLAY_NO_SIMD=1 has it parse and step without AVX2 (the same bits, slower).
+    // DRTOOL_REPLAY_NO_SIMD=1 has it parse and step without AVX2 (the same bits, slower); DRTOOL_REPLAY_THREADS=N
+    // sets its thread count (0 or unset: one per CPU, at most 8).
     const bool show_path = std::getenv("DRTOOL_REPLAY_SHOW_PATH") != nullptr;
     const bool fast_allowed = std::getenv("DRTOOL_REPLAY_SEQUENTIAL") == nullptr;
     if (fast_allowed && !out && o.trace != "-" && reader.is_regular_file() && !o.reference && !o.check_board &&
@@ -125,6 +126,7 @@ ExitCode run_replay(const ReplayOptions& o) {
         FastReplayOptions fo;
         if (const char* b = std::getenv("DRTOOL_REPLAY_BLOCK_BYTES")) fo.block_bytes = std::strtoull(b, nullptr, 10);
         fo.allow_simd = std::getenv("DRTOOL_REPLAY_NO_SIMD") == nullptr;
+        if (const char* t = std::getenv("DRTOOL_REPLAY_THREADS")) fo.threads = static_cast<unsigned>(std::strtoul(t, nullptr, 10));
         if (const auto r = replay_fast(o.trace, reader.header_line(), reader.columns(), cfg, &why, fo)) {
             if (show_path) std::cerr << "drtool: replay: parallel\n";
             replayer.adopt(r->pose, r->samples, r->saturated, r->max_abs_residual);
