@@ -112,6 +112,32 @@ TEST_F(ReplayFast, ReadingsOutsideTheFastPathAndRotationSaturation) {
     EXPECT_EQ(compare_text("x.csv", trace_text(2000, 10, ext, 100)), "parallel");
 }
 
+// The AVX2 parse takes a row by a table of its count part (at most 16 bytes, each count at most 4 characters) and seq
+// of at most 8 digits, and any other row the slow way: rows of both kinds, mixed, and a block whose first row is slow.
+TEST_F(ReplayFast, RowsTheParseTableDoesNotHold) {
+    // seq across 10^8 (8 digits, then 9), and far beyond it
+    EXPECT_EQ(compare_text("s8.csv", trace_text(30000, 13, curvy, 1600, true, 99990000)), "parallel");
+    EXPECT_EQ(compare_text("s17.csv", trace_text(3000, 14, curvy, 1600, true, 100000000000000000u)), "parallel");
+    // count parts of 11, 12 and 13 characters (sum of the four lengths; the table holds up to 11), and counts of 5 and 6
+    const Gen lengths = [](std::mt19937_64& r) -> Reading {
+        const int v[] = {-99, 999, -999, 99, 9, -9, 0, 1000, -1000, 9999, -9999, 10000, -10000, -32768};
+        return {v[uni(r, 0, 13)], v[uni(r, 0, 13)], v[uni(r, 0, 13)], v[uni(r, 0, 13)]};
+    };
+    EXPECT_EQ(compare_text("l.csv", trace_text(30000, 15, lengths, 1600)), "parallel");
+    const std::string l9 = trace_text(30000, 16, lengths, 1600, true, 99999000);
+    EXPECT_EQ(compare_text("l9.csv", l9), "parallel");
+    // two rows swapped (inside a block, so that only the check of each row sees it) among the slow rows and among the
+    // table's rows, and a gap in the last block (no block boundary after it)
+    for (const double at : {0.75, 0.01, 0.9999}) {
+        SCOPED_TRACE(at);
+        const std::size_t a = l9.find('\n', static_cast<std::size_t>(static_cast<double>(l9.size()) * at)) + 1;
+        const std::size_t b = l9.find('\n', a) + 1, c = l9.find('\n', b) + 1;
+        const std::string swapped = l9.substr(0, a) + l9.substr(b, c - b) + l9.substr(a, b - a) + l9.substr(c);
+        EXPECT_EQ(compare_text("swap.csv", swapped).rfind("sequential", 0), 0u);
+        EXPECT_EQ(compare_text("gap.csv", l9.substr(0, a) + l9.substr(b)).rfind("sequential", 0), 0u);
+    }
+}
+
 TEST_F(ReplayFast, APositionThatCouldSaturateFallsBack) {
     // 30000 counts forward per sample: after ~72,000 samples y passes 2^31 counts, and the core saturates it
     const Gen fwd = [](std::mt19937_64&) -> Reading { return {0, 30000, 0, 30000}; };
@@ -141,6 +167,8 @@ TEST_F(ReplayFast, AnythingOutsideTheSubsetFallsBack) {
     std::string crlf;
     for (char c : good) crlf += (c == '\n') ? std::string("\r\n") : std::string(1, c);
     std::string no_seq_gap = head + after;  // the line left out: a seq gap
+    const std::size_t next2 = after.find('\n') + 1;  // that line and the next swapped: inside a block (4 KiB), so that
+    const std::string swapped = head + after.substr(0, next2) + line + "\n" + after.substr(next2);  // only rows see it
     const std::vector<std::pair<std::string, std::string>> cases = {
         {"comment", head + "# a comment\n" + rest},
         {"metadata", head + "# sample_hz=100\n" + rest},
@@ -151,6 +179,7 @@ TEST_F(ReplayFast, AnythingOutsideTheSubsetFallsBack) {
         {"no_final_newline", good.substr(0, good.size() - 1)},
         {"seq_gap", no_seq_gap},
         {"seq_repeat", head + line + "\n" + rest},
+        {"seq_swapped", swapped},
         {"repeated_header", head + "seq,left_dx,left_dy,right_dx,right_dy\n" + rest},
         {"leading_zero", with_field(1, "07")},
         {"minus_zero", with_field(2, "-0")},

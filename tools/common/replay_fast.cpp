@@ -63,7 +63,11 @@ struct Buffers {
     std::vector<std::uint64_t> dtheta48;
     std::vector<std::int32_t> dtheta32;
     std::vector<std::uint8_t> fast;
-    explicit Buffers(std::size_t rows) : dtheta48(rows), dtheta32(rows), fast(rows) {
+    // the row kernel's rows: counts (4 int16 per row, in field order), seq (its digits ending the word, or kSlowSeq),
+    // and the seq of the rows that took parse_row_scalar (row, value)
+    std::vector<std::uint64_t> aos, seqw;
+    std::vector<std::pair<std::size_t, std::uint64_t>> slow_seq;
+    explicit Buffers(std::size_t rows) : dtheta48(rows), dtheta32(rows), fast(rows), aos(rows), seqw(rows) {
         for (auto& v : c) v.resize(rows);
     }
 };
@@ -136,7 +140,7 @@ bool parse_block(const char* p, const char* end, const std::vector<signed char>&
 
 #if defined(__x86_64__) || defined(__i386__)
 #define DR_REPLAY_FAST_X86 1
-#define DR_AVX2 __attribute__((target("avx2,bmi,popcnt")))
+#define DR_AVX2 __attribute__((target("avx2,bmi,bmi2,popcnt")))
 
 // An unsigned decimal of 1..8 ASCII digits at p (p[0] the most significant; 8 bytes readable from p), by SWAR: the
 // digits moved to the top bytes of a little-endian word (leading zero bytes), then pairs, quads and the eight summed.
@@ -292,6 +296,237 @@ DR_AVX2 bool parse_block_avx2_n(const char* p, const char* end, const std::vecto
     r.last_seq = seq;
     return true;
 }
+// The table of the row kernel below: a row's count part (the ',' after seq, then the four count fields, then '\n')
+// of at most 16 bytes, by its separators' positions: key = the separator mask (bit j: byte j is ',' or '\n') without
+// bit 0, so bit L - 1 is the '\n' at offset L <= 15. An entry is the pshufb control that moves field j's characters,
+// right-aligned, into bytes 4j..4j+3 (0x80: a zero byte), or none (kNoRow) when the key is not four fields of 1..4
+// characters. Built once, from the field lengths.
+struct CountPartTable {
+    static constexpr std::uint8_t kNoRow = 0xFF;
+    std::uint8_t layout[1u << 15];  // key -> index into shuffle, or kNoRow
+    alignas(16) std::uint8_t shuffle[256][16];
+    CountPartTable() {
+        std::memset(layout, kNoRow, sizeof layout);
+        unsigned n = 0;
+        for (unsigned l1 = 1; l1 <= 4; ++l1)
+            for (unsigned l2 = 1; l2 <= 4; ++l2)
+                for (unsigned l3 = 1; l3 <= 4; ++l3)
+                    for (unsigned l4 = 1; l4 <= 4; ++l4) {
+                        const unsigned len[4] = {l1, l2, l3, l4};
+                        if (l1 + l2 + l3 + l4 + 4u > 15u) continue;  // the '\n' beyond byte 15
+                        std::uint8_t* sh = shuffle[n];
+                        std::memset(sh, 0x80, 16);
+                        unsigned key = 0, at = 0;  // at: the separator before field j
+                        for (unsigned j = 0; j < 4; ++j) {
+                            for (unsigned c = 0; c < len[j]; ++c) sh[4u * j + 4u - len[j] + c] = static_cast<std::uint8_t>(at + 1u + c);
+                            at += len[j] + 1u;
+                            key |= 1u << (at - 1u);  // the mask's bit `at`, without bit 0
+                        }
+                        layout[key] = static_cast<std::uint8_t>(n++);
+                    }
+    }
+};
+const CountPartTable& count_part_table() {
+    static const CountPartTable t;
+    return t;
+}
+
+constexpr std::uint64_t kSlowSeq = ~std::uint64_t{0};  // a seqw entry whose row took parse_row_scalar
+
+// The row kernel's second half: the counts of rows [0, n) to their columns (a 4 x 8 transpose of int16 per 8 rows),
+// and each row's seq word (but kSlowSeq ones) checked to be first_seq + its row, 4 rows per vector.
+DR_AVX2 bool rows_to_columns(Buffers& b, std::size_t n, const std::vector<signed char>& kinds, std::uint64_t first_seq) {
+    std::int16_t* col[4];
+    for (std::size_t j = 0; j < 4; ++j) col[j] = b.c[kinds[1 + j]].data();
+    const std::uint64_t* aos = b.aos.data();
+    const std::uint64_t* seqw = b.seqw.data();
+    const __m256i ascii0 = _mm256_set1_epi8('0');
+    const __m256i mul10 = _mm256_set1_epi16(0x010A), mul100 = _mm256_set1_epi32(0x00010064);
+    const __m256i slow = _mm256_set1_epi64x(static_cast<long long>(kSlowSeq));
+    const __m256i k10000 = _mm256_set1_epi64x(10000), four = _mm256_set1_epi64x(4);
+    __m256i expect = _mm256_add_epi64(_mm256_set1_epi64x(static_cast<long long>(first_seq)), _mm256_setr_epi64x(0, 1, 2, 3));
+    __m256i bad = _mm256_setzero_si256();
+    std::size_t i = 0;
+    for (; i + 8 <= n; i += 8) {
+        const __m128i q0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(aos + i));
+        const __m128i q1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(aos + i + 2));
+        const __m128i q2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(aos + i + 4));
+        const __m128i q3 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(aos + i + 6));
+        const __m128i t0 = _mm_unpacklo_epi16(q0, q1), t1 = _mm_unpackhi_epi16(q0, q1);
+        const __m128i t2 = _mm_unpacklo_epi16(q2, q3), t3 = _mm_unpackhi_epi16(q2, q3);
+        const __m128i u0 = _mm_unpacklo_epi16(t0, t1), u1 = _mm_unpackhi_epi16(t0, t1);
+        const __m128i u2 = _mm_unpacklo_epi16(t2, t3), u3 = _mm_unpackhi_epi16(t2, t3);
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(col[0] + i), _mm_unpacklo_epi64(u0, u2));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(col[1] + i), _mm_unpackhi_epi64(u0, u2));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(col[2] + i), _mm_unpacklo_epi64(u1, u3));
+        _mm_storeu_si128(reinterpret_cast<__m128i*>(col[3] + i), _mm_unpackhi_epi64(u1, u3));
+        for (std::size_t h = 0; h < 8; h += 4) {
+            const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(seqw + i + h));
+            // digit pairs, then quads (the word's two 32-bit halves: the high and the low four digits)
+            const __m256i quads = _mm256_madd_epi16(_mm256_maddubs_epi16(_mm256_subs_epu8(w, ascii0), mul10), mul100);
+            const __m256i v = _mm256_add_epi64(_mm256_mul_epu32(quads, k10000), _mm256_srli_epi64(quads, 32));
+            bad = _mm256_or_si256(bad, _mm256_andnot_si256(_mm256_cmpeq_epi64(w, slow), _mm256_xor_si256(v, expect)));
+            expect = _mm256_add_epi64(expect, four);
+        }
+    }
+    if (!_mm256_testz_si256(bad, bad)) return false;
+    for (; i < n; ++i) {
+        const std::uint64_t a = aos[i];
+        col[0][i] = static_cast<std::int16_t>(a & 0xFFFFu);
+        col[1][i] = static_cast<std::int16_t>((a >> 16) & 0xFFFFu);
+        col[2][i] = static_cast<std::int16_t>((a >> 32) & 0xFFFFu);
+        col[3][i] = static_cast<std::int16_t>(a >> 48);
+        if (seqw[i] != kSlowSeq && digits8(reinterpret_cast<const char*>(&seqw[i]), 8) != first_seq + i) return false;
+    }
+    return true;
+}
+
+// One row [s, e) (e: its '\n'), in the subset as the chunk checks left it (characters, empty fields, signs, leading
+// zeros), the slow way: seq (1..18 digits, no sign) and four counts in int16. The row kernel's path for what its
+// table does not hold.
+bool parse_row_scalar(const char* s, const char* e, std::uint64_t& seq, std::int16_t out[4]) {
+    const char* q = s;
+    if (*q == '-') return false;
+    std::uint64_t v = 0;
+    unsigned nd = 0;
+    for (; *q != ','; ++q) {
+        if (q == e || ++nd > 18u) return false;
+        v = v * 10u + static_cast<unsigned>(*q - '0');
+    }
+    seq = v;
+    for (unsigned j = 0; j < 4; ++j) {
+        ++q;  // the separator before field j
+        const bool neg = *q == '-';
+        if (neg) ++q;
+        unsigned c = 0;
+        nd = 0;
+        for (; *q != ',' && *q != '\n'; ++q) {
+            if (++nd > 5u) return false;
+            c = c * 10u + static_cast<unsigned>(*q - '0');
+        }
+        if (c > 32767u + (neg ? 1u : 0u)) return false;
+        if ((*q == '\n') != (j == 3u) || (j == 3u && q != e)) return false;  // exactly five fields
+        out[j] = static_cast<std::int16_t>(neg ? -static_cast<int>(c) : static_cast<int>(c));
+    }
+    return true;
+}
+
+// The layout seq first, then the four counts in any order, with AVX2: the chunk checks of parse_block_avx2_n, but an
+// index of the line ends only; then each row on its own (rows do not wait for each other): a 32-byte window at its
+// start gives its separators, seq its length (<= 8 digits by SWAR), and the count part's separators pick a pshufb
+// control (CountPartTable) that puts the four fields, right-aligned, into four 32-bit slots, converted together by
+// multiply-adds, the sign from the '-' among them. A row the table does not hold (a count part over 16 bytes, a
+// count over 4 characters, seq over 8 digits, a row over 32 bytes) takes parse_row_scalar. The counts go to aos (4
+// int16 per row, in field order), then to the columns. Needs 64 readable bytes after end.
+DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
+    const CountPartTable& tab = count_part_table();
+    const std::size_t len = static_cast<std::size_t>(end - p);
+    constexpr std::size_t kIndexChunks = 64;
+    std::uint32_t nl_at[64 * kIndexChunks + 8];  // the line ends of the chunks since the last rows
+    std::size_t n = 0;
+    std::uint64_t newlines = 0;
+    std::uint64_t* aos = b.aos.data();
+    std::uint64_t* seqw = b.seqw.data();
+    b.slow_seq.clear();
+    std::uint32_t row_start = 0;
+    std::uint64_t carry_sep = 1, carry_minus = 0, carry_lz = 0, carry_nl = 1;  // the block starts as after a line end
+    const __m256i comma32 = _mm256_set1_epi8(','), nl32 = _mm256_set1_epi8('\n');
+    const __m128i minus16 = _mm_set1_epi8('-');
+    const __m128i ascii0 = _mm_set1_epi8('0');
+    const __m128i mul10 = _mm_set1_epi16(0x010A), mul100 = _mm_set1_epi32(0x00010064);
+    const __m128i zero = _mm_setzero_si128();
+    for (std::size_t c0 = 0; c0 < len; c0 += 64 * kIndexChunks) {
+        const std::size_t c_end = std::min(len, c0 + 64 * kIndexChunks);
+        std::size_t have = 0;
+        for (std::size_t c = c0; c < c_end; c += 64) {
+            const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c));
+            const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c + 32));
+            const std::uint64_t valid = (len - c >= 64) ? ~std::uint64_t{0} : (std::uint64_t{1} << (len - c)) - 1u;
+            const std::uint64_t comma = byte_mask(lo, hi, ',') & valid;
+            std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
+            const std::uint64_t minus = byte_mask(lo, hi, '-') & valid;
+            const std::uint64_t zero_m = byte_mask(lo, hi, '0') & valid;
+            const std::uint64_t digit = digit_mask(lo, hi) & valid;
+            const std::uint64_t sep = comma | nl;
+            if ((digit | sep | minus) != valid) return false;  // any other character ('#', '\r', ' ', '+', ...)
+            const std::uint64_t after_sep = (sep << 1) | carry_sep;
+            const std::uint64_t after_minus = (minus << 1) | carry_minus;
+            if ((sep & after_sep) != 0) return false;               // an empty field (or a blank line)
+            if ((minus & ~after_sep) != 0) return false;            // '-' other than first in its field
+            if ((minus & ((nl << 1) | carry_nl)) != 0) return false;  // a sign on seq
+            if ((after_minus & valid & ~digit) != 0) return false;  // '-' without a digit after it
+            if ((after_minus & zero_m) != 0) return false;          // "-0..."
+            const std::uint64_t lz = zero_m & after_sep;
+            if ((digit & ((lz << 1) | carry_lz)) != 0) return false;  // a leading zero
+            carry_sep = sep >> 63;
+            carry_minus = minus >> 63;
+            carry_lz = lz >> 63;
+            carry_nl = nl >> 63;
+            const std::uint32_t base32 = static_cast<std::uint32_t>(c);
+            const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(nl));
+            newlines += cnt;
+            std::uint32_t* out = nl_at + have;
+            for (std::size_t w = 0; w < cnt; w += 4) {  // 4 at a time, past cnt harmlessly (tzcnt of 0 is 64)
+                out[w] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+                nl = _blsr_u64(nl);
+                out[w + 1] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+                nl = _blsr_u64(nl);
+                out[w + 2] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+                nl = _blsr_u64(nl);
+                out[w + 3] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+                nl = _blsr_u64(nl);
+            }
+            have += cnt;
+        }
+        for (std::size_t k = 0; k < have; ++k, ++n) {
+            const std::uint32_t s = row_start, e = nl_at[k];  // the row [s, e], p[e] == '\n'
+            row_start = e + 1u;
+            const char* rp = p + s;
+            const std::uint32_t rlen = e - s;  // bytes before the '\n'
+            const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rp));
+            const std::uint64_t sep32 = static_cast<std::uint32_t>(
+                _mm256_movemask_epi8(_mm256_or_si256(_mm256_cmpeq_epi8(w, comma32), _mm256_cmpeq_epi8(w, nl32))));
+            const unsigned seq_len = static_cast<unsigned>(_tzcnt_u64(sep32));  // the first field's length (1..; 64: none)
+            const std::uint32_t clen = rlen - seq_len;  // the count part's '\n' offset from its ',' (a row over 31
+                                                        // bytes with seq_len <= 8 has clen > 15)
+            // the count part's separators up to its '\n' (bzhi: none past it), without its ','
+            const auto key = static_cast<std::uint32_t>(_bzhi_u64(sep32 >> (seq_len + 1u), clen) & 0x7FFFu);
+            std::uint8_t lay = tab.layout[key];
+            if (clen > 15u || seq_len > 8u) lay = CountPartTable::kNoRow;
+            if (lay != CountPartTable::kNoRow) {
+                std::uint64_t sw;
+                std::memcpy(&sw, rp, 8);
+                seqw[n] = sw << (8u * (8u - seq_len));  // the digits end the word (checked by check_rows)
+                const __m128i cp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rp + seq_len));
+                const __m128i x = _mm_shuffle_epi8(cp, _mm_load_si128(reinterpret_cast<const __m128i*>(tab.shuffle[lay])));
+                // a slot with a '-' is negative; '-' and the zero bytes become 0 in the saturating subtraction
+                // (pos: all ones in a slot without '-'; pos - (mag ^ pos) is mag there and -mag elsewhere)
+                const __m128i pos = _mm_cmpeq_epi32(_mm_cmpeq_epi8(x, minus16), zero);
+                const __m128i d = _mm_subs_epu8(x, ascii0);
+                const __m128i mag = _mm_madd_epi16(_mm_maddubs_epi16(d, mul10), mul100);
+                const __m128i val = _mm_sub_epi32(pos, _mm_xor_si128(mag, pos));
+                aos[n] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_packs_epi32(val, val)));
+            } else {
+                std::int16_t c4[4];
+                std::uint64_t v = 0;
+                if (!parse_row_scalar(rp, p + e, v, c4)) return false;
+                std::memcpy(&aos[n], c4, 8);
+                seqw[n] = kSlowSeq;
+                b.slow_seq.emplace_back(n, v);
+            }
+        }
+    }
+    if (row_start != len || newlines != n) return false;
+    std::uint64_t first_seq = 0;
+    if (n != 0) first_seq = seqw[0] == kSlowSeq ? b.slow_seq.front().second : digits8(reinterpret_cast<const char*>(&seqw[0]), 8);
+    for (const auto& [row, v] : b.slow_seq)
+        if (v != first_seq + row) return false;
+    if (!rows_to_columns(b, n, kinds, first_seq)) return false;
+    r.rows = n;
+    r.first_seq = first_seq;
+    r.last_seq = n == 0 ? 0 : first_seq + n - 1u;
+    return true;
+}
 // The layouts parse_block_avx2 takes: seq first (or no seq) then the counts in any order.
 bool avx2_layout(const std::vector<signed char>& kinds) {
     const std::size_t from = (kinds.size() == 5) ? 1u : 0u;
@@ -301,7 +536,7 @@ bool avx2_layout(const std::vector<signed char>& kinds) {
     return true;
 }
 bool parse_block_avx2(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
-    return kinds.size() == 5 ? parse_block_avx2_n<true>(p, end, kinds, b, r) : parse_block_avx2_n<false>(p, end, kinds, b, r);
+    return kinds.size() == 5 ? parse_block_avx2_rows(p, end, kinds, b, r) : parse_block_avx2_n<false>(p, end, kinds, b, r);
 }
 #endif  // x86
 
@@ -356,7 +591,8 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
     threads = static_cast<unsigned>(std::min<std::size_t>(threads, nblocks));
     const stepblock::Isa isa = opt.allow_simd ? stepblock::best_isa() : stepblock::Isa::kScalar;
 #if defined(DR_REPLAY_FAST_X86)
-    const bool simd_parse = isa == stepblock::Isa::kAvx2 && __builtin_cpu_supports("bmi") && __builtin_cpu_supports("popcnt") &&
+    const bool simd_parse = isa == stepblock::Isa::kAvx2 && __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") &&
+                            __builtin_cpu_supports("popcnt") &&
                             avx2_layout(kinds);
 #endif
 
