@@ -486,7 +486,8 @@ DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::ve
             const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rp));
             const std::uint64_t sep32 = static_cast<std::uint32_t>(
                 _mm256_movemask_epi8(_mm256_or_si256(_mm256_cmpeq_epi8(w, comma32), _mm256_cmpeq_epi8(w, nl32))));
-            const unsigned seq_len = static_cast<unsigned>(_tzcnt_u64(sep32));  // the first field's length (1..; 64: none)
+            // the first field's length (1..; 32: none in the window, so that the shift below stays below 64)
+            const unsigned seq_len = static_cast<unsigned>(_tzcnt_u64(sep32 | (std::uint64_t{1} << 32)));
             const std::uint32_t clen = rlen - seq_len;  // the count part's '\n' offset from its ',' (a row over 31
                                                         // bytes with seq_len <= 8 has clen > 15)
             // the count part's separators up to its '\n' (bzhi: none past it), without its ','
@@ -496,7 +497,7 @@ DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::ve
             if (lay != CountPartTable::kNoRow) {
                 std::uint64_t sw;
                 std::memcpy(&sw, rp, 8);
-                seqw[n] = sw << (8u * (8u - seq_len));  // the digits end the word (checked by check_rows)
+                seqw[n] = sw << (8u * (8u - seq_len));  // the digits end the word (checked by rows_to_columns)
                 const __m128i cp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rp + seq_len));
                 const __m128i x = _mm_shuffle_epi8(cp, _mm_load_si128(reinterpret_cast<const __m128i*>(tab.shuffle[lay])));
                 // a slot with a '-' is negative; '-' and the zero bytes become 0 in the saturating subtraction
