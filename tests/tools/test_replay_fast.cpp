@@ -192,6 +192,8 @@ TEST_F(ReplayFast, AnythingOutsideTheSubsetFallsBack) {
         {"not_a_number", with_field(4, "x")},
         {"seq_leading_zero", with_field(0, "0" + split(line, ',')[0])},
         {"seq_negative", with_field(0, "-1")},
+        {"seq_of_19_digits", with_field(0, "1" + std::string(18, '0'))},
+        {"seq_of_40_digits", with_field(0, std::string(40, '1'))},  // no separator in a row's first 32 bytes
         {"extra_field", head + line + ",1\n" + after},
         {"missing_field", head + line.substr(0, line.rfind(',')) + "\n" + after},
         {"trailing_comma", head + line + ",\n" + after},
