@@ -5,6 +5,8 @@
 #include "step_block.hpp"
 
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 
 #include "dr_tables.h"
 
@@ -19,43 +21,45 @@ namespace {
 
 std::uint64_t to_u64(dr_u64_t v) { return (static_cast<std::uint64_t>(v.hi) << 32) | v.lo; }
 
-// One sample through the core from the heading `heading48` and the position 0: its displacement (Q16 counts, exact
-// for a step that starts at 0) and status.
-dr_step_status_t step_one(const dr_config_t& cfg, const Rows& r, std::size_t i, std::uint64_t heading48, std::int64_t& dx,
-                          std::int64_t& dy) {
+// One sample through the core from the heading `heading48` (modulo 2^48) and the position 0: its displacement (Q16
+// counts, exact for a step that starts at 0).
+void step_one(const dr_config_t& cfg, const Rows& r, std::size_t i, std::uint64_t heading48, std::int64_t& dx, std::int64_t& dy) {
     dr_pose_t p;
     dr_pose_reset(&p);
     p.heading_bam32 = static_cast<std::uint32_t>(heading48 >> 16);
     p.heading_frac_q16 = static_cast<std::uint16_t>(heading48 & 0xFFFFu);
     const dr_mouse_counts_t l{r.left_dx[i], r.left_dy[i]};
     const dr_mouse_counts_t rr{r.right_dx[i], r.right_dy[i]};
-    const dr_step_status_t st = dr_step(&cfg, &p, &l, &rr, nullptr);
+    (void)dr_step(&cfg, &p, &l, &rr, nullptr);
     dx = static_cast<std::int64_t>(p.x.counts) * 65536 + p.x.frac_q16;
     dy = static_cast<std::int64_t>(p.y.counts) * 65536 + p.y.frac_q16;
-    return st;
 }
 
 std::uint64_t abs64(std::int64_t v) { return v < 0 ? 0u - static_cast<std::uint64_t>(v) : static_cast<std::uint64_t>(v); }
 
-// The scalar first pass of sample i (any readings): dr_eq6_dtheta_bam48, as dr_step applies it.
-void heading_one(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::size_t i, Headings& h) {
+// Sample i's heading change (2^-48 turn, modulo 2^48) by dr_eq6_dtheta_bam48, as dr_step applies it; counts its
+// saturation and residual into h.
+std::uint64_t dtheta_one(const dr_config_t& cfg, const Rows& r, std::size_t i, Headings& h) {
     const std::int32_t dx = static_cast<std::int32_t>(r.right_dx[i]) - r.left_dx[i];
     const std::int32_t dy = static_cast<std::int32_t>(r.right_dy[i]) - r.left_dy[i];
     std::uint8_t sat = 0;
     const std::uint64_t d = to_u64(dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat)) & kMask48;
-    s.dtheta48[i] = d;
-    s.dtheta32[i] = 0;
-    s.fast[i] = 0;
-    h.sum48 = (h.sum48 + d) & kMask48;
     if (sat != 0) ++h.saturated;
     const std::int32_t ad = std::abs(dx);
     if (ad > h.max_abs_residual) h.max_abs_residual = ad;
+    return d;
 }
 
-Headings heading_changes_scalar(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::size_t from) {
-    Headings h;
-    for (std::size_t i = from; i < r.n; ++i) heading_one(cfg, r, s, i, h);
-    return h;
+// Samples from..n-1 scalar: prefix48 is the heading change from the block's start to sample `from`.
+void heading_changes_scalar(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::size_t from, std::uint64_t prefix48,
+                            Headings& h) {
+    for (std::size_t i = from; i < r.n; ++i) {
+        s.dtheta48[i] = prefix48;
+        s.dtheta32[i] = 0;
+        s.fast[i] = 0;
+        prefix48 = (prefix48 + dtheta_one(cfg, r, i, h)) & kMask48;
+    }
+    h.sum48 = prefix48;
 }
 
 void add_displacement(Displacements& d, std::int64_t dx, std::int64_t dy) {
@@ -63,6 +67,30 @@ void add_displacement(Displacements& d, std::int64_t dx, std::int64_t dy) {
     d.dy_q16 += dy;
     d.abs_dx_q16 += abs64(dx);
     d.abs_dy_q16 += abs64(dy);
+}
+
+bool same_config(const dr_config_t& a, const dr_config_t& b) {
+    return a.baseline_counts == b.baseline_counts && a.rot_mant == b.rot_mant && a.rot_shift == b.rot_shift &&
+           a.rot48[0] == b.rot48[0] && a.rot48[1] == b.rot48[1] && a.rot48[2] == b.rot48[2];
+}
+
+void build_dtheta_table(DthetaTable& t, const dr_config_t& cfg) {
+    constexpr std::uint32_t kFastMax = 0x08000000u;  // dr_step's |dtheta_bam32| bound (pi/16)
+    int box = 127;
+    for (int b = 0; b <= DthetaTable::kMaxB; ++b) {
+        for (int dy = -128; dy <= 127; ++dy) {
+            std::uint8_t sat = 0, sat32 = 0;
+            const std::uint64_t v = to_u64(dr_eq6_dtheta_bam48(&cfg, b, dy, &sat)) & kMask48;
+            const std::int32_t d32 = dr_eq6_dtheta_bam32(&cfg, b, dy, &sat32);
+            const std::uint64_t round_up = static_cast<std::uint32_t>(d32) - static_cast<std::uint32_t>(v >> 16);
+            t.e[static_cast<unsigned>(b) * 256u + (static_cast<unsigned>(dy) & 0xFFu)] = v | (round_up << 48);
+            const std::uint32_t mag = d32 < 0 ? 0u - static_cast<std::uint32_t>(d32) : static_cast<std::uint32_t>(d32);
+            const int ady = dy < 0 ? -dy : dy;
+            if ((sat != 0 || mag >= kFastMax) && ady <= box) box = ady - 1;
+        }
+    }
+    t.box_dy = box;
+    t.cfg = cfg;
 }
 
 #if defined(DR_STEP_BLOCK_X86)
@@ -211,159 +239,232 @@ DR_AVX2 inline Dtheta8 dtheta8(const dr_config_t& cfg, const Rows& r, std::size_
     return o;
 }
 
+// The block's running heading change (all four 64-bit lanes equal) advanced over one group of 8 samples: stores
+// each sample's start (the prefix before it, modulo 2^48) and dtheta_bam32. v_lo, v_hi: samples 0-3 and 4-7.
+DR_AVX2 inline void store_group(const Scratch& s, std::size_t i, __m256i v_lo, __m256i v_hi, __m256i d32, __m256i& run) {
+    __m256i a = _mm256_add_epi64(v_lo, _mm256_slli_si256(v_lo, 8));
+    a = _mm256_add_epi64(a, _mm256_shuffle_epi32(_mm256_permute2x128_si256(a, a, 0x08), 0xEE));
+    __m256i b = _mm256_add_epi64(v_hi, _mm256_slli_si256(v_hi, 8));
+    b = _mm256_add_epi64(b, _mm256_shuffle_epi32(_mm256_permute2x128_si256(b, b, 0x08), 0xEE));
+    a = _mm256_add_epi64(a, run);
+    b = _mm256_add_epi64(b, _mm256_permute4x64_epi64(a, 0xFF));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta48 + i), _mm256_sub_epi64(a, v_lo));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta48 + i + 4), _mm256_sub_epi64(b, v_hi));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta32 + i), d32);
+    run = _mm256_permute4x64_epi64(b, 0xFF);
+}
+
+// The low 32 bits of 4 + 4 64-bit lanes as 8 lanes, in order.
+DR_AVX2 inline __m256i low32(__m256i lo, __m256i hi) {
+    return _mm256_permute4x64_epi64(_mm256_castps_si256(_mm256_shuffle_ps(_mm256_castsi256_ps(lo), _mm256_castsi256_ps(hi), 0x88)), 0xD8);
+}
+
+// Samples i..i+7 by dtheta8 (any readings): the lanes outside the fast path through the core.
+DR_AVX2 void heading_group(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::size_t i, Headings& h, __m256i& max_res,
+                           __m256i& run) {
+    const Dtheta8 d = dtheta8(cfg, r, i);
+    max_res = _mm256_max_epi32(max_res, _mm256_abs_epi32(d.dxd));
+    // 48-bit |dtheta| = hi * 2^16 + lo16, negated for y_r < y_l, modulo 2^48
+    const __m256i mask48 = _mm256_set1_epi64x(static_cast<long long>(kMask48));
+    const __m256i neg = _mm256_cmpgt_epi32(_mm256_setzero_si256(), d.dyd);
+    const __m256i m_lo = _mm256_add_epi64(_mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(d.hi)), 16),
+                                          _mm256_cvtepu32_epi64(_mm256_castsi256_si128(d.lo16)));
+    const __m256i m_hi = _mm256_add_epi64(_mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_extracti128_si256(d.hi, 1)), 16),
+                                          _mm256_cvtepu32_epi64(_mm256_extracti128_si256(d.lo16, 1)));
+    const __m256i neg_lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(neg));
+    const __m256i neg_hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(neg, 1));
+    __m256i v_lo = _mm256_and_si256(sel(neg_lo, _mm256_sub_epi64(_mm256_setzero_si256(), m_lo), m_lo), mask48);
+    __m256i v_hi = _mm256_and_si256(sel(neg_hi, _mm256_sub_epi64(_mm256_setzero_si256(), m_hi), m_hi), mask48);
+    const __m256i d32 = sel(neg, _mm256_sub_epi32(_mm256_setzero_si256(), d.dabs), d.dabs);
+    const unsigned fast = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(d.fast)));
+    for (unsigned l = 0; l < 8; ++l) s.fast[i + l] = static_cast<std::uint8_t>((fast >> l) & 1u);
+    if (fast != 0xFFu) {
+        // the lanes outside the fast path: the core's own function (which also says whether they saturate)
+        alignas(32) std::uint64_t v[8];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(v), v_lo);
+        _mm256_store_si256(reinterpret_cast<__m256i*>(v + 4), v_hi);
+        for (unsigned l = 0; l < 8; ++l) {
+            if (((fast >> l) & 1u) == 0) v[l] = dtheta_one(cfg, r, i + l, h);
+        }
+        v_lo = _mm256_load_si256(reinterpret_cast<const __m256i*>(v));
+        v_hi = _mm256_load_si256(reinterpret_cast<const __m256i*>(v + 4));
+    }
+    store_group(s, i, v_lo, v_hi, d32, run);
+}
+
+// Entries t[ix[0..3]] as 4 64-bit lanes.
+DR_AVX2 inline __m256i entries4(const std::uint64_t* t, const std::uint16_t* ix) {
+    const __m128i a = _mm_set_epi64x(static_cast<long long>(t[ix[1]]), static_cast<long long>(t[ix[0]]));
+    const __m128i b = _mm_set_epi64x(static_cast<long long>(t[ix[3]]), static_cast<long long>(t[ix[2]]));
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(a), b, 1);
+}
+
 DR_AVX2 Headings heading_changes_avx2(const dr_config_t& cfg, const Rows& r, const Scratch& s) {
+    const DthetaTable& t = dtheta_table(cfg);
     Headings h;
     const std::size_t n8 = r.n & ~std::size_t{7};
     __m256i max_res = _mm256_setzero_si256();
-    __m256i sum_lo = _mm256_setzero_si256(), sum_hi = _mm256_setzero_si256();
-    const __m256i mask48 = _mm256_set1_epi64x(static_cast<long long>(kMask48));
-    std::uint64_t fix = 0;
-    for (std::size_t i = 0; i < n8; i += 8) {
-        const Dtheta8 d = dtheta8(cfg, r, i);
-        max_res = _mm256_max_epi32(max_res, _mm256_abs_epi32(d.dxd));
-        // 48-bit |dtheta| = hi * 2^16 + lo16, negated for y_r < y_l, modulo 2^48
-        const __m256i neg = _mm256_cmpgt_epi32(_mm256_setzero_si256(), d.dyd);
-        const __m256i m_lo = _mm256_add_epi64(_mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(d.hi)), 16),
-                                              _mm256_cvtepu32_epi64(_mm256_castsi256_si128(d.lo16)));
-        const __m256i m_hi = _mm256_add_epi64(_mm256_slli_epi64(_mm256_cvtepu32_epi64(_mm256_extracti128_si256(d.hi, 1)), 16),
-                                              _mm256_cvtepu32_epi64(_mm256_extracti128_si256(d.lo16, 1)));
-        const __m256i neg_lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(neg));
-        const __m256i neg_hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(neg, 1));
-        const __m256i v_lo = _mm256_and_si256(sel(neg_lo, _mm256_sub_epi64(_mm256_setzero_si256(), m_lo), m_lo), mask48);
-        const __m256i v_hi = _mm256_and_si256(sel(neg_hi, _mm256_sub_epi64(_mm256_setzero_si256(), m_hi), m_hi), mask48);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta48 + i), v_lo);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta48 + i + 4), v_hi);
-        const __m256i d32 = sel(neg, _mm256_sub_epi32(_mm256_setzero_si256(), d.dabs), d.dabs);
-        _mm256_storeu_si256(reinterpret_cast<__m256i*>(s.dtheta32 + i), d32);
-        const unsigned fast = static_cast<unsigned>(_mm256_movemask_ps(_mm256_castsi256_ps(d.fast)));
-        for (unsigned l = 0; l < 8; ++l) s.fast[i + l] = static_cast<std::uint8_t>((fast >> l) & 1u);
-        sum_lo = _mm256_add_epi64(sum_lo, v_lo);
-        sum_hi = _mm256_add_epi64(sum_hi, v_hi);
-        if (fast != 0xFFu) {
-            // the lanes outside the fast path: the core's own function (which also says whether they saturate)
-            for (unsigned l = 0; l < 8; ++l) {
-                if ((fast >> l) & 1u) continue;
-                const std::uint64_t vec = s.dtheta48[i + l];
-                Headings one;
-                heading_one(cfg, r, s, i + l, one);
-                h.saturated += one.saturated;
-                fix += s.dtheta48[i + l] - vec;  // modulo 2^64, masked at the end
-            }
+    __m256i max_b = _mm256_setzero_si256();
+    __m256i run = _mm256_setzero_si256();
+    // the box (step_block.hpp, DthetaTable), by saturating 16-bit arithmetic: a lane whose readings wrap int16 in a
+    // sum or difference is outside it
+    const __m256i lim_s = _mm256_set1_epi16(255), lim_b = _mm256_set1_epi16(DthetaTable::kMaxB);
+    const __m256i lim_dy = _mm256_set1_epi16(static_cast<short>(t.box_dy < 0 ? 0 : t.box_dy));
+    const bool any_box = t.box_dy >= 0;
+    const std::uint64_t all_fast = 0x0101010101010101u;
+    std::size_t i = 0;
+    for (; i + 16 <= n8; i += 16) {
+        const __m256i xl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.left_dx + i));
+        const __m256i yl = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.left_dy + i));
+        const __m256i xr = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.right_dx + i));
+        const __m256i yr = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(r.right_dy + i));
+        const __m256i sabs = _mm256_adds_epu16(_mm256_abs_epi16(_mm256_adds_epi16(xl, xr)), _mm256_abs_epi16(_mm256_adds_epi16(yl, yr)));
+        const __m256i b = _mm256_abs_epi16(_mm256_subs_epi16(xr, xl));
+        const __m256i dy = _mm256_subs_epi16(yr, yl);
+        const __m256i out = _mm256_or_si256(_mm256_or_si256(_mm256_subs_epu16(sabs, lim_s), _mm256_subs_epu16(b, lim_b)),
+                                            _mm256_subs_epu16(_mm256_abs_epi16(dy), lim_dy));
+        if (!any_box || !_mm256_testz_si256(out, out)) {
+            heading_group(cfg, r, s, i, h, max_res, run);
+            heading_group(cfg, r, s, i + 8, h, max_res, run);
+            continue;
+        }
+        max_b = _mm256_max_epu16(max_b, b);
+        alignas(32) std::uint16_t ix[16];
+        _mm256_store_si256(reinterpret_cast<__m256i*>(ix),
+                           _mm256_or_si256(_mm256_slli_epi16(b, 8), _mm256_and_si256(dy, _mm256_set1_epi16(0xFF))));
+        for (std::size_t g = 0; g < 16; g += 8) {
+            const __m256i e_lo = entries4(t.e, ix + g);
+            const __m256i e_hi = entries4(t.e, ix + g + 4);
+            // dtheta_bam32 = bits 16..47 + the rounding bit 48
+            const __m256i d32 = low32(_mm256_add_epi64(_mm256_srli_epi64(e_lo, 16), _mm256_srli_epi64(e_lo, 48)),
+                                      _mm256_add_epi64(_mm256_srli_epi64(e_hi, 16), _mm256_srli_epi64(e_hi, 48)));
+            std::memcpy(s.fast + i + g, &all_fast, 8);
+            // bit 48 (and the carries above it) are outside the prefix's 48 bits
+            store_group(s, i + g, e_lo, e_hi, d32, run);
         }
     }
-    alignas(32) std::uint64_t acc[8];
+    for (; i < n8; i += 8) heading_group(cfg, r, s, i, h, max_res, run);
     alignas(32) std::int32_t mr[8];
-    _mm256_store_si256(reinterpret_cast<__m256i*>(acc), sum_lo);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(acc + 4), sum_hi);
+    alignas(32) std::uint16_t mb[16];
     _mm256_store_si256(reinterpret_cast<__m256i*>(mr), max_res);
-    std::uint64_t sum = fix;
+    _mm256_store_si256(reinterpret_cast<__m256i*>(mb), max_b);
     for (int l = 0; l < 8; ++l) {
-        sum += acc[l];
         if (mr[l] > h.max_abs_residual) h.max_abs_residual = mr[l];
     }
-    const Headings tail = heading_changes_scalar(cfg, r, s, n8);
-    h.sum48 = (sum + tail.sum48) & kMask48;
-    h.saturated += tail.saturated;
-    if (tail.max_abs_residual > h.max_abs_residual) h.max_abs_residual = tail.max_abs_residual;
+    for (int l = 0; l < 16; ++l) {
+        if (mb[l] > h.max_abs_residual) h.max_abs_residual = mb[l];
+    }
+    const std::uint64_t prefix = static_cast<std::uint64_t>(_mm256_extract_epi64(run, 0)) & kMask48;
+    heading_changes_scalar(cfg, r, s, n8, prefix, h);
     return h;
 }
 
-// dr_gain_q23 per lane
-DR_AVX2 inline __m256i gain_q23(__m256i t_q24, __m256i omk_q25) {
+// dr_gain_q23 per lane; oh = (1 - k) / 2 + 2^16, its rounding terms
+DR_AVX2 inline __m256i gain_q23(__m256i t_q24, __m256i omk_q25, __m256i oh) {
     const __m256i t_q16 = _mm256_min_epu32(_mm256_srli_epi32(t_q24, 8), k32(0xFFFFu));
-    const __m256i corr = _mm256_srli_epi32(
-        _mm256_and_si256(_mm256_srli_epi32(_mm256_add_epi32(_mm256_add_epi32(_mm256_mullo_epi32(t_q16, omk_q25), _mm256_srli_epi32(omk_q25, 1)),
-                                                            k32(0x10000u)),
-                                           16),
-                         k32(0xFFFFu)),
-        1);
+    // (t_q16 (1 - k) + oh) < 2^32: its >> 16 is 16-bit, then >> 1
+    const __m256i corr = _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(t_q16, omk_q25), oh), 17);
     return _mm256_srli_epi32(_mm256_add_epi32(_mm256_sub_epi32(t_q24, corr), k32(1u)), 1);
 }
 // dr_shr_round8 per lane (arithmetic)
 DR_AVX2 inline __m256i shr_round8(__m256i x) {
     return _mm256_srai_epi32(_mm256_add_epi32(_mm256_add_epi32(x, k32(0x7Fu)), _mm256_and_si256(_mm256_srli_epi32(x, 8), k32(1u))), 8);
 }
-DR_AVX2 inline void add_i32_as_i64(__m256i v, __m256i& sum, __m256i& abs_sum) {
-    const __m256i lo = _mm256_cvtepi32_epi64(_mm256_castsi256_si128(v));
-    const __m256i hi = _mm256_cvtepi32_epi64(_mm256_extracti128_si256(v, 1));
-    sum = _mm256_add_epi64(sum, _mm256_add_epi64(lo, hi));
-    const __m256i a = _mm256_abs_epi32(v);
-    abs_sum = _mm256_add_epi64(abs_sum, _mm256_add_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(a)),
-                                                         _mm256_cvtepu32_epi64(_mm256_extracti128_si256(a, 1))));
+DR_AVX2 inline void add_i32_as_i64(__m256i v, __m256i& sum) {
+    sum = _mm256_add_epi64(sum, _mm256_add_epi64(_mm256_cvtepi32_epi64(_mm256_castsi256_si128(v)), _mm256_cvtepi32_epi64(_mm256_extracti128_si256(v, 1))));
+}
+DR_AVX2 inline void add_u32_as_u64(__m256i v, __m256i& sum) {
+    sum = _mm256_add_epi64(sum, _mm256_add_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(v)), _mm256_cvtepu32_epi64(_mm256_extracti128_si256(v, 1))));
+}
+
+// Entries a and b of the sin/cos table as the two halves of a vector.
+DR_AVX2 inline __m256i two_rows(const SinCosTable& t, std::uint32_t a, std::uint32_t b) {
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(t.e[a]))),
+                                   _mm_load_si128(reinterpret_cast<const __m128i*>(t.e[b])), 1);
 }
 
 DR_AVX2 Displacements displacements_avx2(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::uint64_t heading48) {
+    const SinCosTable& sc = sin_cos_table();
     Displacements out;
     const std::size_t n8 = r.n & ~std::size_t{7};
     __m256i sdx = _mm256_setzero_si256(), sdy = _mm256_setzero_si256();
     __m256i adx = _mm256_setzero_si256(), ady = _mm256_setzero_si256();
-    const __m256i lo16 = k32(0xFFFFu);
-    std::uint64_t h = heading48;
-    alignas(32) std::uint32_t hb[8];
-    alignas(32) std::uint32_t hf[8];
-    for (std::size_t i = 0; i < n8; i += 8) {
-        unsigned fast = 0;
-        for (unsigned l = 0; l < 8; ++l) {
-            hb[l] = static_cast<std::uint32_t>(h >> 16);
-            hf[l] = static_cast<std::uint32_t>(h & 0xFFFFu);
-            fast |= static_cast<unsigned>(s.fast[i + l]) << l;
-            h = (h + s.dtheta48[i + l]) & kMask48;
-        }
-        if (fast != 0xFFu) {
-            for (unsigned l = 0; l < 8; ++l) {
-                if ((fast >> l) & 1u) continue;
-                std::int64_t dx = 0, dy = 0;
-                step_one(cfg, r, i + l, (static_cast<std::uint64_t>(hb[l]) << 16) | hf[l], dx, dy);
-                add_displacement(out, dx, dy);
+    const __m256i lo16 = k32(0xFFFFu), half = k32(0x8000u), one = k32(1u);
+    // psi + 16 = bits 16..47 of (heading + 2^15 + 16 * 2^16) + dtheta / 2 (Eqs. 16-17 and dr_displacement_fast_q16's
+    // rounding): heading_bam32 + (heading_frac_q16 >= 2^15) + 16
+    const __m256i base = _mm256_set1_epi64x(static_cast<long long>(heading48 + 0x8000u + (std::uint64_t{16} << 16)));
+    const std::uint64_t all_fast = 0x0101010101010101u;
+    std::size_t i = 0;
+    while (i < n8) {
+        // 32-bit sums: |displacement| < 2^23 (Q16) on the fast path, so 128 groups of 8 fit
+        const std::size_t chunk_end = (n8 - i > 1024) ? i + 1024 : n8;
+        __m256i cdx = _mm256_setzero_si256(), cdy = _mm256_setzero_si256();
+        __m256i cax = _mm256_setzero_si256(), cay = _mm256_setzero_si256();
+        for (; i < chunk_end; i += 8) {
+            std::uint64_t fb;
+            std::memcpy(&fb, s.fast + i, 8);
+            __m256i lanes = _mm256_set1_epi32(-1);
+            if (fb != all_fast) {
+                for (unsigned l = 0; l < 8; ++l) {
+                    if (s.fast[i + l] != 0) continue;
+                    std::int64_t dx = 0, dy = 0;
+                    step_one(cfg, r, i + l, heading48 + s.dtheta48[i + l], dx, dy);
+                    add_displacement(out, dx, dy);
+                }
+                if (fb == 0) continue;
+                lanes = _mm256_sub_epi32(_mm256_setzero_si256(), _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(s.fast + i))));
             }
-            if (fast == 0) continue;
+            const __m256i p_lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.dtheta48 + i));
+            const __m256i p_hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.dtheta48 + i + 4));
+            const __m256i d32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.dtheta32 + i));
+            const __m256i v = _mm256_add_epi32(low32(_mm256_srli_epi64(_mm256_add_epi64(p_lo, base), 16), _mm256_srli_epi64(_mm256_add_epi64(p_hi, base), 16)),
+                                               _mm256_srai_epi32(d32, 1));
+            __m256i sx = _mm256_add_epi32(load8(r.left_dx + i), load8(r.right_dx + i));
+            __m256i sy = _mm256_add_epi32(load8(r.left_dy + i), load8(r.right_dy + i));
+            // dr_displacement_fast_q16: index (bits 29..21 of v) and fraction (bits 20..5)
+            const __m256i f = _mm256_and_si256(_mm256_srli_epi32(v, 5), lo16);
+            alignas(32) std::uint32_t ti[8];
+            _mm256_store_si256(reinterpret_cast<__m256i*>(ti), _mm256_and_si256(_mm256_srli_epi32(v, 21), k32(0x1FFu)));
+            {
+                // quadrant (bits 31..30): (x, y) -> (y, x) for bit 30, then x negated for bit 30 != bit 31, y for bit 31
+                const __m256i v1 = _mm256_slli_epi32(v, 1);
+                const __m256 swap = _mm256_castsi256_ps(v1);
+                const __m256i tx = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(sx), _mm256_castsi256_ps(sy), swap));
+                const __m256i ty = _mm256_castps_si256(_mm256_blendv_ps(_mm256_castsi256_ps(sy), _mm256_castsi256_ps(sx), swap));
+                sx = _mm256_sign_epi32(tx, _mm256_or_si256(_mm256_xor_si256(v, v1), one));
+                sy = _mm256_sign_epi32(ty, _mm256_or_si256(v, one));
+            }
+            // sin and cos nodes of the 8 intervals: one 16-byte entry per lane, transposed
+            const __m256i y0 = two_rows(sc, ti[0], ti[4]), y1 = two_rows(sc, ti[1], ti[5]);
+            const __m256i y2 = two_rows(sc, ti[2], ti[6]), y3 = two_rows(sc, ti[3], ti[7]);
+            const __m256i t0 = _mm256_unpacklo_epi32(y0, y1), t1 = _mm256_unpacklo_epi32(y2, y3);
+            const __m256i t2 = _mm256_unpackhi_epi32(y0, y1), t3 = _mm256_unpackhi_epi32(y2, y3);
+            const __m256i s0 = _mm256_unpacklo_epi64(t0, t1), ds = _mm256_unpackhi_epi64(t0, t1);
+            const __m256i c1 = _mm256_unpacklo_epi64(t2, t3), dc = _mm256_unpackhi_epi64(t2, t3);
+            const __m256i s_q24 = _mm256_add_epi32(s0, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(ds, f), half), 16));
+            const __m256i c_q24 = _mm256_sub_epi32(c1, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(dc, f), half), 16));
+            // dr_chord_deficit_q25 (q2h * C2 / 2^16 is 0 below DR_OMK_C4_FROM, and the product 0 for q2h = 0: no branch)
+            const __m256i q = _mm256_srli_epi32(_mm256_abs_epi32(d32), 11);  // |dtheta| < 2^27: 16 bits
+            const __m256i q2h = _mm256_srli_epi32(_mm256_mullo_epi32(q, q), 16);
+            const __m256i c = _mm256_sub_epi32(k32(53901u), _mm256_srli_epi32(_mm256_mullo_epi32(q2h, k32(26u)), 16));
+            const __m256i omk = _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(q2h, c), half), 16);
+            const __m256i oh = _mm256_add_epi32(_mm256_srli_epi32(omk, 1), k32(0x10000u));
+            const __m256i ks = gain_q23(s_q24, omk, oh);
+            const __m256i kc = gain_q23(c_q24, omk, oh);
+            // dx = kc Sx - ks Sy, dy = ks Sx + kc Sy modulo 2^32: the core's three products give the same bits
+            const __m256i ax = _mm256_sub_epi32(_mm256_mullo_epi32(kc, sx), _mm256_mullo_epi32(ks, sy));
+            const __m256i ay = _mm256_add_epi32(_mm256_mullo_epi32(ks, sx), _mm256_mullo_epi32(kc, sy));
+            const __m256i dx = _mm256_and_si256(shr_round8(ax), lanes);
+            const __m256i dy = _mm256_and_si256(shr_round8(ay), lanes);
+            cdx = _mm256_add_epi32(cdx, dx);
+            cdy = _mm256_add_epi32(cdy, dy);
+            cax = _mm256_add_epi32(cax, _mm256_abs_epi32(dx));
+            cay = _mm256_add_epi32(cay, _mm256_abs_epi32(dy));
         }
-        const __m256i lanes = _mm256_sub_epi32(_mm256_setzero_si256(),
-                                               _mm256_and_si256(_mm256_srlv_epi32(k32(fast), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)), k32(1u)));
-        const __m256i d32 = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(s.dtheta32 + i));
-        const __m256i dabs = _mm256_abs_epi32(d32);
-        const __m256i hbv = _mm256_load_si256(reinterpret_cast<const __m256i*>(hb));
-        const __m256i hfv = _mm256_load_si256(reinterpret_cast<const __m256i*>(hf));
-        // psi = theta + dtheta / 2 (Eqs. 16-17)
-        const __m256i psi = _mm256_add_epi32(_mm256_add_epi32(hbv, _mm256_srai_epi32(d32, 1)), _mm256_srli_epi32(hfv, 15));
-        __m256i sx = _mm256_add_epi32(load8(r.left_dx + i), load8(r.right_dx + i));
-        __m256i sy = _mm256_add_epi32(load8(r.left_dy + i), load8(r.right_dy + i));
-        // dr_displacement_fast_q16
-        const __m256i v = _mm256_add_epi32(psi, k32(16u));
-        const __m256i v2 = _mm256_slli_epi32(v, 2);
-        const __m256i ti = _mm256_and_si256(_mm256_srli_epi32(v2, 23), k32(0x1FFu));
-        const __m256i f = _mm256_and_si256(_mm256_srli_epi32(v2, 7), lo16);
-        {
-            const __m256i q1 = _mm256_cmpeq_epi32(_mm256_and_si256(v, k32(0x40000000u)), k32(0x40000000u));
-            const __m256i tx = sel(q1, _mm256_sub_epi32(_mm256_setzero_si256(), sy), sx);
-            sy = sel(q1, sx, sy);
-            sx = tx;
-            const __m256i q2 = _mm256_srai_epi32(v, 31);
-            sx = _mm256_sub_epi32(_mm256_xor_si256(sx, q2), q2);
-            sy = _mm256_sub_epi32(_mm256_xor_si256(sy, q2), q2);
-        }
-        const __m256i s0 = gather(dr_sin_q24, ti);
-        const __m256i s1 = gather(dr_sin_q24 + 1, ti);
-        const __m256i ci = _mm256_sub_epi32(k32(511u), ti);
-        const __m256i c0 = gather(dr_sin_q24, ci);
-        const __m256i c1 = gather(dr_sin_q24 + 1, ci);
-        const __m256i half = k32(0x8000u);
-        const __m256i s_q24 = _mm256_add_epi32(s0, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(_mm256_sub_epi32(s1, s0), lo16), f), half), 16));
-        const __m256i c_q24 = _mm256_sub_epi32(c1, _mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(_mm256_and_si256(_mm256_sub_epi32(c1, c0), lo16), f), half), 16));
-        // dr_chord_deficit_q25 (q2h * C2 / 2^16 is 0 below DR_OMK_C4_FROM, and the product 0 for q2h = 0: no branch)
-        const __m256i q = _mm256_and_si256(_mm256_srli_epi32(dabs, 11), lo16);
-        const __m256i q2h = _mm256_srli_epi32(_mm256_mullo_epi32(q, q), 16);
-        const __m256i c = _mm256_sub_epi32(k32(53901u), _mm256_srli_epi32(_mm256_mullo_epi32(q2h, k32(26u)), 16));
-        const __m256i omk = _mm256_and_si256(_mm256_srli_epi32(_mm256_add_epi32(_mm256_mullo_epi32(q2h, c), half), 16), lo16);
-        const __m256i ks = gain_q23(s_q24, omk);
-        const __m256i kc = gain_q23(c_q24, omk);
-        const __m256i k1 = _mm256_mullo_epi32(_mm256_add_epi32(kc, ks), sx);
-        const __m256i ax = _mm256_sub_epi32(k1, _mm256_mullo_epi32(ks, _mm256_add_epi32(sx, sy)));
-        const __m256i ay = _mm256_add_epi32(k1, _mm256_mullo_epi32(kc, _mm256_sub_epi32(sy, sx)));
-        const __m256i dx = _mm256_and_si256(shr_round8(ax), lanes);
-        const __m256i dy = _mm256_and_si256(shr_round8(ay), lanes);
-        add_i32_as_i64(dx, sdx, adx);
-        add_i32_as_i64(dy, sdy, ady);
+        add_i32_as_i64(cdx, sdx);
+        add_i32_as_i64(cdy, sdy);
+        add_u32_as_u64(cax, adx);
+        add_u32_as_u64(cay, ady);
     }
     alignas(32) std::int64_t a[4][4];
     _mm256_store_si256(reinterpret_cast<__m256i*>(a[0]), sdx);
@@ -376,11 +477,10 @@ DR_AVX2 Displacements displacements_avx2(const dr_config_t& cfg, const Rows& r, 
         out.abs_dx_q16 += static_cast<std::uint64_t>(a[2][l]);
         out.abs_dy_q16 += static_cast<std::uint64_t>(a[3][l]);
     }
-    for (std::size_t i = n8; i < r.n; ++i) {
+    for (; i < r.n; ++i) {
         std::int64_t dx = 0, dy = 0;
-        step_one(cfg, r, i, h, dx, dy);
+        step_one(cfg, r, i, heading48 + s.dtheta48[i], dx, dy);
         add_displacement(out, dx, dy);
-        h = (h + s.dtheta48[i]) & kMask48;
     }
     return out;
 }
@@ -388,6 +488,27 @@ DR_AVX2 Displacements displacements_avx2(const dr_config_t& cfg, const Rows& r, 
 #endif  // DR_STEP_BLOCK_X86
 
 }  // namespace
+
+const DthetaTable& dtheta_table(const dr_config_t& cfg) {
+    thread_local std::unique_ptr<DthetaTable> t;
+    if (!t) t = std::make_unique<DthetaTable>();
+    if (t->box_dy < 0 || !same_config(t->cfg, cfg)) build_dtheta_table(*t, cfg);
+    return *t;
+}
+
+const SinCosTable& sin_cos_table() {
+    static const SinCosTable t = [] {
+        SinCosTable x{};
+        for (unsigned i = 0; i < 512; ++i) {
+            x.e[i][0] = dr_sin_q24[i];
+            x.e[i][1] = static_cast<std::uint16_t>(dr_sin_q24[i + 1] - dr_sin_q24[i]);
+            x.e[i][2] = dr_sin_q24[512 - i];
+            x.e[i][3] = static_cast<std::uint16_t>(dr_sin_q24[512 - i] - dr_sin_q24[511 - i]);
+        }
+        return x;
+    }();
+    return t;
+}
 
 Isa best_isa() {
 #if defined(DR_STEP_BLOCK_X86)
@@ -402,7 +523,9 @@ Headings heading_changes(const dr_config_t& cfg, const Rows& rows, const Scratch
 #else
     (void)isa;
 #endif
-    return heading_changes_scalar(cfg, rows, s, 0);
+    Headings h;
+    heading_changes_scalar(cfg, rows, s, 0, 0, h);
+    return h;
 }
 
 Displacements displacements(const dr_config_t& cfg, const Rows& rows, const Scratch& s, std::uint64_t heading48, Isa isa) {
@@ -412,12 +535,10 @@ Displacements displacements(const dr_config_t& cfg, const Rows& rows, const Scra
     (void)isa;
 #endif
     Displacements d;
-    std::uint64_t h = heading48;
     for (std::size_t i = 0; i < rows.n; ++i) {
         std::int64_t dx = 0, dy = 0;
-        step_one(cfg, rows, i, h, dx, dy);
+        step_one(cfg, rows, i, heading48 + s.dtheta48[i], dx, dy);
         add_displacement(d, dx, dy);
-        h = (h + s.dtheta48[i]) & kMask48;
     }
     return d;
 }

@@ -32,9 +32,10 @@ struct Rows {
 
 // Per-sample results of the first pass that the second one reads (n entries each).
 struct Scratch {
-    std::uint64_t* dtheta48;  // the heading change, 2^-48 turn, two's complement modulo 2^48
-    std::int32_t* dtheta32;   // dr_step's dtheta_bam32 for a fast-path sample; fast == 0 marks the others
-    std::uint8_t* fast;       // 1: the sample takes dr_step's fast path
+    std::uint64_t* dtheta48;  // the heading change from the block's start to sample i's start (the sum of samples
+                              // 0..i-1's), 2^-48 turn, modulo 2^48 (bits 48..63: not part of it)
+    std::int32_t* dtheta32;   // dr_step's dtheta_bam32 for a fast-path sample (fast == 1), else not used
+    std::uint8_t* fast;       // 1: the sample takes dr_step's fast path in the AVX2 second pass
 };
 
 struct Headings {
@@ -52,5 +53,26 @@ struct Displacements {
 // same as dr_step's position update) as long as no partial sum leaves the int32 count range: the caller checks
 // |position at the block start| + abs_* against it.
 Displacements displacements(const dr_config_t& cfg, const Rows& rows, const Scratch& s, std::uint64_t heading48, Isa isa);
+
+// The AVX2 first pass's heading changes for one configuration, from the core's own functions: entry b * 256 +
+// (dy & 0xFF), for b = |x_r - x_l| <= kMaxB and dy = y_r - y_l in -128..127, holds dr_eq6_dtheta_bam48(cfg, b, dy)
+// modulo 2^48 in bits 0..47 and, in bit 48, dr_eq6_dtheta_bam32(cfg, b, dy) - (bits 16..47) (its rounding: 0 or 1).
+// box_dy: every entry with |dy| <= box_dy (0..127) has |dtheta_bam32| < pi/16 and no saturation (dr_step's fast-path
+// bound), so readings with b <= kMaxB, |dy| <= box_dy and |S_x| + |S_y| <= 255 take the fast path.
+struct DthetaTable {
+    static constexpr int kMaxB = 7;
+    static constexpr std::size_t kEntries = (kMaxB + 1) * 256;
+    std::uint64_t e[kEntries];
+    int box_dy = -1;
+    dr_config_t cfg{};
+};
+const DthetaTable& dtheta_table(const dr_config_t& cfg);  // built on first use per configuration and thread
+
+// dr_step's fast-path sin and cos nodes per quadrant-local interval i (0..511), from dr_sin_q24: sin[i],
+// (uint16) (sin[i + 1] - sin[i]), sin[512 - i], (uint16) (sin[512 - i] - sin[511 - i]) (Q24).
+struct SinCosTable {
+    alignas(16) std::uint32_t e[512][4];
+};
+const SinCosTable& sin_cos_table();
 
 }  // namespace drtool::stepblock
