@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "dead_reckoning.h"
+#include "dr_tables.h"
 #include "step_block.hpp"
 
 namespace {
@@ -28,14 +29,17 @@ struct Block {
     }
 };
 
-// The kinds of readings: each puts many samples at or just beyond one of dr_step's fast-path bounds.
-enum class Kind { kCurvy, kReadingBound, kSumBound, kStraightTurn, kAnyInt16, kMixed };
+// The kinds of readings: each puts many samples at or just beyond one of dr_step's fast-path bounds. kOutliers:
+// curvy samples with one in 40 of another kind (the table path next to the others); kWrap: readings whose 16-bit
+// sums and differences wrap to small values (-32768 + -32768 = 0).
+enum class Kind { kCurvy, kReadingBound, kSumBound, kStraightTurn, kAnyInt16, kMixed, kOutliers, kWrap };
 
 void fill(Block& b, std::size_t n, Kind kind, std::uint16_t d, std::mt19937_64& rng) {
     auto u = [&rng](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
     for (std::size_t i = 0; i < n; ++i) {
         Kind k = kind;
         if (k == Kind::kMixed) k = static_cast<Kind>(u(0, 4));
+        if (k == Kind::kOutliers) k = (u(0, 39) == 0) ? static_cast<Kind>(u(1, 4)) : (u(0, 15) == 0 ? Kind::kWrap : Kind::kCurvy);
         switch (k) {
         case Kind::kCurvy: {
             const int fx = u(-3, 3), fy = u(-60, 60), t = u(-8, 8);
@@ -58,6 +62,16 @@ void fill(Block& b, std::size_t n, Kind kind, std::uint16_t d, std::mt19937_64& 
             const int a = u(-255, 256), c = u(-255, 256);
             (void)d;
             b.push(x, a, x, c);
+            break;
+        }
+        case Kind::kWrap: {  // x_l = x_r (or y) with x_l + x_r = 0 or +-2 modulo 2^16, the other axis small
+            const int big[] = {-32768, -32767, 32767};
+            const int w = big[u(0, 2)], s0 = u(-20, 20), s1 = u(-20, 20);
+            if (u(0, 1) != 0) {
+                b.push(w, s0, w, s1);
+            } else {
+                b.push(s0, w, s1, w);
+            }
             break;
         }
         default:
@@ -139,8 +153,9 @@ void check_kind(Kind kind, std::size_t total_rows, std::uint64_t seed) {
         ++blocks;
     }
     // the AVX2 passes must take most in-range samples themselves (not hand them all to the core)
-    if (isas.size() > 1 && kind == Kind::kCurvy) {
-        EXPECT_GT(fast_rows, done * 3 / 4);  // (small D turns too fast for it; the n % 8 last go to dr_step)
+    if (isas.size() > 1 && (kind == Kind::kCurvy || kind == Kind::kOutliers)) {
+        // (small D turns too fast for it; the n % 8 last go to dr_step; an outlier's group of 8 too, in part)
+        EXPECT_GT(fast_rows, kind == Kind::kCurvy ? done * 3 / 4 : done * 2 / 3);
     }
 }
 
@@ -150,5 +165,56 @@ TEST(StepBlock, SumsAtTheFastPathBoundMatchDrStep) { check_kind(Kind::kSumBound,
 TEST(StepBlock, StraightTurnsAroundPiOver16MatchDrStep) { check_kind(Kind::kStraightTurn, 1'000'000, 4); }
 TEST(StepBlock, AnyInt16ReadingsMatchDrStep) { check_kind(Kind::kAnyInt16, 500'000, 5); }
 TEST(StepBlock, MixedSamplesMatchDrStep) { check_kind(Kind::kMixed, 1'000'000, 6); }
+TEST(StepBlock, CurvySamplesWithOutliersMatchDrStep) { check_kind(Kind::kOutliers, 1'500'000, 7); }
+TEST(StepBlock, WrappingInt16ReadingsMatchDrStep) { check_kind(Kind::kWrap, 300'000, 8); }
+
+// The heading-change table, entry by entry: dr_eq6_dtheta_bam48 and dr_eq6_dtheta_bam32's rounding for x_r - x_l =
+// +-b and y_r - y_l = dy; box_dy the largest bound within dr_step's fast path. Configurations alternate, so each
+// lookup after the first rebuilds the table.
+TEST(StepBlock, DthetaTableIsTheCoresHeadingChange) {
+    std::mt19937_64 rng(9);
+    std::vector<std::uint16_t> baselines = {16, 17, 40, 100, 400, 1600, 2600, 10000, 65535, 1600, 16};
+    for (int k = 0; k < 20; ++k) baselines.push_back(static_cast<std::uint16_t>(16 + rng() % 65520));
+    for (const std::uint16_t d : baselines) {
+        dr_config_t cfg{};
+        ASSERT_EQ(dr_config_init(&cfg, d), DR_CONFIG_OK);
+        const sb::DthetaTable& t = sb::dtheta_table(cfg);
+        ASSERT_GE(t.box_dy, 0) << "D=" << d;
+        ASSERT_LE(t.box_dy, 127) << "D=" << d;
+        bool box_is_largest = t.box_dy == 127;
+        for (int b = 0; b <= sb::DthetaTable::kMaxB; ++b) {
+            for (int dy = -128; dy <= 127; ++dy) {
+                const std::uint64_t e = t.e[static_cast<unsigned>(b) * 256u + (static_cast<unsigned>(dy) & 0xFFu)];
+                for (const int dx : {b, -b}) {
+                    std::uint8_t sat = 0, sat32 = 0;
+                    const dr_u64_t v = dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
+                    const std::uint64_t v48 = ((static_cast<std::uint64_t>(v.hi) << 32) | v.lo) & sb::kMask48;
+                    const std::int32_t d32 = dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat32);
+                    ASSERT_EQ(e & sb::kMask48, v48) << "D=" << d << " dx=" << dx << " dy=" << dy;
+                    ASSERT_EQ(static_cast<std::uint32_t>((e >> 16) + (e >> 48)), static_cast<std::uint32_t>(d32)) << "D=" << d << " dx=" << dx << " dy=" << dy;
+                    ASSERT_LE(e >> 48, 1u);
+                    const bool fast = sat == 0 && std::abs(static_cast<std::int64_t>(d32)) < 0x08000000;
+                    if (std::abs(dy) <= t.box_dy) {
+                        ASSERT_TRUE(fast) << "D=" << d << " dx=" << dx << " dy=" << dy;
+                    } else if (std::abs(dy) == t.box_dy + 1 && !fast) {
+                        box_is_largest = true;
+                    }
+                }
+            }
+        }
+        EXPECT_TRUE(box_is_largest) << "D=" << d << " box_dy=" << t.box_dy;
+    }
+}
+
+// The sin/cos rows, entry by entry, from the core's table.
+TEST(StepBlock, SinCosTableIsTheCoresSineNodes) {
+    const sb::SinCosTable& t = sb::sin_cos_table();
+    for (unsigned i = 0; i < 512; ++i) {
+        EXPECT_EQ(t.e[i][0], dr_sin_q24[i]) << i;
+        EXPECT_EQ(t.e[i][1], static_cast<std::uint16_t>(dr_sin_q24[i + 1] - dr_sin_q24[i])) << i;
+        EXPECT_EQ(t.e[i][2], dr_sin_q24[512 - i]) << i;
+        EXPECT_EQ(t.e[i][3], static_cast<std::uint16_t>(dr_sin_q24[512 - i] - dr_sin_q24[511 - i])) << i;
+    }
+}
 
 }  // namespace
