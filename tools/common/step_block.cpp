@@ -377,10 +377,11 @@ DR_AVX2 inline void add_u32_as_u64(__m256i v, __m256i& sum) {
     sum = _mm256_add_epi64(sum, _mm256_add_epi64(_mm256_cvtepu32_epi64(_mm256_castsi256_si128(v)), _mm256_cvtepu32_epi64(_mm256_extracti128_si256(v, 1))));
 }
 
-// Entries a and b of the sin/cos table as the two halves of a vector.
+// The rows at byte offsets a and b of the sin/cos table as the two halves of a vector.
 DR_AVX2 inline __m256i two_rows(const SinCosTable& t, std::uint32_t a, std::uint32_t b) {
-    return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(t.e[a]))),
-                                   _mm_load_si128(reinterpret_cast<const __m128i*>(t.e[b])), 1);
+    const char* p = reinterpret_cast<const char*>(t.e);
+    return _mm256_inserti128_si256(_mm256_castsi128_si256(_mm_load_si128(reinterpret_cast<const __m128i*>(p + a))),
+                                   _mm_load_si128(reinterpret_cast<const __m128i*>(p + b)), 1);
 }
 
 DR_AVX2 Displacements displacements_avx2(const dr_config_t& cfg, const Rows& r, const Scratch& s, std::uint64_t heading48) {
@@ -423,8 +424,8 @@ DR_AVX2 Displacements displacements_avx2(const dr_config_t& cfg, const Rows& r, 
             __m256i sy = _mm256_add_epi32(load8(r.left_dy + i), load8(r.right_dy + i));
             // dr_displacement_fast_q16: index (bits 29..21 of v) and fraction (bits 20..5)
             const __m256i f = _mm256_and_si256(_mm256_srli_epi32(v, 5), lo16);
-            alignas(32) std::uint32_t ti[8];
-            _mm256_store_si256(reinterpret_cast<__m256i*>(ti), _mm256_and_si256(_mm256_srli_epi32(v, 21), k32(0x1FFu)));
+            alignas(32) std::uint32_t ti[8];  // byte offsets of the rows: index * 16
+            _mm256_store_si256(reinterpret_cast<__m256i*>(ti), _mm256_and_si256(_mm256_srli_epi32(v, 17), k32(0x1FF0u)));
             {
                 // quadrant (bits 31..30): (x, y) -> (y, x) for bit 30, then x negated for bit 30 != bit 31, y for bit 31
                 const __m256i v1 = _mm256_slli_epi32(v, 1);
