@@ -2,10 +2,11 @@
 // The core's step over a block of samples, split so that blocks can be stepped in parallel (docs/replay-fast.md):
 // a sample's heading change depends on its readings only, and its displacement on its readings and the heading
 // before it; the position update is an exact add while the int32 count range is not left. So a block is stepped in
-// two passes: heading_changes() (each sample's 48-bit heading change and their sum), then, once the heading at the
-// block's start is known, displacements() (their sum, Q16 counts). Each pass gives the same bits as dr_step() on
-// the same samples, with an AVX2 form of dr_step's fast path (8 samples per vector) where the CPU has AVX2 and a
-// scalar one (dr_eq6_dtheta_bam48, dr_step) everywhere else and for the samples outside the fast path.
+// two passes: heading_changes() (the 48-bit heading change from the block's start to each sample, and in all), then,
+// once the heading at the block's start is known, displacements() (their sum, Q16 counts; no sample waits for
+// another). Each pass gives the same bits as dr_step() on the same samples, with an AVX2 form of dr_step's fast path
+// (8 samples per vector; heading changes of small reading differences from a table of dr_eq6_dtheta_bam48) where the
+// CPU has AVX2 and a scalar one (dr_eq6_dtheta_bam48, dr_step) everywhere else and for the samples outside it.
 #pragma once
 
 #include <cstddef>
