@@ -411,6 +411,49 @@ bool parse_row_scalar(const char* s, const char* e, std::uint64_t& seq, std::int
     return true;
 }
 
+// What a chunk's checks carry to the next (bit 63 of the previous chunk's masks); a block starts as after a line end.
+struct ChunkCarry {
+    std::uint64_t sep = 1, minus = 0, lz = 0, nl = 1;
+};
+
+// The checks of parse_block_avx2_rows on the 64 bytes at q (only the bytes of `valid` are the block's), into bad (a
+// bit set: outside the subset), and the offsets (base + i) of its line ends appended at out.
+DR_AVX2 __attribute__((always_inline)) inline void scan_chunk(const char* q, std::uint64_t valid, std::uint32_t base, ChunkCarry& cc, std::uint64_t& bad, std::uint32_t*& out) {
+    const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
+    const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 32));
+    std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
+    const std::uint64_t sep = (byte_mask(lo, hi, ',') & valid) | nl;
+    const std::uint64_t minus = byte_mask(lo, hi, '-') & valid;
+    const std::uint64_t zero = byte_mask(lo, hi, '0') & valid;
+    const std::uint64_t digit = digit_mask(lo, hi) & valid;
+    const std::uint64_t after_sep = (sep << 1) | cc.sep;
+    const std::uint64_t after_minus = (minus << 1) | cc.minus;
+    const std::uint64_t lz = zero & after_sep;
+    bad |= (digit | sep | minus) ^ valid;     // any other character ('#', '\r', ' ', '+', ...)
+    bad |= sep & after_sep;                   // an empty field (or a blank line)
+    bad |= minus & ~after_sep;                // '-' other than first in its field
+    bad |= minus & ((nl << 1) | cc.nl);       // a sign on seq
+    bad |= after_minus & valid & ~digit;      // '-' without a digit after it
+    bad |= after_minus & zero;                // "-0..."
+    bad |= digit & ((lz << 1) | cc.lz);       // a leading zero
+    cc.sep = sep >> 63;
+    cc.minus = minus >> 63;
+    cc.lz = lz >> 63;
+    cc.nl = nl >> 63;
+    const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(nl));
+    for (std::size_t w = 0; w < cnt; w += 4) {  // 4 at a time, past cnt harmlessly (tzcnt of 0 is 64)
+        out[w] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+        nl = _blsr_u64(nl);
+        out[w + 1] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+        nl = _blsr_u64(nl);
+        out[w + 2] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+        nl = _blsr_u64(nl);
+        out[w + 3] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
+        nl = _blsr_u64(nl);
+    }
+    out += cnt;
+}
+
 // The layout seq first, then the four counts in any order, with AVX2: the chunk checks of parse_block_avx2_n, but an
 // index of the line ends only; then each row on its own (rows do not wait for each other): a 32-byte window at its
 // start gives its separators, seq its length (<= 8 digits by SWAR), and the count part's separators pick a pshufb
@@ -418,106 +461,85 @@ bool parse_row_scalar(const char* s, const char* e, std::uint64_t& seq, std::int
 // multiply-adds, the sign from the '-' among them. A row the table does not hold (a count part over 16 bytes, a
 // count over 4 characters, seq over 8 digits, a row over 32 bytes) takes parse_row_scalar. The counts go to aos (4
 // int16 per row, in field order), then to the columns. Needs 64 readable bytes after end.
-DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
+// The rows whose line ends are nl_at[0, have) (the first starts at row_start, left after the last) into rows n0.. of
+// b, in the subset as the chunk checks left it: the row kernel of parse_block_avx2_rows, a function of its own so
+// that its pointers and constants keep their registers.
+__attribute__((noinline)) DR_AVX2 bool table_rows(const char* p, const std::uint32_t* nl_at, std::size_t have, std::uint32_t& start,
+                                                  std::size_t n0, Buffers& b) {
+    std::uint32_t row_start = start;  // (a local: through the reference it would be stored and loaded every row)
     const CountPartTable& tab = count_part_table();
+    std::uint64_t* aos = b.aos.data();
+    std::uint64_t* seqw = b.seqw.data();
+    const __m256i comma32 = _mm256_set1_epi8(','), nl32 = _mm256_set1_epi8('\n');
+    __m128i minus16 = _mm_set1_epi8('-'), ascii0 = _mm_set1_epi8('0');
+    __asm__("" : "+x"(minus16), "+x"(ascii0));  // opaque: kept (or spilled), not built again for every row
+    const __m128i mul10 = _mm_set1_epi16(0x010A), mul100 = _mm_set1_epi32(0x00010064);
+    const __m128i zero = _mm_setzero_si128();
+    for (std::size_t k = 0; k < have; ++k) {
+        const std::size_t n = n0 + k;
+        const std::uint32_t s = row_start, e = nl_at[k];  // the row [s, e], p[e] == '\n'
+        row_start = e + 1u;
+        const char* rp = p + s;
+        const std::uint32_t rlen = e - s;  // bytes before the '\n'
+        const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rp));
+        const std::uint64_t sep32 = static_cast<std::uint32_t>(
+            _mm256_movemask_epi8(_mm256_or_si256(_mm256_cmpeq_epi8(w, comma32), _mm256_cmpeq_epi8(w, nl32))));
+        // the first field's length (1..; 32: none in the window, so that the shift below stays below 64)
+        const unsigned seq_len = static_cast<unsigned>(_tzcnt_u64(sep32 | (std::uint64_t{1} << 32)));
+        const std::uint32_t clen = rlen - seq_len;  // the count part's '\n' offset from its ',' (a row over 31
+                                                    // bytes with seq_len <= 8 has clen > 15)
+        // the count part's separators up to its '\n' (bzhi: none past it), without its ','
+        const auto key = static_cast<std::uint32_t>(_bzhi_u64(sep32 >> (seq_len + 1u), clen) & 0x7FFFu);
+        std::uint8_t lay = tab.layout[key];
+        if (clen > 15u || seq_len > 8u) lay = CountPartTable::kNoRow;
+        if (lay != CountPartTable::kNoRow) {
+            std::uint64_t sw;
+            std::memcpy(&sw, rp, 8);
+            seqw[n] = sw << (8u * (8u - seq_len));  // the digits end the word (checked by rows_to_columns)
+            const __m128i cp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rp + seq_len));
+            const __m128i x = _mm_shuffle_epi8(cp, _mm_load_si128(reinterpret_cast<const __m128i*>(tab.shuffle[lay])));
+            // a slot with a '-' is negative; '-' and the zero bytes become 0 in the saturating subtraction
+            // (pos: all ones in a slot without '-'; pos - (mag ^ pos) is mag there and -mag elsewhere)
+            const __m128i pos = _mm_cmpeq_epi32(_mm_cmpeq_epi8(x, minus16), zero);
+            const __m128i d = _mm_subs_epu8(x, ascii0);
+            const __m128i mag = _mm_madd_epi16(_mm_maddubs_epi16(d, mul10), mul100);
+            const __m128i val = _mm_sub_epi32(pos, _mm_xor_si128(mag, pos));
+            aos[n] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_packs_epi32(val, val)));
+        } else {
+            std::int16_t c4[4];
+            std::uint64_t v = 0;
+            if (!parse_row_scalar(rp, p + e, v, c4)) return false;
+            std::memcpy(&aos[n], c4, 8);
+            seqw[n] = kSlowSeq;
+            b.slow_seq.emplace_back(n, v);
+        }
+    }
+    start = row_start;
+    return true;
+}
+
+DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
     const std::size_t len = static_cast<std::size_t>(end - p);
     constexpr std::size_t kIndexChunks = 64;
     std::uint32_t nl_at[64 * kIndexChunks + 8];  // the line ends of the chunks since the last rows
     std::size_t n = 0;
-    std::uint64_t newlines = 0;
-    std::uint64_t* aos = b.aos.data();
-    std::uint64_t* seqw = b.seqw.data();
+    const std::uint64_t* seqw = b.seqw.data();
     b.slow_seq.clear();
     std::uint32_t row_start = 0;
-    std::uint64_t carry_sep = 1, carry_minus = 0, carry_lz = 0, carry_nl = 1;  // the block starts as after a line end
-    const __m256i comma32 = _mm256_set1_epi8(','), nl32 = _mm256_set1_epi8('\n');
-    const __m128i minus16 = _mm_set1_epi8('-');
-    const __m128i ascii0 = _mm_set1_epi8('0');
-    const __m128i mul10 = _mm_set1_epi16(0x010A), mul100 = _mm_set1_epi32(0x00010064);
-    const __m128i zero = _mm_setzero_si128();
+    ChunkCarry chunks;
     for (std::size_t c0 = 0; c0 < len; c0 += 64 * kIndexChunks) {
         const std::size_t c_end = std::min(len, c0 + 64 * kIndexChunks);
-        std::size_t have = 0;
-        for (std::size_t c = c0; c < c_end; c += 64) {
-            const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c));
-            const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c + 32));
-            const std::uint64_t valid = (len - c >= 64) ? ~std::uint64_t{0} : (std::uint64_t{1} << (len - c)) - 1u;
-            const std::uint64_t comma = byte_mask(lo, hi, ',') & valid;
-            std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
-            const std::uint64_t minus = byte_mask(lo, hi, '-') & valid;
-            const std::uint64_t zero_m = byte_mask(lo, hi, '0') & valid;
-            const std::uint64_t digit = digit_mask(lo, hi) & valid;
-            const std::uint64_t sep = comma | nl;
-            if ((digit | sep | minus) != valid) return false;  // any other character ('#', '\r', ' ', '+', ...)
-            const std::uint64_t after_sep = (sep << 1) | carry_sep;
-            const std::uint64_t after_minus = (minus << 1) | carry_minus;
-            if ((sep & after_sep) != 0) return false;               // an empty field (or a blank line)
-            if ((minus & ~after_sep) != 0) return false;            // '-' other than first in its field
-            if ((minus & ((nl << 1) | carry_nl)) != 0) return false;  // a sign on seq
-            if ((after_minus & valid & ~digit) != 0) return false;  // '-' without a digit after it
-            if ((after_minus & zero_m) != 0) return false;          // "-0..."
-            const std::uint64_t lz = zero_m & after_sep;
-            if ((digit & ((lz << 1) | carry_lz)) != 0) return false;  // a leading zero
-            carry_sep = sep >> 63;
-            carry_minus = minus >> 63;
-            carry_lz = lz >> 63;
-            carry_nl = nl >> 63;
-            const std::uint32_t base32 = static_cast<std::uint32_t>(c);
-            const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(nl));
-            newlines += cnt;
-            std::uint32_t* out = nl_at + have;
-            for (std::size_t w = 0; w < cnt; w += 4) {  // 4 at a time, past cnt harmlessly (tzcnt of 0 is 64)
-                out[w] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-                nl = _blsr_u64(nl);
-                out[w + 1] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-                nl = _blsr_u64(nl);
-                out[w + 2] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-                nl = _blsr_u64(nl);
-                out[w + 3] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-                nl = _blsr_u64(nl);
-            }
-            have += cnt;
-        }
-        for (std::size_t k = 0; k < have; ++k, ++n) {
-            const std::uint32_t s = row_start, e = nl_at[k];  // the row [s, e], p[e] == '\n'
-            row_start = e + 1u;
-            const char* rp = p + s;
-            const std::uint32_t rlen = e - s;  // bytes before the '\n'
-            const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(rp));
-            const std::uint64_t sep32 = static_cast<std::uint32_t>(
-                _mm256_movemask_epi8(_mm256_or_si256(_mm256_cmpeq_epi8(w, comma32), _mm256_cmpeq_epi8(w, nl32))));
-            // the first field's length (1..; 32: none in the window, so that the shift below stays below 64)
-            const unsigned seq_len = static_cast<unsigned>(_tzcnt_u64(sep32 | (std::uint64_t{1} << 32)));
-            const std::uint32_t clen = rlen - seq_len;  // the count part's '\n' offset from its ',' (a row over 31
-                                                        // bytes with seq_len <= 8 has clen > 15)
-            // the count part's separators up to its '\n' (bzhi: none past it), without its ','
-            const auto key = static_cast<std::uint32_t>(_bzhi_u64(sep32 >> (seq_len + 1u), clen) & 0x7FFFu);
-            std::uint8_t lay = tab.layout[key];
-            if (clen > 15u || seq_len > 8u) lay = CountPartTable::kNoRow;
-            if (lay != CountPartTable::kNoRow) {
-                std::uint64_t sw;
-                std::memcpy(&sw, rp, 8);
-                seqw[n] = sw << (8u * (8u - seq_len));  // the digits end the word (checked by rows_to_columns)
-                const __m128i cp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rp + seq_len));
-                const __m128i x = _mm_shuffle_epi8(cp, _mm_load_si128(reinterpret_cast<const __m128i*>(tab.shuffle[lay])));
-                // a slot with a '-' is negative; '-' and the zero bytes become 0 in the saturating subtraction
-                // (pos: all ones in a slot without '-'; pos - (mag ^ pos) is mag there and -mag elsewhere)
-                const __m128i pos = _mm_cmpeq_epi32(_mm_cmpeq_epi8(x, minus16), zero);
-                const __m128i d = _mm_subs_epu8(x, ascii0);
-                const __m128i mag = _mm_madd_epi16(_mm_maddubs_epi16(d, mul10), mul100);
-                const __m128i val = _mm_sub_epi32(pos, _mm_xor_si128(mag, pos));
-                aos[n] = static_cast<std::uint64_t>(_mm_cvtsi128_si64(_mm_packs_epi32(val, val)));
-            } else {
-                std::int16_t c4[4];
-                std::uint64_t v = 0;
-                if (!parse_row_scalar(rp, p + e, v, c4)) return false;
-                std::memcpy(&aos[n], c4, 8);
-                seqw[n] = kSlowSeq;
-                b.slow_seq.emplace_back(n, v);
-            }
-        }
+        std::uint64_t bad = 0;
+        std::uint32_t* out = nl_at;
+        std::size_t c = c0;
+        for (; c + 64 <= c_end; c += 64) scan_chunk(p + c, ~std::uint64_t{0}, static_cast<std::uint32_t>(c), chunks, bad, out);
+        if (c < c_end) scan_chunk(p + c, (std::uint64_t{1} << (c_end - c)) - 1u, static_cast<std::uint32_t>(c), chunks, bad, out);
+        if (bad != 0) return false;
+        const std::size_t have = static_cast<std::size_t>(out - nl_at);
+        if (!table_rows(p, nl_at, have, row_start, n, b)) return false;
+        n += have;
     }
-    if (row_start != len || newlines != n) return false;
+    if (row_start != len) return false;  // (the block ends with a line end: the caller cuts it so)
     std::uint64_t first_seq = 0;
     if (n != 0) first_seq = seqw[0] == kSlowSeq ? b.slow_seq.front().second : digits8(reinterpret_cast<const char*>(&seqw[0]), 8);
     for (const auto& [row, v] : b.slow_seq)
