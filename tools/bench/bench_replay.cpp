@@ -1,9 +1,10 @@
 // SPDX-License-Identifier: MIT
 // Benchmark (prints figures; not a test): host replay throughput. Writes a deterministic trace of N rows
-// (format v1, default 10,000,000 rows, ~200 MB) to a temporary file, then times on it, best of R runs each
-// after one warm-up read (page cache):
-//   wc -l FILE,  drtool replay FILE,  drtool replay FILE -o /dev/null
-// and prints replay_s, replay_devnull_s, wc_l_s and their ratios (target: replay within 3x of wc -l). Two floors
+// (format v1, default 10,000,000 rows, ~180 MB) to a temporary file, then times on it, after one warm-up read (page
+// cache), the best of R runs (default 7) of `wc -l FILE` and `drtool replay FILE`, interleaved, and the best of 3 of
+// the sequential replay (DRTOOL_REPLAY_SEQUENTIAL=1) and of `drtool replay FILE -o /dev/null`; it prints replay_s,
+// replay_sequential_s, replay_devnull_s, wc_l_s and their ratios (target: replay within 3x of wc -l), the path the
+// replay took and whether its summary is the sequential replay's, byte for byte. Two floors
 // under replay_s are timed too: dr_step alone over the same rows in memory, and a plain scalar parse of the file's
 // integers (no checks, no core, no output) on one thread and on every core.
 //
@@ -33,18 +34,24 @@ extern char** environ;
 
 namespace {
 
-// Runs argv with stdout and stderr to /dev/null; returns the wall time in seconds, or a negative value on failure.
-double timed_run(const std::vector<std::string>& args) {
+// Runs argv with stdout to the file `out` and stderr to the file `err` (both /dev/null unless given), with `env` added
+// to the environment (NAME=value entries); returns the wall time in seconds, or a negative value on failure.
+double timed_run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}, const std::string& out = "/dev/null",
+                 const std::string& err = "/dev/null") {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
+    std::vector<char*> envp;
+    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
+    for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
+    envp.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     pid_t pid = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
+    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) return -1.0;
     int status = 0;
@@ -54,19 +61,38 @@ double timed_run(const std::vector<std::string>& args) {
     return std::chrono::duration<double>(t1 - t0).count();
 }
 
-double best_of(const std::vector<std::string>& args, int repeat) {
-    double best = 1e300;
-    for (int i = 0; i < repeat; ++i) {
-        const double t = timed_run(args);
-        if (t < 0) {
-            std::string cmd;
-            for (const auto& a : args) cmd += a + " ";
-            std::fprintf(stderr, "bench_replay: command failed: %s\n", cmd.c_str());
-            std::exit(1);
+[[noreturn]] void command_failed(const std::vector<std::string>& args) {
+    std::string cmd;
+    for (const auto& a : args) cmd += a + " ";
+    std::fprintf(stderr, "bench_replay: command failed: %s\n", cmd.c_str());
+    std::exit(1);
+}
+
+// The best times of the commands, their runs interleaved (run 1 of each, then run 2 of each, ...), so that a slower
+// or faster spell of a shared machine falls on all of them alike.
+std::vector<double> best_of(const std::vector<std::vector<std::string>>& cmds, int repeat) {
+    std::vector<double> best(cmds.size(), 1e300);
+    for (int i = 0; i < repeat; ++i)
+        for (std::size_t c = 0; c < cmds.size(); ++c) {
+            const double t = timed_run(cmds[c]);
+            if (t < 0) command_failed(cmds[c]);
+            best[c] = std::min(best[c], t);
         }
-        best = std::min(best, t);
-    }
     return best;
+}
+
+// What the command writes on stdout, or on stderr (run once, with env added; tmp: a file for it, removed).
+std::string output_of(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& tmp,
+                      bool of_stderr = false) {
+    if ((of_stderr ? timed_run(args, env, "/dev/null", tmp) : timed_run(args, env, tmp)) < 0) command_failed(args);
+    std::string s;
+    if (std::FILE* f = std::fopen(tmp.c_str(), "rb")) {
+        char buf[4096];
+        for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
+        std::fclose(f);
+    }
+    std::filesystem::remove(tmp);
+    return s;
 }
 
 // The core alone over the same rows in memory (no parsing, no output): the floor under replay_s.
@@ -142,7 +168,10 @@ bool write_trace(const std::string& path, std::size_t rows, RowSums& sums) {
             return false;
         }
     }
-    return std::fclose(f) == 0;
+    // written back before any timing: the kernel's writeback of ~180 MB of dirty pages would otherwise take a core
+    // during the first runs
+    const bool synced = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+    return std::fclose(f) == 0 && synced;
 }
 
 
@@ -230,7 +259,7 @@ int main(int argc, char** argv) {
     }
     const std::string drtool = argv[1];
     std::size_t rows = 10'000'000;
-    int repeat = 3;
+    int repeat = 7;
     bool keep = false;
     std::string path = (std::filesystem::temp_directory_path() / ("dr_bench_replay_" + std::to_string(getpid()) + ".csv")).string();
     for (int i = 2; i < argc; ++i) {
@@ -263,12 +292,24 @@ int main(int argc, char** argv) {
                 static_cast<double>(bytes) / 1e6, gen_s, repeat);
     std::fflush(stdout);
     timed_run({"cat", path});  // warm the page cache
-    const double wc = best_of({"wc", "-l", path}, repeat);
-    const double replay = best_of({drtool, "replay", path}, repeat);
-    const double replay_devnull = best_of({drtool, "replay", path, "-o", "/dev/null"}, repeat);
+    // The summary line of `drtool replay FILE` (the parallel replay where the file allows it) must be the sequential
+    // replay's, byte for byte; and the path it took is printed, so that a fallback cannot pass for the fast path.
+    const std::string tmp = path + ".out";
+    const std::string summary = output_of({drtool, "replay", path}, {}, tmp);
+    const std::string summary_seq = output_of({drtool, "replay", path}, {"DRTOOL_REPLAY_SEQUENTIAL=1"}, tmp);
+    std::string taken = output_of({drtool, "replay", path}, {"DRTOOL_REPLAY_SHOW_PATH=1"}, tmp, true);
+    taken = taken.substr(0, taken.find('\n'));  // "drtool: replay: parallel" or "...: sequential (why)"
+    std::printf("# %s; summary %s the sequential replay's\n", taken.c_str(), summary == summary_seq ? "identical to" : "DIFFERS from");
+    std::fflush(stdout);
+    const std::vector<double> t = best_of({{"wc", "-l", path}, {drtool, "replay", path}}, repeat);
+    const double wc = t[0], replay = t[1];
+    const double replay_seq = best_of({{"env", "DRTOOL_REPLAY_SEQUENTIAL=1", drtool, "replay", path}}, std::min(repeat, 3))[0];
+    const double replay_devnull = best_of({{drtool, "replay", path, "-o", "/dev/null"}}, std::min(repeat, 3))[0];
     std::printf("wc_l_s=%.3f\n", wc);
     std::printf("replay_s=%.3f\n", replay);
     std::printf("ratio=%.2f\n", replay / wc);
+    std::printf("replay_sequential_s=%.3f\n", replay_seq);
+    std::printf("ratio_sequential=%.2f\n", replay_seq / wc);
     std::printf("replay_devnull_s=%.3f\n", replay_devnull);
     std::printf("ratio_devnull=%.2f\n", replay_devnull / wc);
     dr_pose_t pose{};
