@@ -490,12 +490,12 @@ __attribute__((noinline)) DR_AVX2 bool table_rows(const char* p, const std::uint
                                                     // bytes with seq_len <= 8 has clen > 15)
         // the count part's separators up to its '\n' (bzhi: none past it), without its ','
         const auto key = static_cast<std::uint32_t>(_bzhi_u64(sep32 >> (seq_len + 1u), clen) & 0x7FFFu);
-        std::uint8_t lay = tab.layout[key];
-        if (clen > 15u || seq_len > 8u) lay = CountPartTable::kNoRow;
-        if (lay != CountPartTable::kNoRow) {
+        const std::uint8_t lay = tab.layout[key];
+        // (three branches, each all but always taken the same way, cost less than their conditions combined)
+        if (__builtin_expect(clen <= 15u, 1) && __builtin_expect(seq_len <= 8u, 1) && __builtin_expect(lay != CountPartTable::kNoRow, 1)) {
             std::uint64_t sw;
             std::memcpy(&sw, rp, 8);
-            seqw[n] = sw << (8u * (8u - seq_len));  // the digits end the word (checked by rows_to_columns)
+            seqw[n] = sw << ((0u - 8u * seq_len) & 63u);  // the digits end the word (checked by rows_to_columns)
             const __m128i cp = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rp + seq_len));
             const __m128i x = _mm_shuffle_epi8(cp, _mm_load_si128(reinterpret_cast<const __m128i*>(tab.shuffle[lay])));
             // a slot with a '-' is negative; '-' and the zero bytes become 0 in the saturating subtraction
