@@ -195,6 +195,7 @@ TEST_F(ReplayFast, AnythingOutsideTheSubsetFallsBack) {
         {"seq_of_19_digits", with_field(0, "1" + std::string(18, '0'))},
         {"seq_of_40_digits", with_field(0, std::string(40, '1'))},  // no separator in a row's first 32 bytes
         {"extra_field", head + line + ",1\n" + after},
+        {"extra_long_field", head + line + ",123456789012\n" + after},  // its first four separators all commas
         {"missing_field", head + line.substr(0, line.rfind(',')) + "\n" + after},
         {"trailing_comma", head + line + ",\n" + after},
     };

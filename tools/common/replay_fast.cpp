@@ -491,7 +491,9 @@ __attribute__((noinline)) DR_AVX2 bool table_rows(const char* p, const std::uint
         // the count part's separators up to its '\n' (bzhi: none past it), without its ','
         const auto key = static_cast<std::uint32_t>(_bzhi_u64(sep32 >> (seq_len + 1u), clen) & 0x7FFFu);
         const std::uint8_t lay = tab.layout[key];
-        // (three branches, each all but always taken the same way, cost less than their conditions combined)
+        // (clen <= 15 puts the '\n' in the key as its top bit: without it, a row of more fields could show four
+        // commas there. Three branches, each all but always taken the same way, cost less than their conditions
+        // combined.)
         if (__builtin_expect(clen <= 15u, 1) && __builtin_expect(seq_len <= 8u, 1) && __builtin_expect(lay != CountPartTable::kNoRow, 1)) {
             std::uint64_t sw;
             std::memcpy(&sw, rp, 8);
