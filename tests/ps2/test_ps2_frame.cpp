@@ -13,7 +13,7 @@ std::vector<std::uint8_t> frame_bits(std::uint8_t byte, bool bad_parity = false,
     std::vector<std::uint8_t> b{0};
     int ones = 0;
     for (int i = 0; i < 8; ++i) {
-        std::uint8_t bit = static_cast<std::uint8_t>((byte >> i) & 1u);
+        std::uint8_t bit = static_cast<std::uint8_t>((static_cast<unsigned>(byte) >> i) & 1u);
         ones += bit;
         b.push_back(bit);
     }

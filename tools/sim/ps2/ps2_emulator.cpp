@@ -233,7 +233,7 @@ void Ps2MouseEmulator::step_main() {
             start_next_byte();
             break;
         case Phase::kTxData: {
-            bool bit = ((tx_bits_ >> tx_bit_) & 1u) != 0;
+            bool bit = ((static_cast<unsigned>(tx_bits_) >> tx_bit_) & 1u) != 0;
             drive(false, !bit);
             schedule(Phase::kTxFall, now_ + q);
             break;
