@@ -193,7 +193,11 @@ TEST_F(ReplayCli, CarriedColumnsNamedLikeAnyReplayColumnArePrefixedEvenWhenThisO
     r = run("export " + out + " --format csv --units in");
     EXPECT_EQ(r.code, 1) << r.out;
     EXPECT_NE(r.out.find("counts per inch unknown"), std::string::npos) << r.out;
-    EXPECT_EQ(r.out.find("77"), std::string::npos) << r.out;
+    // The message names the file, and the temp folder's name holds the pid (drtest_6772_...): 77 is looked for in the
+    // rest only, or the test fails whenever the pid or TMPDIR has a 77 in it.
+    std::string said = r.out;
+    for (std::size_t at; (at = said.find(out)) != std::string::npos;) said.erase(at, out.size());
+    EXPECT_EQ(said.find("77"), std::string::npos) << r.out;
     // Every name the replay output can have, carried by a trace replayed without a cpi or a calibration.
     const std::vector<std::string> names = {"sample",     "x_counts",          "y_counts", "theta_deg", "x_in",   "y_in",
                                             "dtheta_deg", "residual_x_counts", "status",   "flags",     "segment"};
