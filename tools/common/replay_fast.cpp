@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <condition_variable>
 #include <cstring>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -624,63 +625,106 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
     std::vector<BlockResult> results(nblocks);
     // The heading at each block's start, once known (a chain: block k's start and sum give block k + 1's start).
     std::vector<std::uint64_t> start_heading(nblocks + 1, 0);
-    std::vector<char> known(nblocks + 1, 0);
-    known[0] = 1;
-    bool abort = false;
-    std::mutex mu;
-    std::condition_variable cv;
     const std::size_t max_rows = block / 8u + 2u;  // a row is 8 bytes or more ("0,0,0,0\n")
 
-    auto work = [&](unsigned t) {
-        Buffers b(max_rows);
-        std::vector<char> tail;
-        for (std::size_t k = t; k < nblocks; k += threads) {
-            BlockResult& r = results[k];
-            const std::size_t s = block_start(k), e = block_start(k + 1);
-            bool ok = true;
-            if (s < e) {
+    // Two stages a block: A = parse + first pass (into a Buffers), B = second pass (needs the block's start
+    // heading, so every earlier block's A). Blocks are handed to A in order, to whichever thread is free, and a
+    // thread prefers a B that is ready; a Buffers goes back to the pool after B. So a thread that a shared machine
+    // slows down takes fewer blocks instead of holding the others up, and at most `pool_max` blocks are between
+    // A and B. Under mu: everything below.
+    std::mutex mu;
+    std::condition_variable cv;
+    bool abort = false;
+    std::size_t next_a = 0;    // the next block to parse
+    std::size_t chain = 0;     // blocks [0, chain) have their A done and their start heading known
+    std::size_t next_b = 0;    // blocks [0, next_b) have been given to B (next_b <= chain)
+    std::vector<char> a_done(nblocks, 0);
+    std::vector<Buffers*> held(nblocks, nullptr);  // the buffers of a block between A and B
+    std::vector<std::unique_ptr<Buffers>> owned;   // every Buffers made (at most pool_max)
+    std::vector<Buffers*> free_bufs;
+    const std::size_t pool_max = 2u * threads;
+
+    auto stage_a = [&](std::size_t k, Buffers& b, std::vector<char>& tail) {
+        BlockResult& r = results[k];
+        const std::size_t s = block_start(k), e = block_start(k + 1);
+        bool ok = true;
+        if (s < e) {
 #if defined(DR_REPLAY_FAST_X86)
-                if (simd_parse) {
-                    // the AVX2 parse reads up to 64 bytes past the block: the file's last block is copied with padding
-                    if (size - e >= 128) {
-                        ok = parse_block_avx2(base + s, base + e, kinds, b, r);
-                    } else {
-                        tail.assign(base + s, base + e);
-                        tail.resize(tail.size() + 128, '\0');
-                        ok = parse_block_avx2(tail.data(), tail.data() + (e - s), kinds, b, r);
-                    }
+            if (simd_parse) {
+                // the AVX2 parse reads up to 64 bytes past the block: the file's last block is copied with padding
+                if (size - e >= 128) {
+                    ok = parse_block_avx2(base + s, base + e, kinds, b, r);
                 } else {
-                    ok = parse_block(base + s, base + e, kinds, b, r);
+                    tail.assign(base + s, base + e);
+                    tail.resize(tail.size() + 128, '\0');
+                    ok = parse_block_avx2(tail.data(), tail.data() + (e - s), kinds, b, r);
                 }
-#else
+            } else {
                 ok = parse_block(base + s, base + e, kinds, b, r);
-#endif
             }
+#else
+            ok = parse_block(base + s, base + e, kinds, b, r);
+#endif
+        }
+        if (ok) {
             const stepblock::Rows rows{b.c[0].data(), b.c[1].data(), b.c[2].data(), b.c[3].data(), r.rows};
-            const stepblock::Scratch sc{b.dtheta48.data(), b.dtheta32.data(), b.fast.data()};
-            if (ok) r.h = stepblock::heading_changes(cfg, rows, sc, isa);
-            std::uint64_t h0 = 0;
-            {
-                std::unique_lock<std::mutex> lock(mu);
+            r.h = stepblock::heading_changes(cfg, rows, stepblock::Scratch{b.dtheta48.data(), b.dtheta32.data(), b.fast.data()}, isa);
+        }
+        return ok;
+    };
+    auto stage_b = [&](std::size_t k, Buffers& b) {
+        BlockResult& r = results[k];
+        const stepblock::Rows rows{b.c[0].data(), b.c[1].data(), b.c[2].data(), b.c[3].data(), r.rows};
+        r.d = stepblock::displacements(cfg, rows, stepblock::Scratch{b.dtheta48.data(), b.dtheta32.data(), b.fast.data()},
+                                       start_heading[k], isa);
+    };
+    auto work = [&] {
+        std::vector<char> tail;
+        std::unique_lock<std::mutex> lock(mu);
+        for (;;) {
+            if (abort || next_b == nblocks) return;
+            if (next_b < chain) {  // a B is ready
+                const std::size_t k = next_b++;
+                Buffers* b = held[k];
+                lock.unlock();
+                stage_b(k, *b);
+                lock.lock();
+                free_bufs.push_back(b);
+                cv.notify_all();
+                continue;
+            }
+            if (next_a < nblocks && (!free_bufs.empty() || owned.size() < pool_max)) {
+                const std::size_t k = next_a++;
+                Buffers* b = nullptr;
+                if (free_bufs.empty()) {
+                    owned.push_back(std::make_unique<Buffers>(max_rows));
+                    b = owned.back().get();
+                } else {
+                    b = free_bufs.back();
+                    free_bufs.pop_back();
+                }
+                lock.unlock();
+                const bool ok = stage_a(k, *b, tail);
+                lock.lock();
                 if (!ok) {
                     abort = true;
                     cv.notify_all();
                     return;
                 }
-                cv.wait(lock, [&] { return abort || known[k] != 0; });
-                if (abort) return;
-                h0 = start_heading[k];
-                start_heading[k + 1] = (h0 + r.h.sum48) & stepblock::kMask48;
-                known[k + 1] = 1;
+                a_done[k] = 1;
+                held[k] = b;
+                for (; chain < nblocks && a_done[chain] != 0; ++chain)
+                    start_heading[chain + 1] = (start_heading[chain] + results[chain].h.sum48) & stepblock::kMask48;
+                cv.notify_all();
+                continue;
             }
-            cv.notify_all();
-            r.d = stepblock::displacements(cfg, rows, sc, h0, isa);
+            cv.wait(lock);
         }
     };
     {
         std::vector<std::thread> pool;
-        for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work, t);
-        work(0);
+        for (unsigned t = 1; t < threads; ++t) pool.emplace_back(work);
+        work();
         for (auto& th : pool) th.join();
     }
     if (abort) return no("a line outside the parallel replay's subset");
