@@ -641,6 +641,7 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
     std::vector<char> a_done(nblocks, 0);
     std::vector<Buffers*> held(nblocks, nullptr);  // the buffers of a block between A and B
     std::vector<std::unique_ptr<Buffers>> owned;   // every Buffers made (at most pool_max)
+    std::size_t made = 0;                          // Buffers made or being made
     std::vector<Buffers*> free_bufs;
     const std::size_t pool_max = 2u * threads;
 
@@ -693,19 +694,24 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
                 cv.notify_all();
                 continue;
             }
-            if (next_a < nblocks && (!free_bufs.empty() || owned.size() < pool_max)) {
+            if (next_a < nblocks && (!free_bufs.empty() || made < pool_max)) {
                 const std::size_t k = next_a++;
                 Buffers* b = nullptr;
-                if (free_bufs.empty()) {
-                    owned.push_back(std::make_unique<Buffers>(max_rows));
-                    b = owned.back().get();
-                } else {
+                if (!free_bufs.empty()) {
                     b = free_bufs.back();
                     free_bufs.pop_back();
+                } else {
+                    ++made;
                 }
                 lock.unlock();
+                std::unique_ptr<Buffers> fresh;
+                if (b == nullptr) {  // (made outside the lock: zeroing a few MB would hold up the other threads)
+                    fresh = std::make_unique<Buffers>(max_rows);
+                    b = fresh.get();
+                }
                 const bool ok = stage_a(k, *b, tail);
                 lock.lock();
+                if (fresh) owned.push_back(std::move(fresh));
                 if (!ok) {
                     abort = true;
                     cv.notify_all();
