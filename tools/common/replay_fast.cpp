@@ -58,19 +58,33 @@ class Mapping {
     std::size_t size_ = 0;
 };
 
-// One block's rows and the two passes' scratch (one per thread, reused block after block).
+// n entries of T, not initialised (new T[n]): what a block uses is written before it is read (the parse fills rows
+// [0, n), each pass reads and writes only those), so zeroing the whole capacity would only cost time and pages.
+template <class T>
+class RowArray {
+  public:
+    explicit RowArray(std::size_t n) : p_(new T[n]) {}
+    T* data() { return p_.get(); }
+    const T* data() const { return p_.get(); }
+    T& operator[](std::size_t i) { return p_[i]; }
+
+  private:
+    std::unique_ptr<T[]> p_;
+};
+
+// One block's rows and the two passes' scratch (a pool of them, each reused block after block).
 struct Buffers {
-    std::vector<std::int16_t> c[4];
-    std::vector<std::uint64_t> dtheta48;
-    std::vector<std::int32_t> dtheta32;
-    std::vector<std::uint8_t> fast;
+    RowArray<std::int16_t> c[4];
+    RowArray<std::uint64_t> dtheta48;
+    RowArray<std::int32_t> dtheta32;
+    RowArray<std::uint8_t> fast;
     // the row kernel's rows: counts (4 int16 per row, in field order), seq (its digits ending the word, or kSlowSeq),
     // and the seq of the rows that took parse_row_scalar (row, value)
-    std::vector<std::uint64_t> aos, seqw;
+    RowArray<std::uint64_t> aos, seqw;
     std::vector<std::pair<std::size_t, std::uint64_t>> slow_seq;
-    explicit Buffers(std::size_t rows) : dtheta48(rows), dtheta32(rows), fast(rows), aos(rows), seqw(rows) {
-        for (auto& v : c) v.resize(rows);
-    }
+    explicit Buffers(std::size_t rows)
+        : c{RowArray<std::int16_t>(rows), RowArray<std::int16_t>(rows), RowArray<std::int16_t>(rows), RowArray<std::int16_t>(rows)},
+          dtheta48(rows), dtheta32(rows), fast(rows), aos(rows), seqw(rows) {}
 };
 
 struct BlockResult {
