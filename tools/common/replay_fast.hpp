@@ -10,9 +10,10 @@
 // no blank or '#' line, no blanks, the file ends with '\n'); counts -?[0-9]+ without leading zeros (nor "-0"), in
 // int16; seq [0-9]{1,18} without leading zeros, each row's the previous row's + 1; at least one row.
 //
-// How: the mmapped file is cut into blocks of kBlockBytes at line ends; threads take blocks in turn. Per block: parse,
-// each sample's heading change and their sum (stepblock::heading_changes); once the heading at the block's start is
-// known (the previous block's start + its sum), the displacements from it (stepblock::displacements). The final
+// How: the mmapped file is cut into blocks (FastReplayOptions::block_bytes) at line ends, parsed in order by whichever
+// thread is free. Per block: parse, each sample's heading change and their sum (stepblock::heading_changes); once the
+// heading at the block's start is known (the previous block's start + its sum), the displacements from it
+// (stepblock::displacements), by the first thread free for it; at most 2 blocks per thread wait between the two. The final
 // position is the sum of the displacements (an exact add); it is kept only if no block can have reached the int32
 // count range: |position at its start| + sum of |displacement| < 2^31 - 2^24 counts on each axis.
 #pragma once
