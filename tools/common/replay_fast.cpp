@@ -157,12 +157,9 @@ bool parse_block(const char* p, const char* end, const std::vector<signed char>&
 #define DR_REPLAY_FAST_X86 1
 #define DR_AVX2 __attribute__((target("avx2,bmi,bmi2,popcnt")))
 
-// An unsigned decimal of 1..8 ASCII digits at p (p[0] the most significant; 8 bytes readable from p), by SWAR: the
-// digits moved to the top bytes of a little-endian word (leading zero bytes), then pairs, quads and the eight summed.
-inline std::uint32_t digits8(const char* p, unsigned len) {
-    std::uint64_t x;
-    std::memcpy(&x, p, 8);
-    x <<= 8u * (8u - len);
+// The unsigned decimal in a little-endian word whose bytes are ASCII digits after zero bytes (the most significant digit
+// first, the last digit in the top byte; 1..8 digits), by SWAR: pairs, quads and the eight summed.
+inline std::uint32_t digits8(std::uint64_t x) {
     x &= 0x0F0F0F0F0F0F0F0Fu;
     x = (x * 2561u) >> 8;  // 10 * 2^8 + 1
     x = ((x & 0x00FF00FF00FF00FFu) * 6553601u) >> 16;  // 100 * 2^16 + 1
@@ -181,136 +178,6 @@ DR_AVX2 inline std::uint64_t digit_mask(__m256i lo, __m256i hi) {
            (static_cast<std::uint64_t>(static_cast<std::uint32_t>(_mm256_movemask_epi8(_mm256_cmpeq_epi8(_mm256_min_epu8(dh, nine), dh)))) << 32);
 }
 
-// parse_block with AVX2 (the same rows, the same verdict), for the layouts seq + the four counts (seq first) and
-// the four counts alone, in any order. 64 bytes at a time, byte masks of the separators (',' and '\n'), digits, '-'
-// and '0' check the characters, the empty fields, the signs and the leading zeros for the whole chunk at once (with
-// the previous chunk's last bits carried), and the separators' offsets go into an index. Then each row's four counts
-// are converted together, from the index (so that rows do not wait for each other): their 8-byte words moved so that
-// the digits end the word, '0' and '-' subtracted with saturation (a sign and the bytes before the field become 0),
-// and digit pairs, quads and octets summed by multiply-adds. Needs 64 readable bytes after end (the caller pads the
-// file's last block).
-template <bool kSeqFirst>
-DR_AVX2 bool parse_block_avx2_n(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
-    constexpr std::size_t ncol = kSeqFirst ? 5 : 4;
-    constexpr std::size_t c0_field = kSeqFirst ? 1 : 0;  // the first count field
-    const std::size_t len = static_cast<std::size_t>(end - p);
-    // The separators' offsets, kIndexChunks chunks of 64 bytes at a time. idx[0] is the separator before the next row
-    // (the block's start counts as one at offset -1), then the ones not used by a row yet.
-    constexpr std::size_t kIndexChunks = 64;
-    std::uint32_t idx[1 + ncol + 64 * kIndexChunks + 8];
-    idx[0] = 0xFFFFFFFFu;
-    std::size_t have = 1;
-    std::size_t n = 0;
-    std::uint64_t seq = 0;
-    std::uint64_t newlines = 0;
-    std::uint64_t carry_sep = 1, carry_minus = 0, carry_lz = 0;  // a row starts the block: as after a separator
-    std::int16_t* col[4];
-    for (std::size_t j = 0; j < 4; ++j) col[j] = b.c[kinds[c0_field + j]].data();
-    const __m256i ascii0 = _mm256_set1_epi8('0');
-    const __m256i mul10 = _mm256_set1_epi16(0x010A);    // bytes 10, 1
-    const __m256i mul100 = _mm256_set1_epi32(0x00010064);  // words 100, 1
-    const __m128i one = _mm_set1_epi32(1);
-    const __m128i five = _mm_set1_epi32(5);
-    const __m256i minus64 = _mm256_set1_epi64x('-');
-    const __m256i byte0 = _mm256_set1_epi64x(0xFF);
-    const __m256i lim = _mm256_set1_epi64x(32767);
-    for (std::size_t c0 = 0; c0 < len; c0 += 64 * kIndexChunks) {
-        const std::size_t c_end = std::min(len, c0 + 64 * kIndexChunks);
-        for (std::size_t c = c0; c < c_end; c += 64) {
-            const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c));
-            const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p + c + 32));
-            const std::uint64_t valid = (len - c >= 64) ? ~std::uint64_t{0} : (std::uint64_t{1} << (len - c)) - 1u;
-            const std::uint64_t comma = byte_mask(lo, hi, ',') & valid;
-            const std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
-            const std::uint64_t minus = byte_mask(lo, hi, '-') & valid;
-            const std::uint64_t zero = byte_mask(lo, hi, '0') & valid;
-            const std::uint64_t digit = digit_mask(lo, hi) & valid;
-            std::uint64_t sep = comma | nl;
-            if ((digit | sep | minus) != valid) return false;  // any other character ('#', '\r', ' ', '+', ...)
-            const std::uint64_t after_sep = (sep << 1) | carry_sep;
-            const std::uint64_t after_minus = (minus << 1) | carry_minus;
-            if ((sep & after_sep) != 0) return false;               // an empty field (or a blank line)
-            if ((minus & ~after_sep) != 0) return false;            // '-' other than first in its field
-            if ((after_minus & valid & ~digit) != 0) return false;  // '-' without a digit after it
-            if ((after_minus & zero) != 0) return false;            // "-0..."
-            const std::uint64_t lz = zero & after_sep;
-            if ((digit & ((lz << 1) | carry_lz)) != 0) return false;  // a leading zero
-            carry_sep = sep >> 63;
-            carry_minus = minus >> 63;
-            carry_lz = lz >> 63;
-            newlines += static_cast<std::uint64_t>(_mm_popcnt_u64(nl));
-            // the separators' offsets, 8 at a time (fewer branches than one at a time)
-            const std::uint32_t base32 = static_cast<std::uint32_t>(c);
-            const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(sep));
-            std::uint32_t* out = idx + have;
-            for (std::size_t w = 0; w < cnt; w += 8) {
-                for (int u = 0; u < 8; ++u) {
-                    out[w + static_cast<std::size_t>(u)] = base32 + static_cast<std::uint32_t>(_tzcnt_u64(sep));
-                    sep = _blsr_u64(sep);
-                }
-            }
-            have += cnt;
-        }
-        // the rows whose separators are all known: row i's are idx[k + 1 .. k + ncol], idx[k] the one before it
-        std::size_t k = 0;
-        for (; have - 1 - k >= ncol; k += ncol) {
-            const std::uint32_t* e = idx + k;
-            if (kSeqFirst) {
-                const char* f = p + static_cast<std::uint32_t>(e[0] + 1u);  // (e[0] + 1 wraps to 0 at the block start)
-                const unsigned l = e[1] - e[0] - 1u;
-                if (*f == '-' || l > 18u) return false;
-                std::uint64_t v;
-                if (l <= 8u) {
-                    v = digits8(f, l);
-                } else {
-                    v = static_cast<std::uint64_t>(digits8(f, l - 8u)) * 100000000u + digits8(f + (l - 8u), 8u);
-                }
-                if (n != 0 && v != seq + 1u) return false;
-                if (n == 0) r.first_seq = v;
-                seq = v;
-            }
-            // the four count fields: [e[c0 + j] + 1, e[c0 + j + 1])
-            const __m128i before = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + c0_field));
-            const __m128i after = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + c0_field + 1));
-            const __m128i start = _mm_add_epi32(before, one);
-            const __m128i flen = _mm_sub_epi32(after, start);  // 1..: with the sign
-            // (the four words straight into a vector: stored to memory and loaded as one, they would wait for the stores)
-            auto word = [p](std::uint32_t at) {
-                std::int64_t x;
-                std::memcpy(&x, p + at, 8);
-                return x;
-            };
-            const __m256i words = _mm256_set_epi64x(word(e[c0_field + 3] + 1u), word(e[c0_field + 2] + 1u),
-                                                    word(e[c0_field + 1] + 1u), word(e[c0_field] + 1u));
-            const __m256i neg = _mm256_cmpeq_epi64(_mm256_and_si256(words, byte0), minus64);
-            const __m256i l64 = _mm256_cvtepu32_epi64(flen);
-            // digits (and a sign) in the top bytes: shift by 8 * (8 - len); a longer field fails the checks below
-            const __m256i shifted = _mm256_sllv_epi64(words, _mm256_slli_epi64(_mm256_sub_epi64(_mm256_set1_epi64x(8), l64), 3));
-            const __m256i d = _mm256_subs_epu8(shifted, ascii0);
-            const __m256i pairs = _mm256_maddubs_epi16(d, mul10);
-            const __m256i quads = _mm256_madd_epi16(pairs, mul100);
-            const __m256i v = _mm256_add_epi64(_mm256_mul_epu32(quads, _mm256_set1_epi64x(10000)), _mm256_srli_epi64(quads, 32));
-            // at most 5 digits after the sign, and within int16: v <= 32767 + neg
-            const __m128i digits = _mm_sub_epi32(flen, _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
-                                                           _mm256_and_si256(neg, _mm256_set1_epi64x(1)), _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6))));
-            const __m256i too_big = _mm256_cmpgt_epi64(v, _mm256_sub_epi64(lim, neg));
-            if (_mm256_movemask_epi8(too_big) != 0 || _mm_movemask_epi8(_mm_cmpgt_epi32(digits, five)) != 0) return false;
-            const __m256i sv = _mm256_sub_epi64(_mm256_xor_si256(v, neg), neg);
-            col[0][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 0));
-            col[1][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 4));
-            col[2][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 8));
-            col[3][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 12));
-            if (p[e[ncol]] != '\n') return false;  // with the count of '\n' below: one line, one row
-            ++n;
-        }
-        for (std::size_t j = k; j < have; ++j) idx[j - k] = idx[j];
-        have -= k;
-    }
-    if (have != 1 || newlines != n) return false;
-    r.rows = n;
-    r.last_seq = seq;
-    return true;
-}
 // The table of the row kernel below: a row's count part (the ',' after seq, then the four count fields, then '\n')
 // of at most 16 bytes, by its separators' positions: key = the separator mask (bit j: byte j is ',' or '\n') without
 // bit 0, so bit L - 1 is the '\n' at offset L <= 15. An entry is the pshufb control that moves field j's characters,
@@ -391,7 +258,7 @@ DR_AVX2 bool rows_to_columns(Buffers& b, std::size_t n, const std::vector<signed
         col[1][i] = static_cast<std::int16_t>((a >> 16) & 0xFFFFu);
         col[2][i] = static_cast<std::int16_t>((a >> 32) & 0xFFFFu);
         col[3][i] = static_cast<std::int16_t>(a >> 48);
-        if (seqw[i] != kSlowSeq && digits8(reinterpret_cast<const char*>(&seqw[i]), 8) != first_seq + i) return false;
+        if (seqw[i] != kSlowSeq && digits8(seqw[i]) != first_seq + i) return false;
     }
     return true;
 }
@@ -431,12 +298,16 @@ struct ChunkCarry {
     std::uint64_t sep = 1, minus = 0, lz = 0, nl = 1;
 };
 
-// The checks of parse_block_avx2_rows on the 64 bytes at q (only the bytes of `valid` are the block's), into bad (a
-// bit set: outside the subset), and the offsets (base + i) of its line ends appended at out.
-DR_AVX2 __attribute__((always_inline)) inline void scan_chunk(const char* q, std::uint64_t valid, std::uint32_t base, ChunkCarry& cc, std::uint64_t& bad, std::uint32_t*& out) {
+// The chunk checks of the AVX2 parses on the 64 bytes at q (only the bytes of `valid` are the block's), into bad (a bit
+// set: outside the subset). kSeqFirst (parse_block_avx2_rows): seq, the first field, has no sign, and the offsets
+// (base + i) of the line ends are appended at out. Else (parse_block_avx2_four: the four counts alone) the offsets of
+// every separator are, and the line ends are counted into newlines.
+template <bool kSeqFirst>
+DR_AVX2 __attribute__((always_inline)) inline void scan_chunk(const char* q, std::uint64_t valid, std::uint32_t base, ChunkCarry& cc,
+                                                              std::uint64_t& bad, std::uint32_t*& out, std::uint64_t& newlines) {
     const __m256i lo = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q));
     const __m256i hi = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(q + 32));
-    std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
+    const std::uint64_t nl = byte_mask(lo, hi, '\n') & valid;
     const std::uint64_t sep = (byte_mask(lo, hi, ',') & valid) | nl;
     const std::uint64_t minus = byte_mask(lo, hi, '-') & valid;
     const std::uint64_t zero = byte_mask(lo, hi, '0') & valid;
@@ -444,38 +315,122 @@ DR_AVX2 __attribute__((always_inline)) inline void scan_chunk(const char* q, std
     const std::uint64_t after_sep = (sep << 1) | cc.sep;
     const std::uint64_t after_minus = (minus << 1) | cc.minus;
     const std::uint64_t lz = zero & after_sep;
-    bad |= (digit | sep | minus) ^ valid;     // any other character ('#', '\r', ' ', '+', ...)
-    bad |= sep & after_sep;                   // an empty field (or a blank line)
-    bad |= minus & ~after_sep;                // '-' other than first in its field
-    bad |= minus & ((nl << 1) | cc.nl);       // a sign on seq
-    bad |= after_minus & valid & ~digit;      // '-' without a digit after it
-    bad |= after_minus & zero;                // "-0..."
-    bad |= digit & ((lz << 1) | cc.lz);       // a leading zero
+    bad |= (digit | sep | minus) ^ valid;                  // any other character ('#', '\r', ' ', '+', ...)
+    bad |= sep & after_sep;                                // an empty field (or a blank line)
+    bad |= minus & ~after_sep;                             // '-' other than first in its field
+    if (kSeqFirst) bad |= minus & ((nl << 1) | cc.nl);     // a sign on seq
+    bad |= after_minus & valid & ~digit;                   // '-' without a digit after it
+    bad |= after_minus & zero;                             // "-0..."
+    bad |= digit & ((lz << 1) | cc.lz);                    // a leading zero
     cc.sep = sep >> 63;
     cc.minus = minus >> 63;
     cc.lz = lz >> 63;
     cc.nl = nl >> 63;
-    const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(nl));
+    std::uint64_t at = kSeqFirst ? nl : sep;
+    if (!kSeqFirst) newlines += static_cast<std::uint64_t>(_mm_popcnt_u64(nl));
+    const std::size_t cnt = static_cast<std::size_t>(_mm_popcnt_u64(at));
     for (std::size_t w = 0; w < cnt; w += 4) {  // 4 at a time, past cnt harmlessly (tzcnt of 0 is 64)
-        out[w] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-        nl = _blsr_u64(nl);
-        out[w + 1] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-        nl = _blsr_u64(nl);
-        out[w + 2] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-        nl = _blsr_u64(nl);
-        out[w + 3] = base + static_cast<std::uint32_t>(_tzcnt_u64(nl));
-        nl = _blsr_u64(nl);
+        out[w] = base + static_cast<std::uint32_t>(_tzcnt_u64(at));
+        at = _blsr_u64(at);
+        out[w + 1] = base + static_cast<std::uint32_t>(_tzcnt_u64(at));
+        at = _blsr_u64(at);
+        out[w + 2] = base + static_cast<std::uint32_t>(_tzcnt_u64(at));
+        at = _blsr_u64(at);
+        out[w + 3] = base + static_cast<std::uint32_t>(_tzcnt_u64(at));
+        at = _blsr_u64(at);
     }
     out += cnt;
 }
 
-// The layout seq first, then the four counts in any order, with AVX2: the chunk checks of parse_block_avx2_n, but an
-// index of the line ends only; then each row on its own (rows do not wait for each other): a 32-byte window at its
-// start gives its separators, seq its length (<= 8 digits by SWAR), and the count part's separators pick a pshufb
-// control (CountPartTable) that puts the four fields, right-aligned, into four 32-bit slots, converted together by
-// multiply-adds, the sign from the '-' among them. A row the table does not hold (a count part over 16 bytes, a
-// count over 4 characters, seq over 8 digits, a row over 32 bytes) takes parse_row_scalar. The counts go to aos (4
-// int16 per row, in field order), then to the columns. Needs 64 readable bytes after end.
+// The chunk checks of a 4 KiB group [c0, c_end) of the block at p (len bytes) by scan_chunk<kSeqFirst>, the offsets
+// appended at out; false when any byte is outside the subset.
+template <bool kSeqFirst>
+DR_AVX2 __attribute__((always_inline)) inline bool scan_group(const char* p, std::size_t c0, std::size_t c_end, ChunkCarry& cc,
+                                                              std::uint32_t*& out, std::uint64_t& newlines) {
+    std::uint64_t bad = 0;
+    std::size_t c = c0;
+    for (; c + 64 <= c_end; c += 64) scan_chunk<kSeqFirst>(p + c, ~std::uint64_t{0}, static_cast<std::uint32_t>(c), cc, bad, out, newlines);
+    if (c < c_end)
+        scan_chunk<kSeqFirst>(p + c, (std::uint64_t{1} << (c_end - c)) - 1u, static_cast<std::uint32_t>(c), cc, bad, out, newlines);
+    return bad == 0;
+}
+
+// The layout the four counts alone, in any order, with AVX2 (parse_block's rows and verdict): the chunk checks with an
+// index of every separator; then each row's four counts converted together from it, so that rows do not wait for each
+// other: their 8-byte words moved so that the digits end the word, '0' and '-' subtracted with saturation (a sign and
+// the bytes before the field become 0), and digit pairs, quads and octets summed by multiply-adds. Needs 64 readable
+// bytes after end (the caller pads the file's last block).
+DR_AVX2 bool parse_block_avx2_four(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
+    constexpr std::size_t ncol = 4;
+    const std::size_t len = static_cast<std::size_t>(end - p);
+    // The separators' offsets, kIndexChunks chunks of 64 bytes at a time. idx[0] is the separator before the next row
+    // (the block's start counts as one at offset -1), then the ones not used by a row yet.
+    constexpr std::size_t kIndexChunks = 64;
+    std::uint32_t idx[1 + ncol + 64 * kIndexChunks + 8];
+    idx[0] = 0xFFFFFFFFu;
+    std::size_t have = 1;
+    std::size_t n = 0;
+    std::uint64_t newlines = 0;
+    ChunkCarry chunks;
+    std::int16_t* col[4];
+    for (std::size_t j = 0; j < 4; ++j) col[j] = b.c[kinds[j]].data();
+    const __m256i ascii0 = _mm256_set1_epi8('0');
+    const __m256i mul10 = _mm256_set1_epi16(0x010A);    // bytes 10, 1
+    const __m256i mul100 = _mm256_set1_epi32(0x00010064);  // words 100, 1
+    const __m128i one = _mm_set1_epi32(1);
+    const __m128i five = _mm_set1_epi32(5);
+    const __m256i minus64 = _mm256_set1_epi64x('-');
+    const __m256i byte0 = _mm256_set1_epi64x(0xFF);
+    const __m256i lim = _mm256_set1_epi64x(32767);
+    for (std::size_t c0 = 0; c0 < len; c0 += 64 * kIndexChunks) {
+        std::uint32_t* out = idx + have;
+        if (!scan_group<false>(p, c0, std::min(len, c0 + 64 * kIndexChunks), chunks, out, newlines)) return false;
+        have = static_cast<std::size_t>(out - idx);
+        // the rows whose separators are all known: row i's are idx[k + 1 .. k + ncol], idx[k] the one before it
+        std::size_t k = 0;
+        for (; have - 1 - k >= ncol; k += ncol) {
+            const std::uint32_t* e = idx + k;
+            // the four count fields: [e[j] + 1, e[j + 1])
+            const __m128i before = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e));
+            const __m128i after = _mm_loadu_si128(reinterpret_cast<const __m128i*>(e + 1));
+            const __m128i start = _mm_add_epi32(before, one);
+            const __m128i flen = _mm_sub_epi32(after, start);  // 1..: with the sign
+            // (the four words straight into a vector: stored to memory and loaded as one, they would wait for the stores)
+            auto word = [p](std::uint32_t at) {
+                std::int64_t x;
+                std::memcpy(&x, p + at, 8);
+                return x;
+            };
+            const __m256i words = _mm256_set_epi64x(word(e[3] + 1u), word(e[2] + 1u), word(e[1] + 1u), word(e[0] + 1u));
+            const __m256i neg = _mm256_cmpeq_epi64(_mm256_and_si256(words, byte0), minus64);
+            const __m256i l64 = _mm256_cvtepu32_epi64(flen);
+            // digits (and a sign) in the top bytes: shift by 8 * (8 - len); a longer field fails the checks below
+            const __m256i shifted = _mm256_sllv_epi64(words, _mm256_slli_epi64(_mm256_sub_epi64(_mm256_set1_epi64x(8), l64), 3));
+            const __m256i d = _mm256_subs_epu8(shifted, ascii0);
+            const __m256i pairs = _mm256_maddubs_epi16(d, mul10);
+            const __m256i quads = _mm256_madd_epi16(pairs, mul100);
+            const __m256i v = _mm256_add_epi64(_mm256_mul_epu32(quads, _mm256_set1_epi64x(10000)), _mm256_srli_epi64(quads, 32));
+            // at most 5 digits after the sign, and within int16: v <= 32767 + neg
+            const __m128i digits = _mm_sub_epi32(flen, _mm256_castsi256_si128(_mm256_permutevar8x32_epi32(
+                                                           _mm256_and_si256(neg, _mm256_set1_epi64x(1)), _mm256_setr_epi32(0, 2, 4, 6, 0, 2, 4, 6))));
+            const __m256i too_big = _mm256_cmpgt_epi64(v, _mm256_sub_epi64(lim, neg));
+            if (_mm256_movemask_epi8(too_big) != 0 || _mm_movemask_epi8(_mm_cmpgt_epi32(digits, five)) != 0) return false;
+            const __m256i sv = _mm256_sub_epi64(_mm256_xor_si256(v, neg), neg);
+            col[0][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 0));
+            col[1][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 4));
+            col[2][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 8));
+            col[3][n] = static_cast<std::int16_t>(_mm256_extract_epi16(sv, 12));
+            if (p[e[ncol]] != '\n') return false;  // with the count of '\n' below: one line, one row
+            ++n;
+        }
+        for (std::size_t j = k; j < have; ++j) idx[j - k] = idx[j];
+        have -= k;
+    }
+    if (have != 1 || newlines != n) return false;
+    r.rows = n;
+    return true;
+}
+
 // The rows whose line ends are nl_at[0, have) (the first starts at row_start, left after the last) into rows n0.. of
 // b, in the subset as the chunk checks left it: the row kernel of parse_block_avx2_rows, a function of its own so
 // that its pointers and constants keep their registers.
@@ -535,6 +490,13 @@ __attribute__((noinline)) DR_AVX2 bool table_rows(const char* p, const std::uint
     return true;
 }
 
+// The layout seq first, then the four counts in any order, with AVX2: the chunk checks (scan_chunk) with an index of
+// the line ends only; then each row on its own (rows do not wait for each other): a 32-byte window at its
+// start gives its separators, seq its length (<= 8 digits by SWAR), and the count part's separators pick a pshufb
+// control (CountPartTable) that puts the four fields, right-aligned, into four 32-bit slots, converted together by
+// multiply-adds, the sign from the '-' among them. A row the table does not hold (a count part over 16 bytes, a
+// count over 4 characters, seq over 8 digits, a row over 32 bytes) takes parse_row_scalar. The counts go to aos (4
+// int16 per row, in field order), then to the columns. Needs 64 readable bytes after end.
 DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
     const std::size_t len = static_cast<std::size_t>(end - p);
     constexpr std::size_t kIndexChunks = 64;
@@ -544,21 +506,17 @@ DR_AVX2 bool parse_block_avx2_rows(const char* p, const char* end, const std::ve
     b.slow_seq.clear();
     std::uint32_t row_start = 0;
     ChunkCarry chunks;
+    std::uint64_t unused_newlines = 0;  // (scan_group<true> indexes the line ends themselves)
     for (std::size_t c0 = 0; c0 < len; c0 += 64 * kIndexChunks) {
-        const std::size_t c_end = std::min(len, c0 + 64 * kIndexChunks);
-        std::uint64_t bad = 0;
         std::uint32_t* out = nl_at;
-        std::size_t c = c0;
-        for (; c + 64 <= c_end; c += 64) scan_chunk(p + c, ~std::uint64_t{0}, static_cast<std::uint32_t>(c), chunks, bad, out);
-        if (c < c_end) scan_chunk(p + c, (std::uint64_t{1} << (c_end - c)) - 1u, static_cast<std::uint32_t>(c), chunks, bad, out);
-        if (bad != 0) return false;
+        if (!scan_group<true>(p, c0, std::min(len, c0 + 64 * kIndexChunks), chunks, out, unused_newlines)) return false;
         const std::size_t have = static_cast<std::size_t>(out - nl_at);
         if (!table_rows(p, nl_at, have, row_start, n, b)) return false;
         n += have;
     }
     if (row_start != len) return false;  // (the block ends with a line end: the caller cuts it so)
     std::uint64_t first_seq = 0;
-    if (n != 0) first_seq = seqw[0] == kSlowSeq ? b.slow_seq.front().second : digits8(reinterpret_cast<const char*>(&seqw[0]), 8);
+    if (n != 0) first_seq = seqw[0] == kSlowSeq ? b.slow_seq.front().second : digits8(seqw[0]);
     for (const auto& [row, v] : b.slow_seq)
         if (v != first_seq + row) return false;
     if (!rows_to_columns(b, n, kinds, first_seq)) return false;
@@ -576,7 +534,7 @@ bool avx2_layout(const std::vector<signed char>& kinds) {
     return true;
 }
 bool parse_block_avx2(const char* p, const char* end, const std::vector<signed char>& kinds, Buffers& b, BlockResult& r) {
-    return kinds.size() == 5 ? parse_block_avx2_rows(p, end, kinds, b, r) : parse_block_avx2_n<false>(p, end, kinds, b, r);
+    return kinds.size() == 5 ? parse_block_avx2_rows(p, end, kinds, b, r) : parse_block_avx2_four(p, end, kinds, b, r);
 }
 #endif  // x86
 
