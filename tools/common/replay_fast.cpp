@@ -85,6 +85,9 @@ struct Buffers {
     explicit Buffers(std::size_t rows)
         : c{RowArray<std::int16_t>(rows), RowArray<std::int16_t>(rows), RowArray<std::int16_t>(rows), RowArray<std::int16_t>(rows)},
           dtheta48(rows), dtheta32(rows), fast(rows), aos(rows), seqw(rows) {}
+    // the first n rows and the passes' scratch, as the two passes take them
+    stepblock::Rows rows(std::size_t n) { return {c[0].data(), c[1].data(), c[2].data(), c[3].data(), n}; }
+    stepblock::Scratch scratch() { return {dtheta48.data(), dtheta32.data(), fast.data()}; }
 };
 
 struct BlockResult {
@@ -610,8 +613,7 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
     std::size_t next_a = 0;    // the next block to parse
     std::size_t chain = 0;     // blocks [0, chain) have their A done and their start heading known
     std::size_t next_b = 0;    // blocks [0, next_b) have been given to B (next_b <= chain)
-    std::vector<char> a_done(nblocks, 0);
-    std::vector<Buffers*> held(nblocks, nullptr);  // the buffers of a block between A and B
+    std::vector<Buffers*> held(nblocks, nullptr);  // the buffers of a block between A and B (set: its A is done)
     std::vector<std::unique_ptr<Buffers>> owned;   // every Buffers made (at most pool_max)
     std::size_t made = 0;                          // Buffers made or being made
     std::vector<Buffers*> free_bufs;
@@ -639,17 +641,11 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
             ok = parse_block(base + s, base + e, kinds, b, r);
 #endif
         }
-        if (ok) {
-            const stepblock::Rows rows{b.c[0].data(), b.c[1].data(), b.c[2].data(), b.c[3].data(), r.rows};
-            r.h = stepblock::heading_changes(cfg, rows, stepblock::Scratch{b.dtheta48.data(), b.dtheta32.data(), b.fast.data()}, isa);
-        }
+        if (ok) r.h = stepblock::heading_changes(cfg, b.rows(r.rows), b.scratch(), isa);
         return ok;
     };
     auto stage_b = [&](std::size_t k, Buffers& b) {
-        BlockResult& r = results[k];
-        const stepblock::Rows rows{b.c[0].data(), b.c[1].data(), b.c[2].data(), b.c[3].data(), r.rows};
-        r.d = stepblock::displacements(cfg, rows, stepblock::Scratch{b.dtheta48.data(), b.dtheta32.data(), b.fast.data()},
-                                       start_heading[k], isa);
+        results[k].d = stepblock::displacements(cfg, b.rows(results[k].rows), b.scratch(), start_heading[k], isa);
     };
     auto work = [&] {
         std::vector<char> tail;
@@ -689,9 +685,8 @@ std::optional<FastReplayResult> replay_fast(const std::string& path, unsigned lo
                     cv.notify_all();
                     return;
                 }
-                a_done[k] = 1;
                 held[k] = b;
-                for (; chain < nblocks && a_done[chain] != 0; ++chain)
+                for (; chain < nblocks && held[chain] != nullptr; ++chain)
                     start_heading[chain + 1] = (start_heading[chain] + results[chain].h.sum48) & stepblock::kMask48;
                 cv.notify_all();
                 continue;
