@@ -68,31 +68,43 @@ double timed_run(const std::vector<std::string>& args, const std::vector<std::st
     std::exit(1);
 }
 
+// A command and what it adds to the environment (NAME=value entries).
+struct Cmd {
+    std::vector<std::string> args;
+    std::vector<std::string> env;
+};
+
 // The best times of the commands, their runs interleaved (run 1 of each, then run 2 of each, ...), so that a slower
 // or faster spell of a shared machine falls on all of them alike.
-std::vector<double> best_of(const std::vector<std::vector<std::string>>& cmds, int repeat) {
+std::vector<double> best_of(const std::vector<Cmd>& cmds, int repeat) {
     std::vector<double> best(cmds.size(), 1e300);
     for (int i = 0; i < repeat; ++i)
         for (std::size_t c = 0; c < cmds.size(); ++c) {
-            const double t = timed_run(cmds[c]);
-            if (t < 0) command_failed(cmds[c]);
+            const double t = timed_run(cmds[c].args, cmds[c].env);
+            if (t < 0) command_failed(cmds[c].args);
             best[c] = std::min(best[c], t);
         }
     return best;
 }
 
-// What the command writes on stdout, or on stderr (run once, with env added; tmp: a file for it, removed).
-std::string output_of(const std::vector<std::string>& args, const std::vector<std::string>& env, const std::string& tmp,
-                      bool of_stderr = false) {
-    if ((of_stderr ? timed_run(args, env, "/dev/null", tmp) : timed_run(args, env, tmp)) < 0) command_failed(args);
+std::string file_text(const std::string& path) {
     std::string s;
-    if (std::FILE* f = std::fopen(tmp.c_str(), "rb")) {
+    if (std::FILE* f = std::fopen(path.c_str(), "rb")) {
         char buf[4096];
         for (std::size_t n; (n = std::fread(buf, 1, sizeof buf, f)) > 0;) s.append(buf, n);
         std::fclose(f);
     }
-    std::filesystem::remove(tmp);
     return s;
+}
+
+// What the command writes on stdout and on stderr (run once; tmp: a prefix for two files, removed).
+std::pair<std::string, std::string> output_of(const Cmd& cmd, const std::string& tmp) {
+    const std::string out = tmp + ".out", err = tmp + ".err";
+    if (timed_run(cmd.args, cmd.env, out, err) < 0) command_failed(cmd.args);
+    std::pair<std::string, std::string> r{file_text(out), file_text(err)};
+    std::filesystem::remove(out);
+    std::filesystem::remove(err);
+    return r;
 }
 
 // The core alone over the same rows in memory (no parsing, no output): the floor under replay_s.
@@ -294,17 +306,17 @@ int main(int argc, char** argv) {
     timed_run({"cat", path});  // warm the page cache
     // The summary line of `drtool replay FILE` (the parallel replay where the file allows it) must be the sequential
     // replay's, byte for byte; and the path it took is printed, so that a fallback cannot pass for the fast path.
-    const std::string tmp = path + ".out";
-    const std::string summary = output_of({drtool, "replay", path}, {}, tmp);
-    const std::string summary_seq = output_of({drtool, "replay", path}, {"DRTOOL_REPLAY_SEQUENTIAL=1"}, tmp);
-    std::string taken = output_of({drtool, "replay", path}, {"DRTOOL_REPLAY_SHOW_PATH=1"}, tmp, true);
-    taken = taken.substr(0, taken.find('\n'));  // "drtool: replay: parallel" or "...: sequential (why)"
+    const auto [summary, shown] = output_of({{drtool, "replay", path}, {"DRTOOL_REPLAY_SHOW_PATH=1"}}, path);
+    const std::string summary_seq = output_of({{drtool, "replay", path}, {"DRTOOL_REPLAY_SEQUENTIAL=1"}}, path).first;
+    const std::string taken = shown.substr(0, shown.find('\n'));  // "drtool: replay: parallel" or "...: sequential (why)"
     std::printf("# %s; summary %s the sequential replay's\n", taken.c_str(), summary == summary_seq ? "identical to" : "DIFFERS from");
     std::fflush(stdout);
-    const std::vector<double> t = best_of({{"wc", "-l", path}, {drtool, "replay", path}}, repeat);
+    const std::vector<double> t = best_of({{{"wc", "-l", path}, {}}, {{drtool, "replay", path}, {}}}, repeat);
     const double wc = t[0], replay = t[1];
-    const double replay_seq = best_of({{"env", "DRTOOL_REPLAY_SEQUENTIAL=1", drtool, "replay", path}}, std::min(repeat, 3))[0];
-    const double replay_devnull = best_of({{drtool, "replay", path, "-o", "/dev/null"}}, std::min(repeat, 3))[0];
+    const std::vector<double> t3 = best_of({{{drtool, "replay", path}, {"DRTOOL_REPLAY_SEQUENTIAL=1"}},
+                                            {{drtool, "replay", path, "-o", "/dev/null"}, {}}},
+                                           std::min(repeat, 3));
+    const double replay_seq = t3[0], replay_devnull = t3[1];
     std::printf("wc_l_s=%.3f\n", wc);
     std::printf("replay_s=%.3f\n", replay);
     std::printf("ratio=%.2f\n", replay / wc);
