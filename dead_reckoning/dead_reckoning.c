@@ -63,13 +63,13 @@ dr_config_status_t dr_config_init(dr_config_t *cfg, uint16_t baseline_counts)
     quot.hi = ((uint32_t)q[0] << 16) | q[1];
     quot.lo = ((uint32_t)q[2] << 16) | q[3];
     if (2u * rem >= baseline_counts) { /* round to nearest */
-        dr_u64_t one = {0u, 1u};
-        quot = dr_u64_add(quot, one);
+        quot.lo += 1u;
+        quot.hi += (quot.lo == 0u) ? 1u : 0u;
     }
     /* Normalise: quot = mant * 2^r with mant in [2^31, 2^32). quot >= 2^43 for D <= 65535. */
     for (;;) {
         ovf = 0u;
-        mant = dr_u64_shr_round(quot, r, &ovf);
+        mant = dr_u64_shr_round(&quot, r, &ovf);
         if (ovf == 0u && mant >= 0x80000000u) {
             break;
         }
@@ -78,7 +78,8 @@ dr_config_status_t dr_config_init(dr_config_t *cfg, uint16_t baseline_counts)
     cfg->baseline_counts = baseline_counts;
     {
         /* 2^48 / (2 pi D) = quot / 2^14, < 2^42 for D >= 16. */
-        dr_u64_t k48 = dr_u64_shr_round64(quot, 14u);
+        dr_u64_t k48;
+        dr_u64_shr_round64(&quot, 14u, &k48);
         cfg->rot48[0] = (uint16_t)(k48.lo & 0xFFFFu);
         cfg->rot48[1] = (uint16_t)(k48.lo >> 16);
         cfg->rot48[2] = (uint16_t)(k48.hi & 0xFFFFu);
@@ -187,40 +188,42 @@ static DR_INLINE uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
     return dr_mul_u16_u16(ah, bh) + (hl >> 16) + (lh >> 16) + (mid >> 16);
 }
 
-/* v * 2^shift as a 64-bit value, 0 <= shift <= 63 - bits(v): word, byte, then bit moves (short loops). */
-static dr_u64_t dr_u32_shl64(uint32_t v, uint8_t shift)
+/* *r = v * 2^shift as a 64-bit value, 0 <= shift <= 63 - bits(v): word, byte, then bit moves (short loops). */
+static void dr_u32_shl64(uint32_t v, uint8_t shift, dr_u64_t *r)
 {
-    dr_u64_t r;
-    r.hi = 0u;
-    r.lo = v;
+    uint32_t hi = 0u;
+    uint32_t lo = v;
     if (shift >= 16u) {
-        r.hi = r.lo >> 16;
-        r.lo <<= 16;
+        hi = lo >> 16;
+        lo <<= 16;
         shift = (uint8_t)(shift - 16u);
     }
     while (shift >= 8u) {
-        r.hi = (r.hi << 8) | (r.lo >> 24);
-        r.lo <<= 8;
+        hi = (hi << 8) | (lo >> 24);
+        lo <<= 8;
         shift = (uint8_t)(shift - 8u);
     }
     while (shift != 0u) {
-        r.hi = (r.hi << 1) | (r.lo >> 31);
-        r.lo <<= 1;
+        hi = (hi << 1) | (lo >> 31);
+        lo <<= 1;
         --shift;
     }
-    return r;
+    r->hi = hi;
+    r->lo = lo;
 }
 
-dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated)
+void dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t *dtheta_bam48,
+                         uint8_t *saturated)
 {
     uint32_t a = dr_u32_abs(dy_counts);
     uint32_t b = dr_u32_abs(dx_counts);
-    dr_u64_t zero = {0u, 0u};
-    dr_u64_t mag; /* |dtheta| in units of 2^-48 turn */
+    dr_u64_t *mag = dtheta_bam48; /* |dtheta| in units of 2^-48 turn, negated at the end */
 
     /* Eq. 6's sign comes from y_r - y_l; with y_r = y_l it is undefined and the rotation is 0. */
     if (dy_counts == 0) {
-        return zero;
+        mag->hi = 0u;
+        mag->lo = 0u;
+        return;
     }
     if (b == 0u) {
         /* Eqs. 5-6 with x_r = x_l: the law-of-cosines side is |y_r - y_l| exactly; times 2^48/(2 pi D)
@@ -230,8 +233,8 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
         uint32_t p1 = dr_mul_u16_u16(a16, cfg->rot48[1]);
         uint32_t p2 = dr_mul_u16_u16(a16, cfg->rot48[2]);
         uint32_t t = (p0 >> 16) + (p1 & 0xFFFFu);
-        mag.lo = (p0 & 0xFFFFu) | (t << 16);
-        mag.hi = p2 + (p1 >> 16) + (t >> 16);
+        mag->lo = (p0 & 0xFFFFu) | (t << 16);
+        mag->hi = p2 + (p1 >> 16) + (t >> 16);
     } else {
         /* Eq. 5: c^2 = l_r^2 + l_l^2 - 2 l_r l_l cos(gamma) = (x_r - x_l)^2 + (y_r - y_l)^2, up to 33 bits. */
         int8_t n; /* c^2 * 4^n in [2^24, 2^26) */
@@ -262,14 +265,16 @@ dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t 
          * = m * rot_mant * 2^(16 - rot_shift - 18 - n) = top32(m * rot_mant) * 2^(30 - rot_shift - n); the
          * exponent is 0..28 for every D and n (rot_shift 6..18, n -4..12): a left shift only. */
         p_top = dr_mul_u32_u32_top32(m, cfg->rot_mant);
-        mag = dr_u32_shl64(p_top, (uint8_t)(30 - (int8_t)cfg->rot_shift - n));
+        dr_u32_shl64(p_top, (uint8_t)(30 - (int8_t)cfg->rot_shift - n), mag);
     }
-    if (mag.hi >= 0x8000u) { /* >= 2^47: half a turn or more */
+    if (mag->hi >= 0x8000u) { /* >= 2^47: half a turn or more */
         *saturated = 1u;
-        mag.hi = 0x7FFFu;
-        mag.lo = 0xFFFF0000u;
+        mag->hi = 0x7FFFu;
+        mag->lo = 0xFFFF0000u;
     }
-    return (dy_counts < 0) ? dr_u64_neg(mag) : mag;
+    if (dy_counts < 0) {
+        dr_u64_neg(mag, mag);
+    }
 }
 
 /* q + f / 2^16 rounded to a whole number (modulo 2^32), ties to even: branch-free or compare-and-branch as
@@ -287,15 +292,17 @@ static DR_INLINE uint32_t dr_round_frac16(uint32_t q, uint16_t f)
 }
 
 /* A 48-bit binary angle (two's complement in a dr_u64_t) rounded to whole 2^-32 turn units. */
-static int32_t dr_bam48_to_bam32(dr_u64_t v)
+static int32_t dr_bam48_to_bam32(const dr_u64_t *v)
 {
     /* |v| < 2^47: the floor is bits 16..47, the fraction bits 0..15. */
-    return (int32_t)dr_round_frac16((v.hi << 16) | (v.lo >> 16), (uint16_t)(v.lo & 0xFFFFu));
+    return (int32_t)dr_round_frac16((v->hi << 16) | (v->lo >> 16), (uint16_t)(v->lo & 0xFFFFu));
 }
 
 int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated)
 {
-    return dr_bam48_to_bam32(dr_eq6_dtheta_bam48(cfg, dx_counts, dy_counts, saturated));
+    dr_u64_t d;
+    dr_eq6_dtheta_bam48(cfg, dx_counts, dy_counts, &d, saturated);
+    return dr_bam48_to_bam32(&d);
 }
 
 /* sin of a quadrant-local angle w (binary-angle units, w < 2^30), Q30: 512 intervals per quadrant, index = top
@@ -346,10 +353,12 @@ uint32_t dr_chord_gain_q30(int32_t dtheta_bam32)
     uint8_t ovf = 0u;
     uint32_t u;
     uint32_t omk_q32;
+    dr_u64_t p2;
     if (p > 0x7FFFFFFFu) {
         p = 0x7FFFFFFFu;
     }
-    u = dr_u64_shr_round(dr_mul_u32_u32(p, p), 30u, &ovf); /* phi^2 * 2^32 / pi^2, < 2^32 */
+    dr_mul_u32_u32(p, p, &p2);
+    u = dr_u64_shr_round(&p2, 30u, &ovf); /* phi^2 * 2^32 / pi^2, < 2^32 */
     omk_q32 = dr_lerp_u32(dr_omk_q32, (uint16_t)(u >> 24), (uint16_t)((u >> 8) & 0xFFFFu));
     /* Q32 -> Q30, rounded to nearest. */
     return DR_Q30_ONE - ((omk_q32 + 2u) >> 2);
@@ -724,6 +733,8 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
     uint8_t rot_sat = 0u;
     uint8_t pose_sat = 0u;
     dr_u64_t dtheta48;
+    dr_u64_t pa;
+    dr_u64_t pb;
     int32_t dtheta;
     uint32_t psi;
     int32_t sum_x;
@@ -740,8 +751,8 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
 
     /* Eqs. 3-6: directions alpha, arc lengths l and the law of cosines give |dtheta| D as the length
      * of the difference of the two reading vectors; the continuous form needs no alpha or l. */
-    dtheta48 = dr_eq6_dtheta_bam48(cfg, xr - xl, yr - yl, &rot_sat);
-    dtheta = dr_bam48_to_bam32(dtheta48);
+    dr_eq6_dtheta_bam48(cfg, xr - xl, yr - yl, &dtheta48, &rot_sat);
+    dtheta = dr_bam48_to_bam32(&dtheta48);
 
     sum_x = xl + xr;
     sum_y = yl + yr;
@@ -755,11 +766,19 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
      * is the mean of the two, i.e. k R(dtheta/2) (mean reading). Finite at dtheta = 0 (k = 1). */
     k_q30 = dr_chord_gain_q30(dtheta);
     dr_sin_cos_q30(psi, &s_q30, &c_q30);
-    ks_q30 = dr_s64_shr_round(dr_mul_s32_u32(s_q30, k_q30), 30u, &ovf);
-    kc_q30 = dr_s64_shr_round(dr_mul_s32_u32(c_q30, k_q30), 30u, &ovf);
+    dr_mul_s32_u32(s_q30, k_q30, &pa);
+    ks_q30 = dr_s64_shr_round(&pa, 30u, &ovf);
+    dr_mul_s32_u32(c_q30, k_q30, &pa);
+    kc_q30 = dr_s64_shr_round(&pa, 30u, &ovf);
     /* (Q30 * counts) = displacement * 2^31; to Q14: / 2^17. |result| <= 46341 * 2^14 < 2^30. */
-    dx_q14 = dr_s64_shr_round(dr_u64_sub(dr_mul_s32_s32(kc_q30, sum_x), dr_mul_s32_s32(ks_q30, sum_y)), 17u, &ovf);
-    dy_q14 = dr_s64_shr_round(dr_u64_add(dr_mul_s32_s32(ks_q30, sum_x), dr_mul_s32_s32(kc_q30, sum_y)), 17u, &ovf);
+    dr_mul_s32_s32(kc_q30, sum_x, &pa);
+    dr_mul_s32_s32(ks_q30, sum_y, &pb);
+    dr_u64_sub(&pa, &pb, &pa);
+    dx_q14 = dr_s64_shr_round(&pa, 17u, &ovf);
+    dr_mul_s32_s32(ks_q30, sum_x, &pa);
+    dr_mul_s32_s32(kc_q30, sum_y, &pb);
+    dr_u64_add(&pa, &pb, &pa);
+    dy_q14 = dr_s64_shr_round(&pa, 17u, &ovf);
     dr_pos_add_q(&pose->x, dx_q14, 14u, &pose_sat);
     dr_pos_add_q(&pose->y, dy_q14, 14u, &pose_sat);
     /* Eq. 18: theta += dtheta, in 48 bits; the binary angle wraps by itself (modulo one turn). */
@@ -780,15 +799,15 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
     return status;
 }
 
-int32_t dr_pos_to_q8(dr_pos_t pos, uint8_t *overflow)
+int32_t dr_pos_to_q8(const dr_pos_t *pos, uint8_t *overflow)
 {
-    uint32_t low = (uint32_t)pos.frac_q16 & 0xFFu;
+    uint32_t low = (uint32_t)pos->frac_q16 & 0xFFu;
     int32_t q;
-    if (pos.counts >= (int32_t)0x800000L || pos.counts < -(int32_t)0x800000L) {
+    if (pos->counts >= (int32_t)0x800000L || pos->counts < -(int32_t)0x800000L) {
         *overflow = 1u;
         return 0;
     }
-    q = (int32_t)((uint32_t)pos.counts << 8) + (int32_t)(pos.frac_q16 >> 8);
+    q = (int32_t)((uint32_t)pos->counts << 8) + (int32_t)(pos->frac_q16 >> 8);
     if (low > 0x80u || (low == 0x80u && (((uint32_t)q & 1u) != 0u))) {
         if (q == INT32_MAX) {
             *overflow = 1u;
@@ -799,10 +818,10 @@ int32_t dr_pos_to_q8(dr_pos_t pos, uint8_t *overflow)
     return q;
 }
 
-int32_t dr_pos_to_counts(dr_pos_t pos)
+int32_t dr_pos_to_counts(const dr_pos_t *pos)
 {
-    if (pos.frac_q16 > 0x8000u || (pos.frac_q16 == 0x8000u && (((uint32_t)pos.counts & 1u) != 0u))) {
-        return (pos.counts == INT32_MAX) ? INT32_MAX : pos.counts + 1;
+    if (pos->frac_q16 > 0x8000u || (pos->frac_q16 == 0x8000u && (((uint32_t)pos->counts & 1u) != 0u))) {
+        return (pos->counts == INT32_MAX) ? INT32_MAX : pos->counts + 1;
     }
-    return pos.counts;
+    return pos->counts;
 }

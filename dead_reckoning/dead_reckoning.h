@@ -90,6 +90,14 @@ typedef struct {
     int16_t dy_counts;
 } dr_mouse_counts_t;
 
+/* *dst = *src, member by member (no struct assignment in on-chip code: SDCC's PIC18 port turns one into a
+ * call to a memcpy its free runtime does not have). */
+static inline void dr_mouse_counts_copy(dr_mouse_counts_t *dst, const dr_mouse_counts_t *src)
+{
+    dst->dx_counts = src->dx_counts;
+    dst->dy_counts = src->dy_counts;
+}
+
 /* What one step measured and applied. */
 typedef struct {
     int32_t dtheta_bam32;      /* rotation applied this step (Eq. 6), rounded to a whole binary-angle unit */
@@ -113,19 +121,20 @@ dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse
 
 /* Position rounded to counts * 2^8 (nearest, ties to even). Sets *overflow = 1 if it does not fit
  * int32 (|value| >= 2^23 counts); *overflow is left alone otherwise. For logs and the LCD. */
-int32_t dr_pos_to_q8(dr_pos_t pos, uint8_t *overflow);
+int32_t dr_pos_to_q8(const dr_pos_t *pos, uint8_t *overflow);
 
 /* Position rounded to whole counts (nearest, ties to even), saturating at the int32 limits. */
-int32_t dr_pos_to_counts(dr_pos_t pos);
+int32_t dr_pos_to_counts(const dr_pos_t *pos);
 
 /* ---- The equations one by one, for tests and for the float-free firmware display. ---- */
 
 /* Eqs. 5-6: rotation of one step, from the differences of the readings dx = x_r - x_l and
  * dy = y_r - y_l (counts, |.| <= 65535). Magnitude sqrt(dx^2 + dy^2) / D (law of cosines), sign of dy
- * (0 when dy = 0: see docs/equations.md). Returned in binary-angle units * 2^16 (2^48 per turn) as a
- * two's-complement 64-bit value (|value| < 2^47). Sets *saturated = 1 and returns just under half a
+ * (0 when dy = 0: see docs/equations.md). Written to *dtheta_bam48 in binary-angle units * 2^16 (2^48 per turn)
+ * as a two's-complement 64-bit value (|value| < 2^47). Sets *saturated = 1 and gives just under half a
  * turn when the magnitude is >= pi. */
-dr_u64_t dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated);
+void dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t *dtheta_bam48,
+                         uint8_t *saturated);
 
 /* The same rounded to whole binary-angle units (2^32 per turn). */
 int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated);

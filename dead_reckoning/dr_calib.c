@@ -60,7 +60,9 @@ static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t *sca
 static int32_t dr_cal_mul_q30(int32_t a_q30, int32_t b_q24)
 {
     uint8_t ovf = 0u; /* |a| <= 2^30, |b| < 2^31: the result is below 2^31 */
-    return dr_s64_shr_round(dr_mul_s32_s32(a_q30, b_q24), 30u, &ovf);
+    dr_u64_t p;
+    dr_mul_s32_s32(a_q30, b_q24, &p);
+    return dr_s64_shr_round(&p, 30u, &ovf);
 }
 
 dr_cal_status_t dr_cal_init(dr_cal_t *cal, const dr_cal_params_t *p)
@@ -117,15 +119,18 @@ void dr_cal_state_reset(dr_cal_state_t *st)
 /* a * ra + b * rb + carry in Q24, rounded to a whole count; the remainder goes back to *carry. */
 static int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb, int32_t *carry_q24, uint8_t *sat)
 {
-    dr_u64_t acc = dr_u64_add(dr_mul_s32_s32(a_q24, ra), dr_mul_s32_s32(b_q24, rb));
+    dr_u64_t acc;
     dr_u64_t c;
     uint8_t ovf = 0u;
     int32_t q;
+    dr_mul_s32_s32(a_q24, ra, &acc);
+    dr_mul_s32_s32(b_q24, rb, &c);
+    dr_u64_add(&acc, &c, &acc);
     c.lo = (uint32_t)*carry_q24;
     c.hi = (*carry_q24 < 0) ? 0xFFFFFFFFu : 0u;
-    acc = dr_u64_add(acc, c);
+    dr_u64_add(&acc, &c, &acc);
     /* |acc| < 2 * 2^15 * 2^31 + 2^23 < 2^48, so q fits int32 (ovf stays 0). */
-    q = dr_s64_shr_round(acc, DR_CAL_COEF_SHIFT, &ovf);
+    q = dr_s64_shr_round(&acc, DR_CAL_COEF_SHIFT, &ovf);
     /* acc - q * 2^24 is in [-2^23, 2^23]: its low 32 bits are the whole value. */
     *carry_q24 = dr_cal_u32_to_s32(acc.lo - ((uint32_t)q << DR_CAL_COEF_SHIFT));
     if (q > INT16_MAX) {
@@ -158,8 +163,8 @@ dr_cal_apply_status_t dr_cal_apply(const dr_cal_t *cal, dr_cal_state_t *st, cons
         tmp[i].dy_counts = dr_cal_axis(m[2], m[3], in[i]->dx_counts, in[i]->dy_counts, &st->carry_q24[i][1], &sat);
     }
     /* Written last so that out may alias raw. */
-    *out[0] = tmp[0];
-    *out[1] = tmp[1];
+    dr_mouse_counts_copy(out[0], &tmp[0]);
+    dr_mouse_counts_copy(out[1], &tmp[1]);
     return (dr_cal_apply_status_t)(sat ? (unsigned)DR_CAL_APPLY_SATURATED : 0u);
 }
 
@@ -286,7 +291,9 @@ static int16_t dr_slip_to_s16(int32_t v, uint8_t *sat)
 static int32_t dr_slip_gain(int32_t k_q16, int16_t x)
 {
     uint8_t ovf = 0u; /* |K| < 2^31, |x| <= 2^15: < 2^30 after the shift */
-    return dr_s64_shr_round(dr_mul_s32_s32(k_q16, x), 16u, &ovf);
+    dr_u64_t p;
+    dr_mul_s32_s32(k_q16, x, &p);
+    return dr_s64_shr_round(&p, 16u, &ovf);
 }
 
 dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, const dr_mouse_counts_t *left,
@@ -310,8 +317,8 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, c
     dr_slip_flags_t trust = 0u;
 
     /* The newest sample into the window. */
-    st->left[st->idx] = *left;
-    st->right[st->idx] = *right;
+    dr_mouse_counts_copy(&st->left[st->idx], left);
+    dr_mouse_counts_copy(&st->right[st->idx], right);
     st->residual_sum += (int32_t)right->dx_counts - (int32_t)left->dx_counts;
     st->x_l_sum += left->dx_counts;
     st->x_r_sum += right->dx_counts;
@@ -329,8 +336,8 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, c
         return (dr_slip_flags_t)DR_SLIP_PRIMING;
     }
     old = (uint8_t)((st->idx + 1u) & mask); /* the oldest of the N samples now held */
-    ol = st->left[old];
-    orr = st->right[old];
+    dr_mouse_counts_copy(&ol, &st->left[old]);
+    dr_mouse_counts_copy(&orr, &st->right[old]);
 
     /* The tests, on the whole window (the oldest sample and the N - 1 after it). */
     ml = dr_slip_window_motion(st->x_l_sum, st->y_l_sum);
@@ -383,11 +390,11 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, c
 
     /* The oldest sample out, with the distrusted mouse replaced by the rigid-body reading. */
     if (st->mode == (dr_slip_flags_t)DR_SLIP_DEGRADED_LEFT_ONLY) {
-        *use_left = ol;
+        dr_mouse_counts_copy(use_left, &ol);
         use_right->dx_counts = ol.dx_counts;
         use_right->dy_counts = dr_slip_to_s16((int32_t)ol.dy_counts - dr_slip_gain(cfg->lateral_gain_q16, ol.dx_counts), &sat);
     } else if (st->mode == (dr_slip_flags_t)DR_SLIP_DEGRADED_RIGHT_ONLY) {
-        *use_right = orr;
+        dr_mouse_counts_copy(use_right, &orr);
         use_left->dx_counts = orr.dx_counts;
         use_left->dy_counts = dr_slip_to_s16((int32_t)orr.dy_counts + dr_slip_gain(cfg->lateral_gain_q16, orr.dx_counts), &sat);
     } else if (cfg->rigid_projection != 0u) {
@@ -395,13 +402,13 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, c
         int32_t sum = (int32_t)ol.dx_counts + (int32_t)orr.dx_counts + (int32_t)st->half_carry;
         int32_t half = dr_s32_asr(sum, 1u);
         st->half_carry = (uint8_t)(sum - 2 * half);
-        *use_left = ol;
-        *use_right = orr;
+        dr_mouse_counts_copy(use_left, &ol);
+        dr_mouse_counts_copy(use_right, &orr);
         use_left->dx_counts = (int16_t)half; /* sum in [-65536, 65535]: half fits int16 */
         use_right->dx_counts = (int16_t)half;
     } else {
-        *use_left = ol;
-        *use_right = orr;
+        dr_mouse_counts_copy(use_left, &ol);
+        dr_mouse_counts_copy(use_right, &orr);
     }
     flags |= st->mode;
     if (sat) {

@@ -40,9 +40,8 @@ uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b)
     return (uint32_t)a * b;
 }
 
-dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b)
+void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t *product)
 {
-    dr_u64_t r;
     uint16_t al = (uint16_t)(a & 0xFFFFu);
     uint16_t ah = (uint16_t)(a >> 16);
     uint16_t bl = (uint16_t)(b & 0xFFFFu);
@@ -54,66 +53,68 @@ dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b)
     /* mid = lh + hl may carry into bit 32. */
     uint32_t mid = lh + hl;
     uint32_t mid_carry = (mid < lh) ? 1u : 0u;
-    r.lo = ll + (mid << 16);
-    r.hi = hh + (mid >> 16) + (mid_carry << 16) + ((r.lo < ll) ? 1u : 0u);
-    return r;
+    uint32_t lo = ll + (mid << 16);
+    product->hi = hh + (mid >> 16) + (mid_carry << 16) + ((lo < ll) ? 1u : 0u);
+    product->lo = lo;
 }
 
-dr_u64_t dr_u64_neg(dr_u64_t v)
+void dr_u64_neg(const dr_u64_t *v, dr_u64_t *neg)
 {
-    dr_u64_t r;
-    r.lo = 0u - v.lo;
-    r.hi = 0u - v.hi - ((v.lo != 0u) ? 1u : 0u);
-    return r;
+    uint32_t lo = v->lo;
+    neg->hi = 0u - v->hi - ((lo != 0u) ? 1u : 0u);
+    neg->lo = 0u - lo;
 }
 
-dr_u64_t dr_mul_s32_u32(int32_t a, uint32_t b)
+void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t *product)
 {
-    dr_u64_t p = dr_mul_u32_u32(dr_u32_abs(a), b);
-    return (a < 0) ? dr_u64_neg(p) : p;
+    dr_mul_u32_u32(dr_u32_abs(a), b, product);
+    if (a < 0) {
+        dr_u64_neg(product, product);
+    }
 }
 
-dr_u64_t dr_mul_s32_s32(int32_t a, int32_t b)
+void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t *product)
 {
-    dr_u64_t p = dr_mul_u32_u32(dr_u32_abs(a), dr_u32_abs(b));
-    return ((a < 0) != (b < 0)) ? dr_u64_neg(p) : p;
+    dr_mul_u32_u32(dr_u32_abs(a), dr_u32_abs(b), product);
+    if ((a < 0) != (b < 0)) {
+        dr_u64_neg(product, product);
+    }
 }
 
-dr_u64_t dr_u64_sub(dr_u64_t a, dr_u64_t b)
+void dr_u64_sub(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *diff)
 {
-    dr_u64_t r;
-    r.lo = a.lo - b.lo;
-    r.hi = a.hi - b.hi - ((a.lo < b.lo) ? 1u : 0u);
-    return r;
+    uint32_t alo = a->lo;
+    uint32_t blo = b->lo;
+    diff->hi = a->hi - b->hi - ((alo < blo) ? 1u : 0u);
+    diff->lo = alo - blo;
 }
 
-dr_u64_t dr_u64_add(dr_u64_t a, dr_u64_t b)
+void dr_u64_add(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *sum)
 {
-    dr_u64_t r;
-    r.lo = a.lo + b.lo;
-    r.hi = a.hi + b.hi + ((r.lo < a.lo) ? 1u : 0u);
-    return r;
+    uint32_t lo = a->lo + b->lo;
+    sum->hi = a->hi + b->hi + ((lo < a->lo) ? 1u : 0u);
+    sum->lo = lo;
 }
 
-/* floor(v / 2^shift) as a 64-bit value (logical shift of the words; sign handled by callers). */
-static dr_u64_t dr_u64_shr(dr_u64_t v, uint8_t shift)
+/* *q = floor(v / 2^shift) as a 64-bit value (logical shift of the words; sign handled by callers). */
+static void dr_u64_shr(const dr_u64_t *v, uint8_t shift, dr_u64_t *q)
 {
-    dr_u64_t r;
+    uint32_t hi = v->hi;
+    uint32_t lo = v->lo;
     if (shift == 0u) {
-        return v;
-    }
-    if (shift >= 32u) {
-        r.lo = v.hi >> (uint8_t)(shift - 32u);
-        r.hi = 0u;
+        q->hi = hi;
+        q->lo = lo;
+    } else if (shift >= 32u) {
+        q->lo = hi >> (uint8_t)(shift - 32u);
+        q->hi = 0u;
     } else {
-        r.lo = (v.lo >> shift) | (v.hi << (uint8_t)(32u - shift));
-        r.hi = v.hi >> shift;
+        q->lo = (lo >> shift) | (hi << (uint8_t)(32u - shift));
+        q->hi = hi >> shift;
     }
-    return r;
 }
 
 /* Rounding increment for v / 2^shift with ties to even, given the truncated quotient's low bit. */
-static uint8_t dr_round_up(dr_u64_t v, uint8_t shift, uint32_t q_lo)
+static uint8_t dr_round_up(const dr_u64_t *v, uint8_t shift, uint32_t q_lo)
 {
     /* The discarded bits are v mod 2^shift; compare them with half = 2^(shift-1). */
     uint32_t below_hi;
@@ -124,13 +125,13 @@ static uint8_t dr_round_up(dr_u64_t v, uint8_t shift, uint32_t q_lo)
         return 0u;
     }
     if (shift > 32u) {
-        below_lo = v.lo;
-        below_hi = v.hi & (((uint32_t)1u << (uint8_t)(shift - 32u)) - 1u);
+        below_lo = v->lo;
+        below_hi = v->hi & (((uint32_t)1u << (uint8_t)(shift - 32u)) - 1u);
         half_lo = 0u;
         half_hi = (uint32_t)1u << (uint8_t)(shift - 33u);
     } else {
         below_hi = 0u;
-        below_lo = (shift == 32u) ? v.lo : (v.lo & (((uint32_t)1u << shift) - 1u));
+        below_lo = (shift == 32u) ? v->lo : (v->lo & (((uint32_t)1u << shift) - 1u));
         half_hi = 0u;
         half_lo = (uint32_t)1u << (uint8_t)(shift - 1u);
     }
@@ -143,21 +144,24 @@ static uint8_t dr_round_up(dr_u64_t v, uint8_t shift, uint32_t q_lo)
     return 0u;
 }
 
-dr_u64_t dr_u64_shr_round64(dr_u64_t v, uint8_t shift)
+void dr_u64_shr_round64(const dr_u64_t *v, uint8_t shift, dr_u64_t *q)
 {
-    dr_u64_t q = dr_u64_shr(v, shift);
-    if (dr_round_up(v, shift, q.lo) != 0u) {
-        dr_u64_t one = {0u, 1u};
-        q = dr_u64_add(q, one);
-    }
-    return q;
+    uint8_t up;
+    dr_u64_t t;
+    dr_u64_shr(v, shift, &t);
+    up = dr_round_up(v, shift, t.lo); /* before *q is written: q may be v */
+    q->lo = t.lo + up;
+    q->hi = t.hi + ((q->lo < t.lo) ? 1u : 0u);
 }
 
-uint32_t dr_u64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow)
+uint32_t dr_u64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow)
 {
-    dr_u64_t q = dr_u64_shr(v, shift);
-    uint8_t up = dr_round_up(v, shift, q.lo);
-    uint32_t r = q.lo + up;
+    dr_u64_t q;
+    uint8_t up;
+    uint32_t r;
+    dr_u64_shr(v, shift, &q);
+    up = dr_round_up(v, shift, q.lo);
+    r = q.lo + up;
     if (q.hi != 0u || (up != 0u && r == 0u)) {
         *overflow = 1u;
         return 0u;
@@ -165,13 +169,20 @@ uint32_t dr_u64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow)
     return r;
 }
 
-int32_t dr_s64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow)
+int32_t dr_s64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow)
 {
     /* Work on the magnitude: rounding ties to even is symmetric under negation. */
-    uint8_t negative = (uint8_t)((v.hi >> 31) & 1u);
-    dr_u64_t m = negative ? dr_u64_neg(v) : v;
+    uint8_t negative = (uint8_t)((v->hi >> 31) & 1u);
+    dr_u64_t m;
     uint8_t ovf = 0u;
-    uint32_t mag = dr_u64_shr_round(m, shift, &ovf);
+    uint32_t mag;
+    if (negative != 0u) {
+        dr_u64_neg(v, &m);
+    } else {
+        m.hi = v->hi;
+        m.lo = v->lo;
+    }
+    mag = dr_u64_shr_round(&m, shift, &ovf);
     if (ovf != 0u || mag > 0x7FFFFFFFu) {
         *overflow = 1u;
         return 0;

@@ -29,36 +29,38 @@ typedef struct {
  * __umulhisi3; behind a call it keeps the 16-bit multiply (docs/benchmarks.md). */
 uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b);
 
-/* a * b, exact (unsigned 32 x 32 -> 64 from four 16 x 16 -> 32 products). */
-dr_u64_t dr_mul_u32_u32(uint32_t a, uint32_t b);
+/* The 64-bit helpers take and give dr_u64_t through pointers only (no struct is passed, returned or assigned by
+ * value: SDCC's PIC18 port accepts none of these). An output may be the same object as an input. */
 
-/* a * b, exact, with a signed: the product as a two's-complement 64-bit value. */
-dr_u64_t dr_mul_s32_u32(int32_t a, uint32_t b);
+/* *product = a * b, exact (unsigned 32 x 32 -> 64 from four 16 x 16 -> 32 products). */
+void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t *product);
 
-/* a * b, exact, both signed. */
-dr_u64_t dr_mul_s32_s32(int32_t a, int32_t b);
+/* *product = a * b, exact, with a signed: the product as a two's-complement 64-bit value. */
+void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t *product);
 
-/* a - b and a + b on two's-complement 64-bit values (wrap modulo 2^64). */
-dr_u64_t dr_u64_sub(dr_u64_t a, dr_u64_t b);
-dr_u64_t dr_u64_add(dr_u64_t a, dr_u64_t b);
+/* *product = a * b, exact, both signed. */
+void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t *product);
+
+/* *diff = a - b and *sum = a + b on two's-complement 64-bit values (wrap modulo 2^64). */
+void dr_u64_sub(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *diff);
+void dr_u64_add(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *sum);
 
 /* Value of the two's-complement 64-bit v divided by 2^shift (1 <= shift <= 62), rounded to
  * nearest, ties to even, as int32. Returns 0 and sets *overflow = 1 when the rounded
  * result is outside the symmetric range -(2^31 - 1)..2^31 - 1 (-2^31 is refused too: the
  * magnitude is rounded, and its negation always fits; the caller reports a saturation
  * status); *overflow is left alone otherwise. */
-int32_t dr_s64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow);
+int32_t dr_s64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow);
 
 /* Unsigned variant: v / 2^shift rounded to nearest, ties to even, as uint32 (0 <= shift <= 63).
  * Sets *overflow = 1 when the result exceeds 0xFFFFFFFF. */
-uint32_t dr_u64_shr_round(dr_u64_t v, uint8_t shift, uint8_t *overflow);
+uint32_t dr_u64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow);
 
-/* v / 2^shift rounded to nearest, ties to even, as a 64-bit value (v unsigned, 0 <= shift <= 63). */
-dr_u64_t dr_u64_shr_round64(dr_u64_t v, uint8_t shift);
+/* *q = v / 2^shift rounded to nearest, ties to even, as a 64-bit value (v unsigned, 0 <= shift <= 63). */
+void dr_u64_shr_round64(const dr_u64_t *v, uint8_t shift, dr_u64_t *q);
 
-
-/* -v modulo 2^64. */
-dr_u64_t dr_u64_neg(dr_u64_t v);
+/* *neg = -v modulo 2^64. */
+void dr_u64_neg(const dr_u64_t *v, dr_u64_t *neg);
 
 /* (a * b) / 2^16, truncated toward zero, exact otherwise: a 32 x 16 -> 48 bit product's top 32 bits
  * for a < 2^32 and b < 2^16 (result < 2^32). Used for table interpolation. */

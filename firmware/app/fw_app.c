@@ -184,8 +184,8 @@ static void fw_app_process_sample(fw_app_t *app)
     line.right_dx = raw_r.dx_counts;
     line.right_dy = raw_r.dy_counts;
     line.flags = flags;
-    line.board_x_q8 = dr_pos_to_q8(app->pose.x, &ovf);
-    line.board_y_q8 = dr_pos_to_q8(app->pose.y, &ovf);
+    line.board_x_q8 = dr_pos_to_q8(&app->pose.x, &ovf);
+    line.board_y_q8 = dr_pos_to_q8(&app->pose.y, &ovf);
     line.board_heading_bam32 = app->pose.heading_bam32;
     if (app->header_pending != 0u) {
         /* The next segment's header is still waiting for room in the ring (a reset under a heavy load): it goes

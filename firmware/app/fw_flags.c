@@ -7,11 +7,11 @@ uint16_t fw_flags_substitute_incomplete(uint16_t flags, dr_mouse_counts_t *left,
     const uint16_t left_bad = (uint16_t)(flags & (FW_FLAG_LEFT_MISSING | FW_FLAG_LEFT_LOST));
     const uint16_t right_bad = (uint16_t)(flags & (FW_FLAG_RIGHT_MISSING | FW_FLAG_RIGHT_LOST));
     if (left_bad != 0u && right_bad == 0u) {
-        *left = *right;
+        dr_mouse_counts_copy(left, right);
         return (uint16_t)(flags | FW_FLAG_DEGRADED);
     }
     if (right_bad != 0u && left_bad == 0u) {
-        *right = *left;
+        dr_mouse_counts_copy(right, left);
         return (uint16_t)(flags | FW_FLAG_DEGRADED);
     }
     return flags;

@@ -59,8 +59,8 @@ void fw_lcd_format_fixed(char *dst, uint8_t width, int32_t value, uint8_t decima
 void fw_lcd_format_pose(const dr_pose_t *pose, uint8_t flags, uint16_t cpi,
                         char row0[FW_LCD_COLS], char row1[FW_LCD_COLS]) {
     uint8_t overflow = 0u;
-    int32_t x_q8 = dr_pos_to_q8(pose->x, &overflow);
-    int32_t y_q8 = dr_pos_to_q8(pose->y, &overflow);
+    int32_t x_q8 = dr_pos_to_q8(&pose->x, &overflow);
+    int32_t y_q8 = dr_pos_to_q8(&pose->y, &overflow);
     uint8_t i;
 
     row0[0] = 'X';

@@ -244,7 +244,7 @@ static void poll_packet_byte(ps2_mouse_t *m, uint8_t byte, uint32_t now_us)
     ps2_packet_t pkt;
     switch (ps2_asm_push(&m->asm_, byte, now_us, &pkt)) {
     case PS2_ASM_PACKET:
-        m->pending = pkt;
+        ps2_packet_copy(&m->pending, &pkt);
         m->phase = PH_CONFIRM;
         wait_for(m, now_us, PS2_STRAY_EDGE_US);
         break;
@@ -269,7 +269,11 @@ void ps2_mouse_init(ps2_mouse_t *m, const ps2_mouse_config_t *cfg, uint32_t now_
     for (i = 0u; i < (uint16_t)sizeof *m; i++) {
         p[i] = 0u;
     }
-    m->cfg = *cfg;
+    /* Member by member: no struct assignment in on-chip code (SDCC's PIC18 port makes it a memcpy call). */
+    m->cfg.resolution = cfg->resolution;
+    m->cfg.sample_rate_hz = cfg->sample_rate_hz;
+    m->cfg.use_wheel = cfg->use_wheel;
+    m->cfg.powerup_wait_us = cfg->powerup_wait_us;
     m->state = (uint8_t)PS2_MOUSE_POWERUP;
     m->phase = PH_WAIT;
     m->lost_flags = (uint8_t)PS2_LOST_RESET;

@@ -32,6 +32,15 @@ uint8_t ps2_packet_decode(const uint8_t *bytes, uint8_t len, ps2_packet_t *out)
     return (uint8_t)((b0 & PS2_PKT_SYNC_BIT) != 0u ? 1u : 0u);
 }
 
+void ps2_packet_copy(ps2_packet_t *dst, const ps2_packet_t *src)
+{
+    dst->dx_counts = src->dx_counts;
+    dst->dy_counts = src->dy_counts;
+    dst->dz_counts = src->dz_counts;
+    dst->buttons = src->buttons;
+    dst->flags = src->flags;
+}
+
 void ps2_asm_init(ps2_assembler_t *a, uint8_t packet_len)
 {
     a->len = (uint8_t)(packet_len == 4u ? 4u : 3u);

@@ -44,6 +44,10 @@ typedef struct {
     uint8_t flags;      /* ps2_packet_flag_t bits */
 } ps2_packet_t;
 
+/* *dst = *src, member by member (no struct assignment in on-chip code: SDCC's PIC18 port makes it a memcpy
+ * call). */
+void ps2_packet_copy(ps2_packet_t *dst, const ps2_packet_t *src);
+
 /* Decodes len (3 or 4) bytes. Returns 0 if byte 0 lacks the sync bit (bit 3), else 1. */
 uint8_t ps2_packet_decode(const uint8_t *bytes, uint8_t len, ps2_packet_t *out);
 

@@ -13,6 +13,7 @@
 #include "avr_link.h"
 #include "avr_sim.hpp"
 #include "dead_reckoning.h"
+#include "dr_values.hpp"
 #include "dr_avr_traces.hpp"
 
 namespace dr_avr {
@@ -74,11 +75,11 @@ inline StepState host_step(const dr_config_t& cfg, dr_pose_t& pose, const Sample
     r.returned = dr_step(&cfg, &pose, &l, &rr, &r.report);
     r.pose = pose;
     std::uint8_t ox = 0, oy = 0;
-    r.x_q8 = dr_pos_to_q8(pose.x, &ox);
-    r.y_q8 = dr_pos_to_q8(pose.y, &oy);
+    r.x_q8 = dr_value_pos_to_q8(pose.x, &ox);
+    r.y_q8 = dr_value_pos_to_q8(pose.y, &oy);
     r.q8_overflow = static_cast<std::uint8_t>(ox | (oy << 1));
-    r.x_counts = dr_pos_to_counts(pose.x);
-    r.y_counts = dr_pos_to_counts(pose.y);
+    r.x_counts = dr_value_pos_to_counts(pose.x);
+    r.y_counts = dr_value_pos_to_counts(pose.y);
     return r;
 }
 

@@ -119,13 +119,13 @@ static void cmd_step(void)
     out_u32((uint32_t)report.dx_world_q14);
     out_u32((uint32_t)report.dy_world_q14);
     out_u8(report.status);
-    x_q8 = dr_pos_to_q8(pose.x, &ovf_x);
-    y_q8 = dr_pos_to_q8(pose.y, &ovf_y);
+    x_q8 = dr_pos_to_q8(&pose.x, &ovf_x);
+    y_q8 = dr_pos_to_q8(&pose.y, &ovf_y);
     out_u32((uint32_t)x_q8);
     out_u32((uint32_t)y_q8);
     out_u8((uint8_t)(ovf_x | (uint8_t)(ovf_y << 1)));
-    out_u32((uint32_t)dr_pos_to_counts(pose.x));
-    out_u32((uint32_t)dr_pos_to_counts(pose.y));
+    out_u32((uint32_t)dr_pos_to_counts(&pose.x));
+    out_u32((uint32_t)dr_pos_to_counts(&pose.y));
 }
 
 int main(void)

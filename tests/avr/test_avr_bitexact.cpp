@@ -16,6 +16,7 @@
 
 #include "avr_core.hpp"
 #include "dead_reckoning.h"
+#include "dr_values.hpp"
 #include "dr_avr_traces.hpp"
 #include "dr_tables.h"
 
@@ -451,7 +452,7 @@ TEST_F(AvrAsmSweep, RotationsAtThePiOver16Edge) {
         for (int dx = 0; dx <= 7; ++dx) {
             for (int dy = 1; dy <= (dx != 0 ? 63 : 511); ++dy) {
                 std::uint8_t sat = 0;
-                const dr_u64_t m = dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
+                const dr_u64_t m = dr_value_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
                 if (m.hi >= 0x1000u) continue;
                 const std::uint32_t hi = (m.hi << 16) | (m.lo >> 16);
                 if (hi >= 0x07FF0000u && hi <= 0x0800FFFFu) edges.push_back(Edge{static_cast<std::uint16_t>(d), dx, dy});

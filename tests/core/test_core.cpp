@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "dead_reckoning.h"
+#include "dr_values.hpp"
 #include "dr_fixed.h"
 #include "dr_oracle.hpp"
 #include "trace_gen.hpp"
@@ -82,14 +83,14 @@ TEST(FixedHelpers, ProductsAreExact) {
     for (int i = 0; i < 200000; ++i) {
         const auto a = static_cast<std::uint32_t>(rng());
         const auto b = static_cast<std::uint32_t>(rng() >> (rng() % 32));
-        dr_u64_t p = dr_mul_u32_u32(a, b);
+        dr_u64_t p = dr_value_mul_u32_u32(a, b);
         ASSERT_EQ((static_cast<std::uint64_t>(p.hi) << 32) | p.lo, static_cast<std::uint64_t>(a) * b);
         const auto sa = static_cast<std::int32_t>(rng());
         const auto sb = static_cast<std::int32_t>(rng() >> (rng() % 32));
-        ASSERT_EQ(to_i128(dr_mul_s32_s32(sa, sb)), static_cast<__int128>(sa) * sb);
-        ASSERT_EQ(to_i128(dr_mul_s32_u32(sa, b)), static_cast<__int128>(sa) * b);
+        ASSERT_EQ(to_i128(dr_value_mul_s32_s32(sa, sb)), static_cast<__int128>(sa) * sb);
+        ASSERT_EQ(to_i128(dr_value_mul_s32_u32(sa, b)), static_cast<__int128>(sa) * b);
     }
-    EXPECT_EQ(to_i128(dr_mul_s32_s32(INT32_MIN, INT32_MIN)), static_cast<__int128>(INT32_MIN) * INT32_MIN);
+    EXPECT_EQ(to_i128(dr_value_mul_s32_s32(INT32_MIN, INT32_MIN)), static_cast<__int128>(INT32_MIN) * INT32_MIN);
     EXPECT_EQ(dr_u32_abs(INT32_MIN), 0x80000000u);
 }
 
@@ -100,7 +101,7 @@ TEST(FixedHelpers, RoundingShiftsAreNearestTiesToEven) {
         const int s = 1 + static_cast<int>(rng() % 40);
         const std::int64_t want = ref_round_half_even(x, s);
         std::uint8_t ovf = 0;
-        const std::int32_t got = dr_s64_shr_round(from_i64(x), static_cast<std::uint8_t>(s), &ovf);
+        const std::int32_t got = dr_value_s64_shr_round(from_i64(x), static_cast<std::uint8_t>(s), &ovf);
         if (want > INT32_MAX || want < -static_cast<std::int64_t>(INT32_MAX)) {
             ASSERT_EQ(ovf, 1u) << x << " >> " << s;
         } else {
@@ -115,10 +116,10 @@ TEST(FixedHelpers, RoundingShiftsAreNearestTiesToEven) {
     }
     // Ties go to even, symmetrically for both signs: no drift one way.
     std::uint8_t ovf = 0;
-    EXPECT_EQ(dr_s64_shr_round(from_i64(5), 1, &ovf), 2);   // 2.5 -> 2
-    EXPECT_EQ(dr_s64_shr_round(from_i64(7), 1, &ovf), 4);   // 3.5 -> 4
-    EXPECT_EQ(dr_s64_shr_round(from_i64(-5), 1, &ovf), -2);
-    EXPECT_EQ(dr_s64_shr_round(from_i64(-7), 1, &ovf), -4);
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(5), 1, &ovf), 2);   // 2.5 -> 2
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(7), 1, &ovf), 4);   // 3.5 -> 4
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(-5), 1, &ovf), -2);
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(-7), 1, &ovf), -4);
     EXPECT_EQ(ovf, 0u);
 }
 
@@ -246,14 +247,14 @@ TEST(Eq3to6, RotationSaturatesAtHalfATurnAndSaysSo) {
 TEST(Eq3to6, RotationJustPastHalfATurnSaturatesAndJustUnderDoesNot) {
     const dr_config_t cfg = config(20000);
     std::uint8_t sat = 0;
-    const dr_u64_t over = dr_eq6_dtheta_bam48(&cfg, 0, 62832, &sat);
+    const dr_u64_t over = dr_value_eq6_dtheta_bam48(&cfg, 0, 62832, &sat);
     EXPECT_EQ(sat, 1u);
     EXPECT_EQ((static_cast<std::uint64_t>(over.hi) << 32) | over.lo, (std::uint64_t{1} << 47) - 65536u);  // just under
     sat = 0;
     EXPECT_EQ(dr_eq6_dtheta_bam32(&cfg, 0, -62832, &sat), -INT32_MAX);
     EXPECT_EQ(sat, 1u);
     sat = 0;
-    const dr_u64_t under = dr_eq6_dtheta_bam48(&cfg, 0, 62831, &sat);
+    const dr_u64_t under = dr_value_eq6_dtheta_bam48(&cfg, 0, 62831, &sat);
     EXPECT_EQ(sat, 0u);
     // 62831 * round(2^48 / (2 pi D)): within half a unit per count of the exact value.
     const double exact = 62831.0 / (2.0 * kPi * 20000.0) * 281474976710656.0;
@@ -477,15 +478,15 @@ TEST(Motion, PoseSaturatesAtTheInt32LimitAndSaysSo) {
     EXPECT_EQ(dr_step(&cfg, &p, &f, &f, &rep), DR_STEP_POSE_SATURATED);
     EXPECT_EQ(p.y.counts, INT32_MAX);
     std::uint8_t ovf = 0;
-    dr_pos_to_q8(p.y, &ovf);
+    dr_value_pos_to_q8(p.y, &ovf);
     EXPECT_EQ(ovf, 1u);
     dr_pos_t q{(1 << 22) + 5, 0x8000u};
     ovf = 0;
-    EXPECT_EQ(dr_pos_to_q8(q, &ovf), ((1 << 22) + 5) * 256 + 128);
+    EXPECT_EQ(dr_value_pos_to_q8(q, &ovf), ((1 << 22) + 5) * 256 + 128);
     EXPECT_EQ(ovf, 0u);
-    EXPECT_EQ(dr_pos_to_counts(q), (1 << 22) + 6);  // .5 -> even
+    EXPECT_EQ(dr_value_pos_to_counts(q), (1 << 22) + 6);  // .5 -> even
     dr_pos_t r{-(1 << 22), 0x8000u};
-    EXPECT_EQ(dr_pos_to_counts(r), -(1 << 22));  // -4194303.5 -> even
+    EXPECT_EQ(dr_value_pos_to_counts(r), -(1 << 22));  // -4194303.5 -> even
 }
 
 // The conversions' last-unit edges: a position whose rounding to Q8 carries past INT32_MAX overflows (flagged, 0),
@@ -508,7 +509,7 @@ TEST(Motion, PositionToQ8OverflowsOnlyWhereTheRoundingCarriesPastInt32) {
     };
     for (const Case& c : cases) {
         std::uint8_t ovf = 0;
-        EXPECT_EQ(dr_pos_to_q8(c.pos, &ovf), c.want) << c.pos.counts << " + " << c.pos.frac_q16 << "/65536";
+        EXPECT_EQ(dr_value_pos_to_q8(c.pos, &ovf), c.want) << c.pos.counts << " + " << c.pos.frac_q16 << "/65536";
         EXPECT_EQ(ovf, c.ovf) << c.pos.counts << " + " << c.pos.frac_q16 << "/65536";
     }
 }
@@ -516,14 +517,14 @@ TEST(Motion, PositionToQ8OverflowsOnlyWhereTheRoundingCarriesPastInt32) {
 // dr_u64_shr_round flags a result that its rounding carries past 32 bits, and no other.
 TEST(Fixed, UnsignedRoundingShiftFlagsACarryPast32Bits) {
     std::uint8_t ovf = 0;
-    EXPECT_EQ(dr_u64_shr_round(dr_u64_t{1u, 0xFFFFFFFFu}, 1u, &ovf), 0u);  // 0x1FFFFFFFF / 2 = 0xFFFFFFFF.8, odd: up, past 2^32
+    EXPECT_EQ(dr_value_u64_shr_round(dr_u64_t{1u, 0xFFFFFFFFu}, 1u, &ovf), 0u);  // 0x1FFFFFFFF / 2 = 0xFFFFFFFF.8, odd: up, past 2^32
     EXPECT_EQ(ovf, 1u);
     ovf = 0;
-    EXPECT_EQ(dr_u64_shr_round(dr_u64_t{1u, 0xFFFFFFFDu}, 1u, &ovf), 0xFFFFFFFEu);  // 0xFFFFFFFE.8, even: stays
+    EXPECT_EQ(dr_value_u64_shr_round(dr_u64_t{1u, 0xFFFFFFFDu}, 1u, &ovf), 0xFFFFFFFEu);  // 0xFFFFFFFE.8, even: stays
     EXPECT_EQ(ovf, 0u);
-    EXPECT_EQ(dr_u64_shr_round(dr_u64_t{0u, 0xFFFFFFFFu}, 0u, &ovf), 0xFFFFFFFFu);
+    EXPECT_EQ(dr_value_u64_shr_round(dr_u64_t{0u, 0xFFFFFFFFu}, 0u, &ovf), 0xFFFFFFFFu);
     EXPECT_EQ(ovf, 0u);
-    (void)dr_u64_shr_round(dr_u64_t{1u, 0u}, 0u, &ovf);
+    (void)dr_value_u64_shr_round(dr_u64_t{1u, 0u}, 0u, &ovf);
     EXPECT_EQ(ovf, 1u);
 }
 
@@ -531,21 +532,21 @@ TEST(Fixed, UnsignedRoundingShiftFlagsACarryPast32Bits) {
 // (the largest value that fits, INT32_MAX, is odd). The random sweep above rarely lands on 2^31 itself.
 TEST(Fixed, SignedRoundingShiftFlagsPlusTwoToThe31) {
     std::uint8_t ovf = 0;
-    EXPECT_EQ(dr_s64_shr_round(from_i64(std::int64_t{1} << 32), 1u, &ovf), 0);  // exactly 2^31
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(std::int64_t{1} << 32), 1u, &ovf), 0);  // exactly 2^31
     EXPECT_EQ(ovf, 1u);
     ovf = 0;
-    EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 32) - 1), 1u, &ovf), 0);  // 2^31 - 0.5: a tie, up to even
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64((std::int64_t{1} << 32) - 1), 1u, &ovf), 0);  // 2^31 - 0.5: a tie, up to even
     EXPECT_EQ(ovf, 1u);
     ovf = 0;
-    EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 32) - 2), 1u, &ovf), INT32_MAX);  // 2^31 - 1 fits
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64((std::int64_t{1} << 32) - 2), 1u, &ovf), INT32_MAX);  // 2^31 - 1 fits
     EXPECT_EQ(ovf, 0u);
-    EXPECT_EQ(dr_s64_shr_round(from_i64((std::int64_t{1} << 40) - 3 * 256), 9u, &ovf), INT32_MAX - 1);  // 2^31 - 1.5: even
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64((std::int64_t{1} << 40) - 3 * 256), 9u, &ovf), INT32_MAX - 1);  // 2^31 - 1.5: even
     EXPECT_EQ(ovf, 0u);
     // The range is symmetric (dr_fixed.h): -2^31 is refused too, -(2^31 - 1) is not.
-    EXPECT_EQ(dr_s64_shr_round(from_i64(-(std::int64_t{1} << 32)), 1u, &ovf), 0);
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(-(std::int64_t{1} << 32)), 1u, &ovf), 0);
     EXPECT_EQ(ovf, 1u);
     ovf = 0;
-    EXPECT_EQ(dr_s64_shr_round(from_i64(-(std::int64_t{1} << 32) + 2), 1u, &ovf), -INT32_MAX);
+    EXPECT_EQ(dr_value_s64_shr_round(from_i64(-(std::int64_t{1} << 32) + 2), 1u, &ovf), -INT32_MAX);
     EXPECT_EQ(ovf, 0u);
 }
 
@@ -565,11 +566,11 @@ TEST(Fixed, ThirtyTwoBySixteenProductShiftedIsTruncatedExactly) {
 // dr_pos_to_counts saturates at the int32 limits: a position in the last count below INT32_MAX + 1 that rounds up
 // (above the half, or the half with INT32_MAX odd) gives INT32_MAX, not a wrapped INT32_MIN.
 TEST(Motion, PositionToCountsSaturatesAtInt32Max) {
-    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MAX, 0x7FFFu}), INT32_MAX);
-    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MAX, 0x8000u}), INT32_MAX);  // tie, INT32_MAX odd: up, clamped
-    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MAX, 0xFFFFu}), INT32_MAX);
-    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MIN, 0x8000u}), INT32_MIN);  // tie, INT32_MIN even: stays
-    EXPECT_EQ(dr_pos_to_counts(dr_pos_t{INT32_MIN, 0x8001u}), INT32_MIN + 1);
+    EXPECT_EQ(dr_value_pos_to_counts(dr_pos_t{INT32_MAX, 0x7FFFu}), INT32_MAX);
+    EXPECT_EQ(dr_value_pos_to_counts(dr_pos_t{INT32_MAX, 0x8000u}), INT32_MAX);  // tie, INT32_MAX odd: up, clamped
+    EXPECT_EQ(dr_value_pos_to_counts(dr_pos_t{INT32_MAX, 0xFFFFu}), INT32_MAX);
+    EXPECT_EQ(dr_value_pos_to_counts(dr_pos_t{INT32_MIN, 0x8000u}), INT32_MIN);  // tie, INT32_MIN even: stays
+    EXPECT_EQ(dr_value_pos_to_counts(dr_pos_t{INT32_MIN, 0x8001u}), INT32_MIN + 1);
 }
 
 // The chord gain at INT32_MIN (half a turn, which dr_step never passes it: its rotation is clamped below) is the

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "dead_reckoning.h"
+#include "dr_values.hpp"
 #include "dr_fixed.h"
 #include "dr_oracle.hpp"
 #include "dr_tables.h"
@@ -97,7 +98,7 @@ void check_step(const dr_config_t& cfg, dr_pose_t pose, dr_mouse_counts_t l, dr_
     const int dx = r.dx_counts - l.dx_counts, dy = r.dy_counts - l.dy_counts;
     ASSERT_EQ(rep.residual_x_counts, dx);
     std::uint8_t sat = 0;
-    const dr_u64_t d48 = dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
+    const dr_u64_t d48 = dr_value_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
     ASSERT_EQ(sat, 0u);
     const auto d48s = static_cast<std::int64_t>(u64_of(d48));
     // The fast step also declines |dtheta| >= pi/16 (2^43 in 2^-48 turn units).
@@ -443,7 +444,7 @@ TEST(ReviewFastStep, HeadingIsTheExactSumOfRotationsAcrossManyWraps) {
             const dr_mouse_counts_t r{static_cast<std::int16_t>(l.dx_counts + dx), static_cast<std::int16_t>(l.dy_counts + dy)};
             dr_step(&cfg, &p, &l, &r, nullptr);
             std::uint8_t sat = 0;
-            want = (want + u64_of(dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat))) & 0xFFFFFFFFFFFFull;
+            want = (want + u64_of(dr_value_eq6_dtheta_bam48(&cfg, dx, dy, &sat))) & 0xFFFFFFFFFFFFull;
             ASSERT_EQ(heading48(p), want) << "D=" << d << " i=" << i;
         }
     }
@@ -547,7 +548,7 @@ TEST(ReviewFastStep, Eq6RelativeErrorIsSmallAndUnbiased) {
         for (int dx = 1; dx <= 511; ++dx) {
             for (int dy = 1; dy <= 511; ++dy) {
                 std::uint8_t s = 0;
-                const double got = double(static_cast<std::int64_t>(u64_of(dr_eq6_dtheta_bam48(&cfg, dx, dy, &s))));
+                const double got = double(static_cast<std::int64_t>(u64_of(dr_value_eq6_dtheta_bam48(&cfg, dx, dy, &s))));
                 const double want = std::hypot(double(dx), double(dy)) / d / (2 * kPi) * kTwo48;
                 const double rel = (got - want) / want;
                 worst = std::max(worst, std::fabs(rel));

@@ -11,6 +11,7 @@
 
 extern "C" {
 #include "dead_reckoning.h"
+#include "dr_values.hpp"
 #include "fw_lcd_pose.h"
 #include "fw_timing.h"
 }
@@ -202,7 +203,7 @@ TEST(LcdDriver, FormatterMatchesExactReferenceOnRandomPoses) {
                                     static_cast<std::uint16_t>(any32(rng)), any32(rng));
         const std::uint16_t cpi = static_cast<std::uint16_t>(100 + any32(rng) % 1000);
         std::uint8_t ovf = 0;
-        const std::int32_t xq8 = dr_pos_to_q8(p.x, &ovf), yq8 = dr_pos_to_q8(p.y, &ovf);
+        const std::int32_t xq8 = dr_value_pos_to_q8(p.x, &ovf), yq8 = dr_value_pos_to_q8(p.y, &ovf);
         ASSERT_EQ(ovf, 0);
         char r0[16], r1[16];
         fw_lcd_format_pose(&p, 0, cpi, r0, r1);

@@ -187,7 +187,8 @@ TEST(StepBlock, DthetaTableIsTheCoresHeadingChange) {
                 const std::uint64_t e = t.e[static_cast<unsigned>(b) * 256u + (static_cast<unsigned>(dy) & 0xFFu)];
                 for (const int dx : {b, -b}) {
                     std::uint8_t sat = 0, sat32 = 0;
-                    const dr_u64_t v = dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat);
+                    dr_u64_t v;
+                    dr_eq6_dtheta_bam48(&cfg, dx, dy, &v, &sat);
                     const std::uint64_t v48 = ((static_cast<std::uint64_t>(v.hi) << 32) | v.lo) & sb::kMask48;
                     const std::int32_t d32 = dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat32);
                     ASSERT_EQ(e & sb::kMask48, v48) << "D=" << d << " dx=" << dx << " dy=" << dy;

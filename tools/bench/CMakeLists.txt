@@ -4,7 +4,7 @@
 #   bench_replay_run  host `drtool replay` throughput on a 10-million-row trace vs `wc -l`
 #   benchmarks        both
 add_executable(bench_replay bench_replay.cpp)
-target_include_directories(bench_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/avr)
+target_include_directories(bench_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/avr ${PROJECT_SOURCE_DIR}/tests/common)
 target_link_libraries(bench_replay PRIVATE dead_reckoning)
 target_compile_options(bench_replay PRIVATE ${DR_CXX_WARNINGS})
 add_custom_target(bench_replay_run
@@ -58,6 +58,7 @@ add_executable(bench_avr_cycles bench_avr_cycles.cpp)
 add_dependencies(bench_avr_cycles bench_fixed_image bench_fixed_c_image bench_float_image bench_fixed_symbols)
 target_link_libraries(bench_avr_cycles PRIVATE dr_avr_sim dead_reckoning dr_oracle)
 target_compile_options(bench_avr_cycles PRIVATE ${DR_CXX_WARNINGS})
+target_include_directories(bench_avr_cycles PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 add_custom_target(bench_avr
   COMMAND bench_avr_cycles ${_fixed_elf} ${_float_elf} --samples 20000 --profile ${_fixed_elf}.nm --c-image ${_fixed_c_elf}
   COMMENT "AVR cycles per pose update (ATmega1284P, simavr, -Os): fixed point vs float"

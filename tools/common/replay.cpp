@@ -219,7 +219,7 @@ void Replayer::check_board(const TraceReader& reader, unsigned long line, const 
             throw InputError(where(reader.name(), line, std::string(kBoardColumns[k]) + " is not an integer", std::string(f)));
     }
     uint8_t ovf = 0;
-    const long long mine[3] = {dr_pos_to_q8(core_pose_.x, &ovf), dr_pos_to_q8(core_pose_.y, &ovf),
+    const long long mine[3] = {dr_pos_to_q8(&core_pose_.x, &ovf), dr_pos_to_q8(&core_pose_.y, &ovf),
                                static_cast<long long>(core_pose_.heading_bam32)};
     ++board_checked_;
     if (mine[0] != v[0] || mine[1] != v[1] || mine[2] != v[2]) {

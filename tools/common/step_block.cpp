@@ -20,6 +20,11 @@ namespace drtool::stepblock {
 namespace {
 
 std::uint64_t to_u64(dr_u64_t v) { return (static_cast<std::uint64_t>(v.hi) << 32) | v.lo; }
+std::uint64_t eq6_u64(const dr_config_t& cfg, std::int32_t dx, std::int32_t dy, std::uint8_t* sat) {
+    dr_u64_t d;
+    dr_eq6_dtheta_bam48(&cfg, dx, dy, &d, sat);
+    return to_u64(d);
+}
 
 // One sample through the core from the heading `heading48` (modulo 2^48) and the position 0: its displacement (Q16
 // counts, exact for a step that starts at 0).
@@ -43,7 +48,7 @@ std::uint64_t dtheta_one(const dr_config_t& cfg, const Rows& r, std::size_t i, H
     const std::int32_t dx = static_cast<std::int32_t>(r.right_dx[i]) - r.left_dx[i];
     const std::int32_t dy = static_cast<std::int32_t>(r.right_dy[i]) - r.left_dy[i];
     std::uint8_t sat = 0;
-    const std::uint64_t d = to_u64(dr_eq6_dtheta_bam48(&cfg, dx, dy, &sat)) & kMask48;
+    const std::uint64_t d = eq6_u64(cfg, dx, dy, &sat) & kMask48;
     if (sat != 0) ++h.saturated;
     const std::int32_t ad = std::abs(dx);
     if (ad > h.max_abs_residual) h.max_abs_residual = ad;
@@ -80,7 +85,7 @@ void build_dtheta_table(DthetaTable& t, const dr_config_t& cfg) {
     for (int b = 0; b <= DthetaTable::kMaxB; ++b) {
         for (int dy = -128; dy <= 127; ++dy) {
             std::uint8_t sat = 0, sat32 = 0;
-            const std::uint64_t v = to_u64(dr_eq6_dtheta_bam48(&cfg, b, dy, &sat)) & kMask48;
+            const std::uint64_t v = eq6_u64(cfg, b, dy, &sat) & kMask48;
             const std::int32_t d32 = dr_eq6_dtheta_bam32(&cfg, b, dy, &sat32);
             const std::uint64_t round_up = static_cast<std::uint32_t>(d32) - static_cast<std::uint32_t>(v >> 16);
             t.e[static_cast<unsigned>(b) * 256u + (static_cast<unsigned>(dy) & 0xFFu)] = v | (round_up << 48);
