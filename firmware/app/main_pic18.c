@@ -6,6 +6,7 @@
 
 #include "fw_app.h"
 #include "hal_board.h"
+#include "hal_pic18_config.h" /* the configuration words: here, in the file with main() */
 #include "hal_ps2_isr.h"
 #include "hal_time.h"
 

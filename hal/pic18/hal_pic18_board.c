@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
 /* hal_pic18_board.c: board bring-up for the PIC18F87J11 on the PIC18 Explorer (hal_board.h). */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_board.h"
@@ -24,13 +24,30 @@ static void analog_pins_digital(void) {
     WDTCONbits.ADSHR = 0;
 }
 
+#if defined(__SDCC_pic16)
+/* XC8 has __delay_ms built in; SDCC does not. At least ms milliseconds: the inner loop body is at least 4
+ * instruction cycles (a NOP, the decrement, the branch), 250 of them 1,000 cycles, ten of those 0.1 * 10^4 cycles
+ * = 1 ms at 10 MIPS (FW_FOSC_HZ / 4). */
+void hal_pic18_delay_ms(uint8_t ms) {
+    uint8_t tenths;
+    uint8_t n;
+    for (; ms != 0u; --ms) {
+        for (tenths = 0u; tenths < 10u; ++tenths) {
+            for (n = 250u; n != 0u; --n) {
+                __asm nop __endasm;
+            }
+        }
+    }
+}
+#endif
+
 void hal_board_init(void) {
     INTCONbits.GIEH = 0;
     INTCONbits.GIEL = 0;
     /* FOSC = HSPLL needs PLLEN at run time on this part (hardware.md §1 "PLL"); the PLL lock time
      * is UNCONFIRMED, so wait 2 ms (counted at 40 MHz: longer while the PLL is still locking). */
     OSCTUNEbits.PLLEN = 1;
-    __delay_ms(2);
+    HAL_PIC18_DELAY_MS(2);
     analog_pins_digital();
 
     hal_leds_init();
@@ -51,6 +68,6 @@ void hal_board_init(void) {
     INTCONbits.GIEH = 1;
 }
 
-void hal_board_watchdog_kick(void) { CLRWDT(); }
+void hal_board_watchdog_kick(void) { HAL_PIC18_CLRWDT(); }
 
 void hal_board_watchdog_enable(void) { WDTCONbits.SWDTEN = 1; }

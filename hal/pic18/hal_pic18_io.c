@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* hal_pic18_io.c: buttons RB0/RA5 (active low) and LEDs RD0-RD7 (hal_buttons.h, hal_leds.h;
  * hardware.md §1). RA5 is AN4: hal_board_init() makes it digital before this is read. */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_buttons.h"

@@ -15,7 +15,7 @@
  *       most one port's step (estimated 30-50 us, docs/ps2.md), under the 100 us a period lasts.
  * Nothing else is interrupt-driven: the UART, SPI and buttons are polled from the main loop, and no source
  * is low priority (GIEL stays 0). */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_pic18_internal.h"
@@ -32,7 +32,7 @@ static uint8_t timer2_if_due(void)
     return 0u;
 }
 
-void __interrupt(high_priority) hal_pic18_isr_high(void) {
+HAL_PIC18_ISR_HIGH(hal_pic18_isr_high) {
     /* Flags, then Data: each Data bit must be read while its Clock is low (~30 us, hardware.md §3), and
      * port 1's step runs after port 0's; a flag read here was set by an edge before the PORTB read. The flags
      * read are cleared at once, so an edge after this point sets its flag again (cleared after port 0's step, a

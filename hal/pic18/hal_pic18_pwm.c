@@ -9,7 +9,7 @@
  * RC6/RC7, LEDs on PORTD). Whether RG3/RG4 reach a header on the PIM/board is UNCONFIRMED: see
  * docs/firmware.md "Motors".
  * T3CON.T3CCP2:T3CCP1 = 00 puts every CCP on Timer1/Timer2 (standard PIC18, UNCONFIRMED here). */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_pic18_internal.h"

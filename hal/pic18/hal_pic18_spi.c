@@ -2,7 +2,7 @@
 /* hal_pic18_spi.c: MSSP1 SPI master to the MCP23S17 (hal_spi.h; hardware.md §1/§2).
  * /CS = RA2, EEPROM /CS = RA3 (held high), /RESET = RF6, SCK1 = RC3, SDI1 = RC4, SDO1 = RC5.
  * Mode 0,0 (CKP = 0, CKE = 1, SMP = 0) as Microchip's board code; Fosc/16 = 2.5 MHz. */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_pic18_internal.h"

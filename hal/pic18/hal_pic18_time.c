@@ -6,7 +6,7 @@
  * loop: hal_pic18_isr.c) adds 100 us to a 32-bit base; hal_time_us() adds TMR2's fraction. 10 kHz of
  * interrupts at an estimated 40-60 instructions each with the context save (not measured: no XC8 here)
  * is 4-6 % of the CPU. */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_pic18_internal.h"

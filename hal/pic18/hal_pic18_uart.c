@@ -2,7 +2,7 @@
 /* hal_pic18_uart.c: EUSART1 transmit at 115200 baud (hal_uart.h; hardware.md §2 "EUSART"):
  * BRG16 = BRGH = 1, SPBRGH1:SPBRG1 = 86 (fw_timing.h), TXSTA1 = 0x24, RCSTA1 = 0x80 (SPEN; the receiver
  * stays off: nothing reads it, and a byte received with CREN set would only latch an overrun). */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_pic18_internal.h"

@@ -16,7 +16,7 @@
  * its power-on value is UNCONFIRMED in hardware.md §2). The RB0 button then relies on the board's own pull-up,
  * as RA5's does (RA5 has no weak pull-up); that RB0 has one on the board is unverified.
  */
-#include <xc.h>
+#include "hal_pic18_cc.h"
 #include <stdint.h>
 
 #include "hal_pic18_internal.h"

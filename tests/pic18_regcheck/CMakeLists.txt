@@ -81,7 +81,7 @@ find_program(DR_GPASM gpasm)
 if(DR_GPASM)
   set(_cfg_args -DGPASM=${DR_GPASM} -DINC=${DR_P18F87J11_INC})
   add_test(NAME pic18_config_bits COMMAND ${CMAKE_COMMAND} ${_cfg_args} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/config_check
-           -DCONFIG_C=${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_config.c -P ${CMAKE_CURRENT_SOURCE_DIR}/config_check.cmake)
+           -DCONFIG_C=${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_config.h -P ${CMAKE_CURRENT_SOURCE_DIR}/config_check.cmake)
   add_test(NAME pic18_config_bits_negative COMMAND ${CMAKE_COMMAND} ${_cfg_args}
            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/config_check_negative -DCONFIG_C=${CMAKE_CURRENT_SOURCE_DIR}/negative/bad_config.c "-DEXPECT_FAIL=HSPL"
            -P ${CMAKE_CURRENT_SOURCE_DIR}/config_check.cmake)

@@ -1,5 +1,5 @@
 # SPDX-License-Identifier: MIT
-# The configuration bits of hal/pic18/hal_pic18_config.c checked with gpasm (gcc ignores #pragma config):
+# The configuration bits of hal/pic18/hal_pic18_config.h checked with gpasm (gcc ignores #pragma config):
 # every option of the chip is set explicitly, gpasm accepts every name and value for the PIC18F87J11,
 # and the assembled words at 0x1FFF8 are the bytes hardware.md §2 quotes for this set (A0 F4 05 F7 F0 FF).
 #   cmake -DGPASM=... -DINC=<p18f87j11.inc> -DCONFIG_C=<file> -DOUT=<dir> [-DEXPECT_FAIL=regex] -P config_check.cmake

@@ -1,0 +1,186 @@
+# SPDX-License-Identifier: MIT
+# The on-chip code built by a real PIC18 C compiler (CTest label `pic18`, docs/pic18.md):
+#   - SDCC 4.2.0's pic16 port, built from Debian's source package by tools/pic18/build-sdcc.sh (cached);
+#   - pic18.image: the firmware compiled for the PIC18F87J11 with no warning, linked with gputils, and its memory
+#     report (target pic18_image prints it);
+#   - pic18.pipeline_bitexact: the per-sample pipeline (calibration, slip detector, dr_step) run in gpsim on a
+#     PIC18F4620 (the same PIC18 core; gpsim has no J-series part), bit-identical to the host build.
+# Without the source package: the tests FAIL when CI is set, else they are reported skipped with the reason.
+option(DR_BUILD_PIC18 "Build the on-chip code with SDCC's PIC18 port and run it in gpsim" ON)
+if(NOT DR_BUILD_PIC18)
+  return()
+endif()
+
+set(_why "")
+foreach(_tool gpasm gplink gplib gpsim)
+  string(TOUPPER ${_tool} _var)
+  find_program(DR_${_var} ${_tool})
+  if(NOT DR_${_var})
+    string(APPEND _why "'${_tool}' not found (Debian packages gputils, gpsim: tools/ensure-deps.sh). ")
+  endif()
+endforeach()
+find_path(DR_GPUTILS_DIR NAMES header/p18f87j11.inc lkr/18f87j11_g.lkr PATHS /usr/share/gputils /usr/local/share/gputils)
+if(NOT DR_GPUTILS_DIR)
+  string(APPEND _why "gputils' header/p18f87j11.inc and lkr/18f87j11_g.lkr not found. ")
+endif()
+if(_why STREQUAL "")
+  execute_process(COMMAND ${PROJECT_SOURCE_DIR}/tools/pic18/build-sdcc.sh
+                  RESULT_VARIABLE _rc OUTPUT_VARIABLE DR_SDCC_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT _rc EQUAL 0)
+    string(APPEND _why "tools/pic18/build-sdcc.sh failed (exit ${_rc}; 3 = Debian's sdcc source package could not be fetched). ")
+  endif()
+endif()
+if(NOT _why STREQUAL "")
+  message(WARNING "PIC18 tests: ${_why}")
+  if(DEFINED ENV{CI})
+    add_test(NAME pic18.toolchain COMMAND ${CMAKE_COMMAND} -E echo "FAIL: ${_why}")
+    set_tests_properties(pic18.toolchain PROPERTIES LABELS pic18 WILL_FAIL FALSE PASS_REGULAR_EXPRESSION "^$")
+  else()
+    add_test(NAME pic18.toolchain COMMAND ${CMAKE_COMMAND} -E echo "SKIP: ${_why}")
+    set_tests_properties(pic18.toolchain PROPERTIES LABELS pic18 SKIP_REGULAR_EXPRESSION "SKIP:")
+  endif()
+  return()
+endif()
+
+set(DR_SDCC ${DR_SDCC_PREFIX}/bin/sdcc)
+set(_here ${CMAKE_CURRENT_SOURCE_DIR})
+set(_out ${CMAKE_CURRENT_BINARY_DIR})
+# --fomit-frame-pointer: no frame pointer (FSR2) set-up per call; -Wa,-w1: gpasm's "default destination" messages off.
+set(DR_SDCC_FLAGS -mpic16 --std-c99 --no-warn-non-free --fomit-frame-pointer -Wa,-w1 -I${DR_SDCC_PREFIX}/include/pic16)
+
+# dr_pic18_objects(<var> PART <p18fxxxx> DIR <dir> INCLUDES ... SOURCES ... [DEPENDS ...]): one object per source.
+function(dr_pic18_objects var)
+  cmake_parse_arguments(A "" "PART;DIR" "INCLUDES;SOURCES;DEPENDS;DEFINES" ${ARGN})
+  set(flags ${DR_SDCC_FLAGS} -p${A_PART} ${A_DEFINES})
+  foreach(i IN LISTS A_INCLUDES)
+    list(APPEND flags -I${i})
+    file(GLOB h ${i}/*.h)
+    list(APPEND hdrs ${h})
+  endforeach()
+  set(objs)
+  foreach(src IN LISTS A_SOURCES)
+    get_filename_component(n ${src} NAME_WE)
+    set(o ${A_DIR}/${n}.o)
+    string(REPLACE ";" "|" f "${flags}")  # a list through the command line: sdcc_compile.cmake splits it
+    add_custom_command(OUTPUT ${o}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${A_DIR}
+      COMMAND ${CMAKE_COMMAND} -DSDCC=${DR_SDCC} -DSRC=${src} -DOUT=${o} "-DFLAGS=${f}" -P ${_here}/sdcc_compile.cmake
+      DEPENDS ${src} ${hdrs} ${A_DEPENDS} ${_here}/sdcc_compile.cmake
+      COMMENT "SDCC (${A_PART}) ${n}.c" VERBATIM)
+    list(APPEND objs ${o})
+  endforeach()
+  set(${var} ${objs} PARENT_SCOPE)
+endfunction()
+
+# dr_pic18_part(<part> <stack_start>): the SFR definitions, SDCC's runtime and the linker script for one part, in
+# ${_out}/<part>/. Sets DR_PIC18_<part>_{RUNTIME,SFR_DIR,LKR}.
+function(dr_pic18_part part stack_start)
+  string(REGEX REPLACE "^p" "" chip ${part})
+  set(d ${_out}/${part})
+  set(sfr_h ${d}/sfr/pic18_sfr_sdcc.h)
+  set(sfr_c ${d}/sfr/pic18_sfr_sdcc.c)
+  add_custom_command(OUTPUT ${sfr_h} ${sfr_c}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${d}/sfr
+    COMMAND gen_pic18_header --sdcc ${DR_GPUTILS_DIR}/header/${part}.inc ${sfr_h} ${sfr_c}
+    DEPENDS gen_pic18_header ${DR_GPUTILS_DIR}/header/${part}.inc
+    COMMENT "SFR definitions for SDCC from gputils' ${part}.inc" VERBATIM)
+  # The free runtime: start-up (crt0i: clears RAM, copies initialised data), libsdcc's integer and generic-pointer
+  # helpers (the EEPROM branch is hal/pic18/hal_pic18_sdcc_rt.c), and its float library for the float benchmark.
+  set(rt ${DR_SDCC_PREFIX}/lib-src/pic16)
+  file(GLOB rt_sources ${rt}/libsdcc/char/*.c ${rt}/libsdcc/int/*.c ${rt}/libsdcc/long/*.c ${rt}/libsdcc/gptr/gptr*.c
+       ${rt}/libsdcc/lregs/*.c ${rt}/libsdcc/float/*.c)
+  set(rt_objs)
+  foreach(src IN LISTS rt_sources)
+    get_filename_component(n ${src} NAME_WE)
+    set(o ${d}/rt/${n}.o)
+    add_custom_command(OUTPUT ${o}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${d}/rt
+      COMMAND ${DR_SDCC} ${DR_SDCC_FLAGS} -p${chip} -c ${src} -o ${o}
+      DEPENDS ${src} VERBATIM)
+    list(APPEND rt_objs ${o})
+  endforeach()
+  set(crt0 ${d}/rt/crt0i.o)
+  add_custom_command(OUTPUT ${crt0}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${d}/rt
+    COMMAND ${DR_SDCC} ${DR_SDCC_FLAGS} -p${chip} -c ${rt}/startup/crt0i.c -o ${crt0}
+    DEPENDS ${rt}/startup/crt0i.c VERBATIM)
+  set(lib ${d}/librt.lib)
+  add_custom_command(OUTPUT ${lib}
+    COMMAND ${CMAKE_COMMAND} -E rm -f ${lib}
+    COMMAND ${DR_GPLIB} -c ${lib} ${rt_objs}
+    DEPENDS ${rt_objs} COMMENT "SDCC runtime for ${part}" VERBATIM)
+  set(lkr ${d}/image.lkr)
+  add_custom_command(OUTPUT ${lkr}
+    COMMAND ${CMAKE_COMMAND} -DIN=${DR_GPUTILS_DIR}/lkr/${chip}_g.lkr -DOUT=${lkr} -DSTACK_START=${stack_start}
+            -P ${_here}/pic18_lkr.cmake
+    DEPENDS ${DR_GPUTILS_DIR}/lkr/${chip}_g.lkr ${_here}/pic18_lkr.cmake VERBATIM)
+  dr_pic18_objects(sfr_obj PART ${chip} DIR ${d}/sfr SOURCES ${sfr_c} DEPENDS ${sfr_h})
+  set(DR_PIC18_${part}_RUNTIME ${crt0} ${sfr_obj} ${lib} PARENT_SCOPE)
+  set(DR_PIC18_${part}_SFR_DIR ${d}/sfr PARENT_SCOPE)
+  set(DR_PIC18_${part}_SFR_H ${sfr_h} PARENT_SCOPE)
+  set(DR_PIC18_${part}_LKR ${lkr} PARENT_SCOPE)
+endfunction()
+
+dr_pic18_part(p18f87j11 0xE00)
+dr_pic18_part(p18f4620 0xE00)
+
+# ---- The firmware image for the PIC18F87J11 ------------------------------------------------------------------
+# Every on-chip source, listed (Makefile.xc8 lists the same ones; host-only files are in neither).
+set(DR_PIC18_FIRMWARE_SOURCES
+  ${DR_CORE_SOURCES}
+  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_board.c ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_io.c
+  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_isr.c ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_pwm.c
+  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_spi.c ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_time.c
+  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_uart.c ${PROJECT_SOURCE_DIR}/hal/ps2_pic18/hal_ps2_pic18.c
+  ${PROJECT_SOURCE_DIR}/firmware/app/fw_app.c ${PROJECT_SOURCE_DIR}/firmware/app/fw_flags.c
+  ${PROJECT_SOURCE_DIR}/firmware/app/main_pic18.c
+  ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd.c ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd_pose.c
+  ${PROJECT_SOURCE_DIR}/firmware/log/fw_log.c
+  ${PROJECT_SOURCE_DIR}/firmware/motor/fw_controls.c ${PROJECT_SOURCE_DIR}/firmware/motor/fw_path.c
+  ${PROJECT_SOURCE_DIR}/firmware/motor/fw_path_table2.c
+  ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_driver.c ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_frame.c
+  ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_mouse.c ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_packet.c
+  CACHE INTERNAL "The on-chip sources of the PIC18 firmware")
+set(_fw_incs ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal/pic18
+    ${PROJECT_SOURCE_DIR}/firmware/app ${PROJECT_SOURCE_DIR}/firmware/board ${PROJECT_SOURCE_DIR}/firmware/lcd
+    ${PROJECT_SOURCE_DIR}/firmware/log ${PROJECT_SOURCE_DIR}/firmware/motor ${PROJECT_SOURCE_DIR}/firmware/ps2
+    ${DR_PIC18_p18f87j11_SFR_DIR})
+dr_pic18_objects(_fw_objs PART 18f87j11 DIR ${_out}/firmware INCLUDES ${_fw_incs}
+  SOURCES ${DR_PIC18_FIRMWARE_SOURCES} ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c
+  DEPENDS ${DR_PIC18_p18f87j11_SFR_H})
+set(DR_PIC18_FIRMWARE_HEX ${_out}/firmware/mousebot.hex)
+add_custom_command(OUTPUT ${DR_PIC18_FIRMWARE_HEX} ${_out}/firmware/mousebot.map
+  COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f87j11_LKR} -o ${DR_PIC18_FIRMWARE_HEX} ${DR_PIC18_p18f87j11_RUNTIME}
+          ${_fw_objs}
+  DEPENDS ${_fw_objs} ${DR_PIC18_p18f87j11_RUNTIME} ${DR_PIC18_p18f87j11_LKR}
+  COMMENT "gplink: the PIC18F87J11 firmware image" VERBATIM)
+add_custom_target(pic18_firmware_image ALL DEPENDS ${DR_PIC18_FIRMWARE_HEX})
+
+# ---- The pipeline on the PIC18 instruction set (gpsim, p18f4620) ---------------------------------------------
+add_executable(pic18_pipeline_tool pic18_pipeline_tool.cpp)
+target_include_directories(pic18_pipeline_tool PRIVATE ${PROJECT_SOURCE_DIR}/tests/avr)
+target_link_libraries(pic18_pipeline_tool PRIVATE dead_reckoning)
+target_compile_options(pic18_pipeline_tool PRIVATE ${DR_CXX_WARNINGS})
+set(_pl ${_out}/pipeline)
+add_custom_command(OUTPUT ${_pl}/pic18_pipeline_data.c
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${_pl}
+  COMMAND pic18_pipeline_tool gen ${_pl}/pic18_pipeline_data.c
+  DEPENDS pic18_pipeline_tool COMMENT "The pipeline's samples as C data" VERBATIM)
+dr_pic18_objects(_pl_objs PART 18f4620 DIR ${_pl}
+  INCLUDES ${_here} ${PROJECT_SOURCE_DIR}/dead_reckoning ${DR_PIC18_p18f4620_SFR_DIR}
+  SOURCES ${_here}/pic18_pipeline.c ${_pl}/pic18_pipeline_data.c ${DR_CORE_SOURCES}
+  DEPENDS ${DR_PIC18_p18f4620_SFR_H})
+# The firmware's runtime support without its stack (the harness sets its own).
+dr_pic18_objects(_pl_rt PART 18f4620 DIR ${_pl}/rt INCLUDES ${DR_PIC18_p18f4620_SFR_DIR}
+  SOURCES ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c DEFINES -DHAL_PIC18_SDCC_OWN_STACK=1)
+set(_pl_cod ${_pl}/pic18_pipeline.cod)
+add_custom_command(OUTPUT ${_pl_cod} ${_pl}/pic18_pipeline.map
+  COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f4620_LKR} -o ${_pl}/pic18_pipeline.hex ${DR_PIC18_p18f4620_RUNTIME}
+          ${_pl_objs} ${_pl_rt}
+  DEPENDS ${_pl_objs} ${_pl_rt} ${DR_PIC18_p18f4620_RUNTIME} ${DR_PIC18_p18f4620_LKR}
+  COMMENT "gplink: the pipeline image for gpsim (p18f4620)" VERBATIM)
+add_custom_target(pic18_pipeline_image ALL DEPENDS ${_pl_cod})
+add_test(NAME pic18.pipeline_bitexact
+  COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
+          -DCOD=${_pl_cod} -DMAP=${_pl}/pic18_pipeline.map -DLOG=${_pl}/ctest.log -P ${_here}/run_gpsim.cmake)
+set_tests_properties(pic18.pipeline_bitexact PROPERTIES LABELS pic18 TIMEOUT 900)

@@ -1,0 +1,25 @@
+/* SPDX-License-Identifier: MIT */
+/* pic18_pipeline_data.h: what pic18_pipeline_tool writes into pic18_pipeline_data.c for the gpsim run of the
+ * pipeline (pic18_pipeline.c), and the marks the harness writes to g_mark. */
+#ifndef PIC18_PIPELINE_DATA_H
+#define PIC18_PIPELINE_DATA_H
+
+#include <stdint.h>
+
+#include "dr_calib.h"
+
+/* g_mark values, in the order written per sample; then FINAL before the final pose, END at the end. */
+#define PIC18_MARK_INPUT 0x20u /* pic18_need_input(), before the marks of a sample */
+#define PIC18_MARK_START 1u
+#define PIC18_MARK_CAL_DONE 2u
+#define PIC18_MARK_SLIP_DONE 3u
+#define PIC18_MARK_STEP_DONE 4u
+#define PIC18_MARK_FINAL 0x10u
+#define PIC18_MARK_END 0x11u
+
+extern const uint16_t pic18_sample_count;
+extern const uint16_t pic18_baseline_counts;
+extern const dr_cal_params_t pic18_cal_params;
+extern const int32_t pic18_lateral_gain_q16;
+
+#endif /* PIC18_PIPELINE_DATA_H */

@@ -1,0 +1,411 @@
+// SPDX-License-Identifier: MIT
+// pic18_pipeline_tool: the host side of the PIC18 pipeline check (tests/pic18, docs/pic18.md).
+//
+//   pic18_pipeline_tool gen OUT.c             the settings, as C data for the SDCC image
+//   pic18_pipeline_tool script MAP COD LOG OUT.stc
+//                                             gpsim's script: load COD, log to LOG, and at each stop on
+//                                             _pic18_need_input write the next sample into _g_in (address from MAP)
+//   pic18_pipeline_tool check GPSIM.LOG       compares the chip's per-sample CRCs and final pose with the host
+//                                             build's; exit 0 when bit-identical, 1 with the first sample that
+//                                             differs, 2 on a log it cannot read
+//   pic18_pipeline_tool check GPSIM.LOG --bench   the same, then the cycles per stage (min/median/max per motion
+//                                             class) and the key=value lines of bench_pic18
+//
+// The samples are deterministic (fixed seeds, std::mt19937_64), so gen and check build the same ones. The log is
+// gpsim's "log w" record of the harness's writes to g_mark and g_out, each with the cycle counter.
+// Breakpoints cost no cycles: the marks count only the harness's own instructions.
+#include <algorithm>
+#include <array>
+#include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "dead_reckoning.h"
+#include "dr_avr_traces.hpp"
+#include "dr_calib.h"
+
+namespace {
+
+constexpr std::uint8_t kMarkStart = 1, kMarkStep = 4, kMarkFinal = 0x10, kMarkInput = 0x20;
+
+enum class Motion { Straight, Arc, Spin, Zero, Large, Saturating, Slip };
+const char* motion_name(Motion m) {
+    switch (m) {
+    case Motion::Straight: return "straight";
+    case Motion::Arc: return "arc";
+    case Motion::Spin: return "spin";
+    case Motion::Zero: return "zero";
+    case Motion::Large: return "large";
+    case Motion::Saturating: return "saturating";
+    case Motion::Slip: return "slip";
+    }
+    return "?";
+}
+
+struct Sample {
+    std::int16_t v[4];
+    Motion motion;
+};
+
+struct Setup {
+    std::uint16_t baseline_counts = 2400;  // 6 in at 400 calibrated counts per inch
+    dr_cal_params_t cal{};
+    std::int32_t lateral_gain_q16 = 0;
+    std::vector<Sample> samples;
+};
+
+std::int16_t clamp16(long v) { return static_cast<std::int16_t>(std::clamp<long>(v, -32768, 32767)); }
+
+std::uint32_t yaw_bam32(double deg) {
+    return static_cast<std::uint32_t>(static_cast<std::int64_t>(std::llround(deg / 360.0 * 4294967296.0)));
+}
+
+// The motions of a real run and the edges of the core's ranges, about 2,000 samples in all.
+Setup make_setup() {
+    Setup s;
+    // Per-axis scales 1.1-1.4 (unit 400 cpi over the mice's cpi) and mounting yaws within +-2 degrees.
+    s.cal.unit_cpi = 400;
+    s.cal.mouse[DR_CAL_LEFT] = {static_cast<std::uint32_t>(300 * 256), static_cast<std::uint32_t>(340 * 256),
+                                yaw_bam32(1.5)};
+    s.cal.mouse[DR_CAL_RIGHT] = {static_cast<std::uint32_t>(320 * 256), static_cast<std::uint32_t>(290 * 256),
+                                 yaw_bam32(-2.0)};
+    s.cal.pair_yaw_bam32 = yaw_bam32(0.3);
+    s.lateral_gain_q16 = dr_slip_lateral_gain_q16(s.baseline_counts, 3000);
+    std::mt19937_64 rng(20261224);
+    auto noise = [&rng](int amp) { return static_cast<int>(rng() % static_cast<unsigned>(2 * amp + 1)) - amp; };
+    auto add = [&s](Motion m, long a, long b, long c, long d) {
+        s.samples.push_back({{clamp16(a), clamp16(b), clamp16(c), clamp16(d)}, m});
+    };
+    for (int i = 0; i < 300; ++i) {  // straight ahead, 20-60 counts per sample
+        const int v = 20 + (i % 41);
+        add(Motion::Straight, noise(1), v + noise(1), noise(1), v + noise(1));
+    }
+    for (const auto& c : dr_avr::curvy(7, 600, s.baseline_counts)) {  // a curvy drive: arcs, pivots, reversing
+        add(Motion::Arc, c.left_dx, c.left_dy, c.right_dx, c.right_dy);
+    }
+    for (int i = 0; i < 200; ++i) {  // spins on the spot, both ways
+        const int w = (i < 100 ? 1 : -1) * (10 + i % 30);
+        add(Motion::Spin, noise(1), -w, noise(1), w);
+    }
+    for (int i = 0; i < 200; ++i) add(Motion::Zero, 0, 0, 0, 0);
+    for (int i = 0; i < 200; ++i) {  // beyond the fast path: readings of 300-3000 counts, sharp turns
+        const int v = 300 + static_cast<int>(rng() % 2700);
+        const int w = static_cast<int>(rng() % 1200) - 600;
+        add(Motion::Large, noise(40), v - w, noise(40), v + w);
+    }
+    for (int i = 0; i < 100; ++i) {  // the int16 limits: rotation and calibration saturate
+        const long big = (i % 2 == 0) ? 32767 : -32768;
+        add(Motion::Saturating, (i % 3 == 0) ? big : 0, big, (i % 3 == 1) ? -big : 0, -big);
+    }
+    for (int i = 0; i < 400; ++i) {  // slip episodes: a lifted left mouse, then a right mouse reading half
+        const int v = 40 + noise(2);
+        const int phase = (i / 50) % 4;
+        if (phase == 1) {
+            add(Motion::Slip, 0, 0, noise(1), v);
+        } else if (phase == 3) {
+            add(Motion::Slip, noise(1), v, noise(1), v / 2);
+        } else {
+            add(Motion::Slip, noise(1), v, noise(1), v + noise(1));
+        }
+    }
+    return s;
+}
+
+struct HostResult {
+    std::vector<std::uint16_t> crc;  // per sample
+    dr_pose_t pose{};
+};
+
+struct Crc16 {
+    std::uint16_t v = 0xFFFF;
+    void byte(std::uint8_t b) {
+        v ^= static_cast<std::uint16_t>(b << 8);
+        for (int i = 0; i < 8; ++i) v = static_cast<std::uint16_t>((v & 0x8000) ? (v << 1) ^ 0x1021 : (v << 1));
+    }
+    void u16(std::uint16_t x) {
+        byte(static_cast<std::uint8_t>(x));
+        byte(static_cast<std::uint8_t>(x >> 8));
+    }
+    void u32(std::uint32_t x) {
+        u16(static_cast<std::uint16_t>(x));
+        u16(static_cast<std::uint16_t>(x >> 16));
+    }
+};
+
+// The same pipeline as pic18_pipeline.c, on the host build of the core.
+HostResult run_host(const Setup& s) {
+    HostResult r;
+    dr_config_t cfg;
+    dr_cal_t cal;
+    dr_cal_state_t cal_state;
+    dr_slip_config_t slip_cfg;
+    dr_slip_state_t slip_state;
+    (void)dr_config_init(&cfg, s.baseline_counts);
+    dr_pose_reset(&r.pose);
+    (void)dr_cal_init(&cal, &s.cal);
+    dr_cal_state_reset(&cal_state);
+    dr_slip_config_default(&slip_cfg);
+    slip_cfg.lateral_gain_q16 = s.lateral_gain_q16;
+    dr_slip_state_reset(&slip_state);
+    for (const Sample& smp : s.samples) {
+        dr_mouse_counts_t raw_l{smp.v[0], smp.v[1]}, raw_r{smp.v[2], smp.v[3]}, cal_l, cal_r, use_l, use_r;
+        const std::uint8_t cal_st = dr_cal_apply(&cal, &cal_state, &raw_l, &raw_r, &cal_l, &cal_r);
+        const std::uint8_t slip = dr_slip_step(&slip_cfg, &slip_state, &cal_l, &cal_r, &use_l, &use_r);
+        const std::uint8_t st = dr_step(&cfg, &r.pose, &use_l, &use_r, nullptr);
+        Crc16 c;
+        c.u32(static_cast<std::uint32_t>(r.pose.x.counts));
+        c.u16(r.pose.x.frac_q16);
+        c.u32(static_cast<std::uint32_t>(r.pose.y.counts));
+        c.u16(r.pose.y.frac_q16);
+        c.u32(r.pose.heading_bam32);
+        c.u16(r.pose.heading_frac_q16);
+        c.byte(st);
+        c.byte(slip);
+        c.byte(cal_st);
+        r.crc.push_back(c.v);
+    }
+    return r;
+}
+
+int gen(const std::string& out_path) {
+    const Setup s = make_setup();
+    std::ostringstream o;
+    o << "/* Generated by tests/pic18/pic18_pipeline_tool.cpp (gen). Do not edit. */\n"
+      << "#include \"pic18_pipeline_data.h\"\n\n"
+      << "const uint16_t pic18_sample_count = " << s.samples.size() << "u;\n"
+      << "const uint16_t pic18_baseline_counts = " << s.baseline_counts << "u;\n"
+      << "const int32_t pic18_lateral_gain_q16 = " << s.lateral_gain_q16 << "L;\n"
+      << "const dr_cal_params_t pic18_cal_params = {{";
+    for (int m = 0; m < 2; ++m) {
+        const auto& p = s.cal.mouse[m];
+        o << (m ? ", " : "") << "{" << p.cpi_x_q8 << "uL, " << p.cpi_y_q8 << "uL, " << p.yaw_bam32 << "uL}";
+    }
+    o << "}, " << s.cal.unit_cpi << "u, " << s.cal.pair_yaw_bam32 << "uL};\n";
+    std::ofstream f(out_path, std::ios::binary);
+    f << o.str();
+    if (!f) {
+        std::cerr << out_path << ": cannot write\n";
+        return 1;
+    }
+    return 0;
+}
+
+int script(const std::string& map_path, const std::string& cod, const std::string& log, const std::string& out_path) {
+    std::ifstream m(map_path);
+    std::string line;
+    long addr = -1;
+    while (std::getline(m, line)) {
+        std::istringstream ls(line);
+        std::string name, a, kind;
+        if (ls >> name >> a >> kind && name == "_g_in" && kind == "data") addr = std::stol(a, nullptr, 16);
+    }
+    if (addr < 0) {
+        std::cerr << map_path << ": no data symbol _g_in\n";
+        return 1;
+    }
+    const Setup s = make_setup();
+    std::ostringstream o;
+    o << "load " << cod << "\nlog on " << log << "\nlog w _g_out\nlog w _g_mark\nbreak e _pic18_need_input\n"
+      << "break e _pic18_end\n";
+    for (const Sample& smp : s.samples) {
+        o << "run\n";
+        for (int k = 0; k < 4; ++k) {
+            const auto u = static_cast<std::uint16_t>(smp.v[k]);
+            o << "reg(" << addr + 2 * k << ") = " << (u & 0xFF) << "\nreg(" << addr + 2 * k + 1 << ") = " << (u >> 8)
+              << "\n";
+        }
+    }
+    o << "run\nquit\n";
+    std::ofstream f(out_path, std::ios::binary);
+    f << o.str();
+    if (!f) {
+        std::cerr << out_path << ": cannot write\n";
+        return 1;
+    }
+    return 0;
+}
+
+// One write the harness made: the register, the value and the cycle counter of the instruction.
+struct Write {
+    bool mark;
+    std::uint8_t value;
+    std::uint64_t cycle;
+};
+
+bool read_log(const std::string& path, std::vector<Write>& out, std::string& err) {
+    std::ifstream f(path, std::ios::binary);
+    if (!f) {
+        err = path + ": cannot open the gpsim log";
+        return false;
+    }
+    std::string line;
+    std::uint64_t cycle = 0;
+    bool have_cycle = false;
+    int ln = 0;
+    while (std::getline(f, line)) {
+        ++ln;
+        if (line.rfind("0x", 0) == 0) {
+            cycle = std::stoull(line.substr(2, line.find(' ') - 2), nullptr, 16);
+            have_cycle = true;
+            continue;
+        }
+        const auto w = line.find("Wrote: 0x");
+        if (w == std::string::npos) continue;
+        const bool mark = line.find(" to _g_mark(") != std::string::npos;
+        const bool outb = line.find(" to _g_out(") != std::string::npos;
+        if (!mark && !outb) continue;
+        if (!have_cycle) {
+            err = path + ":" + std::to_string(ln) + ": a write with no cycle count before it";
+            return false;
+        }
+        out.push_back({mark, static_cast<std::uint8_t>(std::stoul(line.substr(w + 9, 4), nullptr, 16)), cycle});
+    }
+    return true;
+}
+
+struct Stats {
+    std::vector<std::uint64_t> v;
+    void add(std::uint64_t x) { v.push_back(x); }
+    std::uint64_t min() const { return v.empty() ? 0 : *std::min_element(v.begin(), v.end()); }
+    std::uint64_t max() const { return v.empty() ? 0 : *std::max_element(v.begin(), v.end()); }
+    std::uint64_t median() const {
+        if (v.empty()) return 0;
+        auto c = v;
+        std::nth_element(c.begin(), c.begin() + static_cast<std::ptrdiff_t>(c.size() / 2), c.end());
+        return c[c.size() / 2];
+    }
+};
+
+int check(const std::string& log_path, bool bench) {
+    const Setup s = make_setup();
+    const HostResult host = run_host(s);
+    std::vector<Write> writes;
+    std::string err;
+    if (!read_log(log_path, writes, err)) {
+        std::cerr << "pic18_pipeline_tool: " << err << "\n";
+        return 2;
+    }
+    // Walk the writes: per sample the four marks, then two CRC bytes; then FINAL and 28 bytes.
+    const std::size_t n = s.samples.size();
+    std::vector<std::array<std::uint64_t, 4>> marks(n);
+    std::vector<std::uint16_t> crc(n);
+    std::size_t k = 0;
+    auto fail_at = [&](std::size_t sample, const std::string& what) {
+        std::cerr << "pic18_pipeline_tool: " << log_path << ": sample " << sample << ": " << what << " (write " << k
+                  << " of " << writes.size() << ")\n";
+        return 2;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+        if (k >= writes.size() || !writes[k].mark || writes[k].value != kMarkInput) return fail_at(i, "no input request");
+        ++k;
+        for (std::uint8_t m = kMarkStart; m <= kMarkStep; ++m) {
+            if (k >= writes.size() || !writes[k].mark || writes[k].value != m) return fail_at(i, "mark out of order");
+            marks[i][m - kMarkStart] = writes[k++].cycle;
+        }
+        std::uint16_t c = 0;
+        for (int b = 0; b < 2; ++b) {
+            if (k >= writes.size() || writes[k].mark) return fail_at(i, "CRC byte missing");
+            c = static_cast<std::uint16_t>(c | (writes[k++].value << (8 * b)));
+        }
+        crc[i] = c;
+    }
+    if (k >= writes.size() || !writes[k].mark || writes[k].value != kMarkFinal) return fail_at(n, "no final block");
+    ++k;
+    std::uint32_t fin[7] = {};
+    for (auto& word : fin) {
+        for (int b = 0; b < 4; ++b) {
+            if (k >= writes.size() || writes[k].mark) return fail_at(n, "final block cut short");
+            word |= static_cast<std::uint32_t>(writes[k++].value) << (8 * b);
+        }
+    }
+    for (std::size_t i = 0; i < n; ++i) {
+        if (crc[i] != host.crc[i]) {
+            std::cout << "pic18 pipeline: sample " << i << " (" << motion_name(s.samples[i].motion) << ", raw "
+                      << s.samples[i].v[0] << " " << s.samples[i].v[1] << " " << s.samples[i].v[2] << " "
+                      << s.samples[i].v[3] << ") differs: chip CRC " << crc[i] << ", host CRC " << host.crc[i]
+                      << " (the first of " << n << " samples that differs)\n";
+            return 1;
+        }
+    }
+    const std::uint32_t want[6] = {static_cast<std::uint32_t>(host.pose.x.counts), host.pose.x.frac_q16,
+                                   static_cast<std::uint32_t>(host.pose.y.counts), host.pose.y.frac_q16,
+                                   host.pose.heading_bam32, host.pose.heading_frac_q16};
+    for (int w = 0; w < 6; ++w) {
+        if (fin[w] != want[w]) {
+            std::cout << "pic18 pipeline: every per-sample CRC agrees, but final pose word " << w << " is " << fin[w]
+                      << " on the chip and " << want[w] << " on the host\n";
+            return 1;
+        }
+    }
+    std::map<Motion, std::size_t> per_class;
+    for (const auto& smp : s.samples) ++per_class[smp.motion];
+    std::cout << "pic18 pipeline: " << n << " samples bit-identical to the host build (";
+    bool first = true;
+    for (const auto& [m, c] : per_class) {
+        std::cout << (first ? "" : ", ") << c << " " << motion_name(m);
+        first = false;
+    }
+    std::cout << "); final pose x " << host.pose.x.counts << " y " << host.pose.y.counts << " heading_bam32 "
+              << host.pose.heading_bam32 << "; software stack peak " << fin[6] << " B\n";
+    if (!bench) return 0;
+
+    // Cycles per stage. dr_step's input is the slip window's oldest sample (7 samples back with the default
+    // window of 8): its class is that sample's.
+    const std::size_t lag = (1u << 3) - 1u;
+    std::map<Motion, Stats> pipe, step;
+    Stats pipe_all, step_all, cal_all, slip_all;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint64_t c_cal = marks[i][1] - marks[i][0];
+        const std::uint64_t c_slip = marks[i][2] - marks[i][1];
+        const std::uint64_t c_step = marks[i][3] - marks[i][2];
+        const std::uint64_t c_pipe = marks[i][3] - marks[i][0];
+        pipe[s.samples[i].motion].add(c_pipe);
+        step[s.samples[i >= lag ? i - lag : 0].motion].add(c_step);
+        pipe_all.add(c_pipe);
+        step_all.add(c_step);
+        cal_all.add(c_cal);
+        slip_all.add(c_slip);
+    }
+    std::printf("\nPIC18 instruction cycles per sample (SDCC 4.2.0 pic16, gpsim p18f4620; 10 MIPS: 1 cycle = 0.1 us, "
+                "period 10 ms)\n");
+    std::printf("%-12s %8s | %28s | %28s\n", "class", "samples", "pipeline min/median/max", "dr_step min/median/max");
+    for (const auto& [m, st] : pipe) {
+        const Stats& sp = step[m];
+        std::printf("%-12s %8zu | %8llu %9llu %9llu | %8llu %9llu %9llu\n", motion_name(m), st.v.size(),
+                    (unsigned long long)st.min(), (unsigned long long)st.median(), (unsigned long long)st.max(),
+                    (unsigned long long)sp.min(), (unsigned long long)sp.median(), (unsigned long long)sp.max());
+    }
+    std::printf("%-12s %8zu | %8llu %9llu %9llu | %8llu %9llu %9llu\n", "all", pipe_all.v.size(),
+                (unsigned long long)pipe_all.min(), (unsigned long long)pipe_all.median(),
+                (unsigned long long)pipe_all.max(), (unsigned long long)step_all.min(),
+                (unsigned long long)step_all.median(), (unsigned long long)step_all.max());
+    std::printf("stages (median/max): calibration %llu/%llu, slip detector %llu/%llu, dr_step %llu/%llu\n",
+                (unsigned long long)cal_all.median(), (unsigned long long)cal_all.max(),
+                (unsigned long long)slip_all.median(), (unsigned long long)slip_all.max(),
+                (unsigned long long)step_all.median(), (unsigned long long)step_all.max());
+    std::printf("pipeline worst case: %.1f us at 10 MIPS, %.1f %% of the 10 ms sample period\n",
+                static_cast<double>(pipe_all.max()) / 10.0, static_cast<double>(pipe_all.max()) / 1000.0);
+    std::printf("pipeline_cycles_median=%llu\npipeline_cycles_max=%llu\nstep_cycles_median=%llu\nstep_cycles_max=%llu\n"
+                "stack_peak_bytes=%u\n",
+                (unsigned long long)pipe_all.median(), (unsigned long long)pipe_all.max(),
+                (unsigned long long)step_all.median(), (unsigned long long)step_all.max(), fin[6]);
+    return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const std::string mode = argc > 1 ? argv[1] : "";
+    if (mode == "gen" && argc == 3) return gen(argv[2]);
+    if (mode == "script" && argc == 6) return script(argv[2], argv[3], argv[4], argv[5]);
+    if (mode == "check" && (argc == 3 || (argc == 4 && std::string(argv[3]) == "--bench")))
+        return check(argv[2], argc == 4);
+    std::cerr << "usage: pic18_pipeline_tool gen OUT.c | script MAP COD LOG OUT.stc | check GPSIM.LOG [--bench]\n";
+    return 2;
+}
