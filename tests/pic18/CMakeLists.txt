@@ -184,3 +184,25 @@ add_test(NAME pic18.pipeline_bitexact
   COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
           -DCOD=${_pl_cod} -DMAP=${_pl}/pic18_pipeline.map -DLOG=${_pl}/ctest.log -P ${_here}/run_gpsim.cmake)
 set_tests_properties(pic18.pipeline_bitexact PROPERTIES LABELS pic18 TIMEOUT 900)
+
+# ---- The memory report: target pic18_image prints it; pic18.image fails when the image does not fit ----------
+set(_fw_asm)
+foreach(o IN LISTS _fw_objs)
+  string(REGEX REPLACE "\\.o$" ".asm" a ${o})
+  list(APPEND _fw_asm ${a})
+endforeach()
+set(_rt ${DR_SDCC_PREFIX}/lib-src/pic16/libsdcc)
+file(GLOB _rt_src ${_rt}/char/*.c ${_rt}/int/*.c ${_rt}/long/*.c ${_rt}/gptr/gptr*.c ${_rt}/lregs/*.c ${_rt}/float/*.c)
+foreach(src IN LISTS _rt_src)
+  get_filename_component(n ${src} NAME_WE)
+  list(APPEND _fw_asm ${_out}/p18f87j11/rt/${n}.asm)
+endforeach()
+set(_report_cmd $<TARGET_FILE:pic18_pipeline_tool> report ${_out}/firmware/mousebot.map ${_pl}/ctest.log ${_fw_asm})
+add_custom_target(pic18_image
+  COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
+          -DCOD=${_pl_cod} -DMAP=${_pl}/pic18_pipeline.map -DLOG=${_pl}/ctest.log -P ${_here}/run_gpsim.cmake
+  COMMAND ${_report_cmd}
+  DEPENDS pic18_firmware_image pic18_pipeline_image pic18_pipeline_tool
+  COMMENT "The PIC18F87J11 image and its memory report" VERBATIM)
+add_test(NAME pic18.image COMMAND ${_report_cmd})
+set_tests_properties(pic18.image PROPERTIES LABELS pic18 DEPENDS pic18.pipeline_bitexact)

@@ -8,6 +8,11 @@
 //   pic18_pipeline_tool check GPSIM.LOG       compares the chip's per-sample CRCs and final pose with the host
 //                                             build's; exit 0 when bit-identical, 1 with the first sample that
 //                                             differs, 2 on a log it cannot read
+//   pic18_pipeline_tool report MAP STACK_PEAK_LOG ASM...
+//                                             the firmware image's memory report: flash and RAM per module (gplink's
+//                                             map), the software stack (reserved; peak from the pipeline run's
+//                                             log), and the deepest call chains from main() and from the ISR (the
+//                                             CALLs in SDCC's .asm files) against the 31-level return stack
 //   pic18_pipeline_tool check GPSIM.LOG --bench   the same, then the cycles per stage (min/median/max per motion
 //                                             class) and the key=value lines of bench_pic18
 //
@@ -16,12 +21,14 @@
 // Breakpoints cost no cycles: the marks count only the harness's own instructions.
 #include <algorithm>
 #include <array>
+#include <cctype>
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <random>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -398,14 +405,204 @@ int check(const std::string& log_path, bool bench) {
     return 0;
 }
 
+// ---- The memory report ----------------------------------------------------------------------------------------
+
+constexpr std::uint32_t kFlashBytes = 131072;  // PIC18F87J11: 128 KB of program memory
+constexpr std::uint32_t kRamBytes = 3904;      // 0x000-0xF3F of general-purpose RAM
+constexpr int kReturnStackLevels = 31;
+
+// The module a gplink section belongs to: S_<mod>__<fn> (code), D_<mod>__... (constants), udata_<mod>_<n>,
+// ustat_<mod>_<n>, idata_<mod>_<n>; anything else is SDCC's runtime and the linker's own.
+std::string section_module(const std::string& sec) {
+    for (const char* pre : {"S_", "D_"}) {
+        if (sec.rfind(pre, 0) == 0) {
+            const auto e = sec.find("__", 2);
+            return e == std::string::npos ? sec.substr(2) : sec.substr(2, e - 2);
+        }
+    }
+    for (const char* pre : {"udata_", "ustat_", "idata_"}) {
+        const std::string p(pre);
+        if (sec.rfind(p, 0) == 0) {
+            const auto e = sec.find_last_of('_');
+            return e > p.size() ? sec.substr(p.size(), e - p.size()) : sec.substr(p.size());
+        }
+    }
+    return "(runtime, linker)";
+}
+
+struct CallGraph {
+    std::map<std::string, std::set<std::string>> calls;
+    // Longest chain of return addresses below fn (fn counts as one level), and the chain.
+    int depth(const std::string& fn, std::vector<std::string>& chain, std::set<std::string>& on_path) const {
+        if (on_path.count(fn)) return 1000;  // recursion: unbounded
+        on_path.insert(fn);
+        int best = 0;
+        std::vector<std::string> best_chain;
+        const auto it = calls.find(fn);
+        if (it != calls.end()) {
+            for (const auto& callee : it->second) {
+                std::vector<std::string> c;
+                const int d = depth(callee, c, on_path);
+                if (d > best) {
+                    best = d;
+                    best_chain = c;
+                }
+            }
+        }
+        on_path.erase(fn);
+        chain.clear();
+        chain.push_back(fn);
+        chain.insert(chain.end(), best_chain.begin(), best_chain.end());
+        return best + 1;
+    }
+};
+
+bool read_call_graph(const std::vector<std::string>& asm_files, CallGraph& g) {
+    for (const auto& path : asm_files) {
+        std::ifstream f(path);
+        if (!f) {
+            std::cerr << path << ": cannot open\n";
+            return false;
+        }
+        std::string line, fn;
+        while (std::getline(f, line)) {
+            if (!line.empty() && line[0] == '_' && line.back() == ':' && line.find(' ') == std::string::npos &&
+                line.find('\t') == std::string::npos) {
+                const std::string label = line.substr(1, line.size() - 2);
+                if (!label.empty() && !std::isdigit(static_cast<unsigned char>(label[0]))) {  // not a local _00105_DS_
+                    fn = label;
+                    g.calls[fn];
+                }
+                continue;
+            }
+            std::istringstream ls(line);
+            std::string op, target;
+            if (!(ls >> op >> target)) continue;
+            for (auto& ch : op) ch = static_cast<char>(std::toupper(static_cast<unsigned char>(ch)));
+            if ((op == "CALL" || op == "RCALL") && target.size() > 1 && target[0] == '_' && !fn.empty()) {
+                g.calls[fn].insert(target.substr(1, target.find_first_of(", ") == std::string::npos
+                                                         ? std::string::npos
+                                                         : target.find_first_of(", ") - 1));
+            }
+        }
+    }
+    return true;
+}
+
+std::string join_chain(const std::vector<std::string>& c) {
+    std::string out;
+    for (const auto& x : c) out += (out.empty() ? "" : " > ") + x;
+    return out;
+}
+
+int report(const std::string& map_path, const std::string& peak_log, const std::vector<std::string>& asm_files) {
+    std::ifstream m(map_path);
+    if (!m) {
+        std::cerr << map_path << ": cannot open\n";
+        return 2;
+    }
+    std::map<std::string, std::pair<std::uint32_t, std::uint32_t>> per_module;  // flash, RAM
+    std::uint32_t flash = 0, ram = 0, stack_reserved = 0;
+    std::string line;
+    bool in_sections = false;
+    while (std::getline(m, line)) {
+        if (line.find("Section Info") != std::string::npos) {
+            in_sections = true;
+            continue;
+        }
+        if (line.find("Program Memory Usage") != std::string::npos) break;
+        if (!in_sections) continue;
+        std::istringstream ls(line);
+        std::string sec, type, addr, loc, size;
+        if (!(ls >> sec >> type >> addr >> loc >> size) || size.rfind("0x", 0) != 0) continue;
+        const auto bytes = static_cast<std::uint32_t>(std::stoul(size, nullptr, 16));
+        const auto address = std::stoul(addr, nullptr, 16);
+        if (loc == "program") {
+            if (address >= kFlashBytes) continue;  // configuration words, device ID
+            flash += bytes;
+            per_module[section_module(sec)].first += bytes;
+        } else if (loc == "data") {
+            if (address >= kRamBytes) continue;  // the SFR definitions (0xF5A up): registers, not RAM
+            ram += bytes;
+            if (sec.find("hal_pic18_sdcc_rt") != std::string::npos && type == "udata") stack_reserved += bytes;
+            per_module[section_module(sec)].second += bytes;
+        }
+    }
+    if (flash == 0) {
+        std::cerr << map_path << ": no section table: not a gplink map?\n";
+        return 2;
+    }
+    // The software stack's peak, from the pipeline run (the deepest stack use measured on the chip's instruction
+    // set: the main loop's other work is shallower, see docs/pic18.md).
+    std::uint32_t peak = 0;
+    {
+        std::vector<Write> writes;
+        std::string err;
+        if (!read_log(peak_log, writes, err)) {
+            std::cerr << "pic18_pipeline_tool: " << err << "\n";
+            return 2;
+        }
+        std::size_t k = writes.size();
+        for (std::size_t i = 0; i < writes.size(); ++i)
+            if (writes[i].mark && writes[i].value == kMarkFinal) k = i + 1;
+        if (k + 28 > writes.size()) {
+            std::cerr << peak_log << ": no final block (the pipeline run did not finish)\n";
+            return 2;
+        }
+        for (int b = 0; b < 4; ++b) peak |= static_cast<std::uint32_t>(writes[k + 24 + static_cast<std::size_t>(b)].value) << (8 * b);
+    }
+    CallGraph g;
+    if (!read_call_graph(asm_files, g)) return 2;
+    std::vector<std::string> main_chain, isr_chain;
+    std::set<std::string> on_path;
+    const int main_depth = g.depth("main", main_chain, on_path);
+    const int isr_depth = g.calls.count("hal_pic18_isr_high") ? g.depth("hal_pic18_isr_high", isr_chain, on_path) : 0;
+    // crt0i's entry calls _main: one more return address below main; the interrupt pushes one.
+    const int depth_max = main_depth + 1 + isr_depth;
+
+    std::printf("PIC18F87J11 firmware image (SDCC 4.2.0 pic16, gplink): %s\n", map_path.c_str());
+    std::printf("%-22s %12s %10s\n", "module", "flash_bytes", "ram_bytes");
+    for (const auto& [mod, fr] : per_module) std::printf("%-22s %12u %10u\n", mod.c_str(), fr.first, fr.second);
+    std::printf("%-22s %12u %10u\n", "total", flash, ram);
+    std::printf("flash: %u of %u B (%.1f %%; target <= 50 %%: %s)\n", flash, kFlashBytes, 100.0 * flash / kFlashBytes,
+                flash * 2 <= kFlashBytes ? "met" : "missed");
+    std::printf("RAM:   %u of %u B (%.1f %%, software stack included; target <= 50 %%: %s)\n", ram, kRamBytes,
+                100.0 * ram / kRamBytes, ram * 2 <= kRamBytes ? "met" : "missed");
+    std::printf("software stack: %u B reserved, peak %u B (measured in gpsim by a watermark, pipeline run)\n",
+                stack_reserved, peak);
+    std::printf("deepest call chain from main (%d levels below crt0): %s\n", main_depth, join_chain(main_chain).c_str());
+    std::printf("deepest call chain from the ISR (%d levels): %s\n", isr_depth, join_chain(isr_chain).c_str());
+    std::printf("hardware return stack: %d + 1 + %d = %d of %d levels\n", main_depth, isr_depth, depth_max,
+                kReturnStackLevels);
+    std::printf("flash_bytes=%u\nram_bytes=%u\nstack_reserved_bytes=%u\nstack_peak_bytes=%u\ncall_depth_max=%d\n", flash,
+                ram, stack_reserved, peak, depth_max);
+    int rc = 0;
+    if (flash > kFlashBytes || ram > kRamBytes) {
+        std::printf("FAIL: the image does not fit the PIC18F87J11\n");
+        rc = 1;
+    }
+    if (depth_max > kReturnStackLevels) {
+        std::printf("FAIL: the call chains need %d return-stack levels; the chip has %d\n", depth_max,
+                    kReturnStackLevels);
+        rc = 1;
+    }
+    if (peak >= stack_reserved) {
+        std::printf("FAIL: the software stack's peak reaches its reserve\n");
+        rc = 1;
+    }
+    return rc;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "gen" && argc == 3) return gen(argv[2]);
     if (mode == "script" && argc == 6) return script(argv[2], argv[3], argv[4], argv[5]);
+    if (mode == "report" && argc >= 5) return report(argv[2], argv[3], std::vector<std::string>(argv + 4, argv + argc));
     if (mode == "check" && (argc == 3 || (argc == 4 && std::string(argv[3]) == "--bench")))
         return check(argv[2], argc == 4);
-    std::cerr << "usage: pic18_pipeline_tool gen OUT.c | script MAP COD LOG OUT.stc | check GPSIM.LOG [--bench]\n";
+    std::cerr << "usage: pic18_pipeline_tool gen OUT.c | script MAP COD LOG OUT.stc | check GPSIM.LOG [--bench] |\n"
+                 "       report MAP STACK_PEAK_LOG ASM...\n";
     return 2;
 }
