@@ -9,7 +9,9 @@ packages=(
   libcli11-dev              # drtool's argument parser
   clang                     # warning check of the core as C99 and C++20 with a second compiler
   gcc-avr avr-libc simavr libsimavr-dev  # the core on an 8-bit MCU with 16-bit int: bit-exact and cycles
-  gputils                   # header/p18f87j11.inc: the PIC18F87J11 register map for the register check
+  gputils                   # gpasm/gplink/gplib, p18f87j11.inc and 18f87j11_g.lkr: the PIC18 register map and linker
+  gpsim                     # runs the SDCC-built PIC18 code (tests/pic18)
+  dpkg-dev bison flex libboost-dev texinfo zlib1g-dev  # build SDCC's pic16 port from Debian's source (tools/pic18)
   librsvg2-bin              # rsvg-convert: renders the SVG plots in the tests
   libexpat1-dev             # the SVG-is-well-formed-XML check in tests/tools
 )

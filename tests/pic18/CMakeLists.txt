@@ -125,28 +125,16 @@ dr_pic18_part(p18f87j11 0xE00)
 dr_pic18_part(p18f4620 0xE00)
 
 # ---- The firmware image for the PIC18F87J11 ------------------------------------------------------------------
-# Every on-chip source, listed (Makefile.xc8 lists the same ones; host-only files are in neither).
-set(DR_PIC18_FIRMWARE_SOURCES
-  ${DR_CORE_SOURCES}
-  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_board.c ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_io.c
-  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_isr.c ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_pwm.c
-  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_spi.c ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_time.c
-  ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_uart.c ${PROJECT_SOURCE_DIR}/hal/ps2_pic18/hal_ps2_pic18.c
-  ${PROJECT_SOURCE_DIR}/firmware/app/fw_app.c ${PROJECT_SOURCE_DIR}/firmware/app/fw_flags.c
-  ${PROJECT_SOURCE_DIR}/firmware/app/main_pic18.c
-  ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd.c ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd_pose.c
-  ${PROJECT_SOURCE_DIR}/firmware/log/fw_log.c
-  ${PROJECT_SOURCE_DIR}/firmware/motor/fw_controls.c ${PROJECT_SOURCE_DIR}/firmware/motor/fw_path.c
-  ${PROJECT_SOURCE_DIR}/firmware/motor/fw_path_table2.c
-  ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_driver.c ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_frame.c
-  ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_mouse.c ${PROJECT_SOURCE_DIR}/firmware/ps2/ps2_packet.c
-  CACHE INTERNAL "The on-chip sources of the PIC18 firmware")
+set(_fw_sources)
+foreach(f IN LISTS DR_PIC18_FIRMWARE_SOURCES_REL)  # firmware/CMakeLists.txt: the same list as Makefile.xc8's
+  list(APPEND _fw_sources ${PROJECT_SOURCE_DIR}/${f})
+endforeach()
 set(_fw_incs ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal/pic18
     ${PROJECT_SOURCE_DIR}/firmware/app ${PROJECT_SOURCE_DIR}/firmware/board ${PROJECT_SOURCE_DIR}/firmware/lcd
     ${PROJECT_SOURCE_DIR}/firmware/log ${PROJECT_SOURCE_DIR}/firmware/motor ${PROJECT_SOURCE_DIR}/firmware/ps2
     ${DR_PIC18_p18f87j11_SFR_DIR})
 dr_pic18_objects(_fw_objs PART 18f87j11 DIR ${_out}/firmware INCLUDES ${_fw_incs}
-  SOURCES ${DR_PIC18_FIRMWARE_SOURCES} ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c
+  SOURCES ${_fw_sources} ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c
   DEPENDS ${DR_PIC18_p18f87j11_SFR_H})
 set(DR_PIC18_FIRMWARE_HEX ${_out}/firmware/mousebot.hex)
 add_custom_command(OUTPUT ${DR_PIC18_FIRMWARE_HEX} ${_out}/firmware/mousebot.map
@@ -206,3 +194,10 @@ add_custom_target(pic18_image
   COMMENT "The PIC18F87J11 image and its memory report" VERBATIM)
 add_test(NAME pic18.image COMMAND ${_report_cmd})
 set_tests_properties(pic18.image PROPERTIES LABELS pic18 DEPENDS pic18.pipeline_bitexact)
+
+# ---- bench_pic18: cycles per sample on the PIC18 instruction set (a benchmark: prints, never fails on figures) ---
+add_custom_target(bench_pic18
+  COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
+          -DCOD=${_pl_cod} -DMAP=${_pl}/pic18_pipeline.map -DLOG=${_pl}/bench.log -DBENCH=1 -P ${_here}/run_gpsim.cmake
+  DEPENDS pic18_pipeline_image pic18_pipeline_tool
+  COMMENT "PIC18 cycles per sample (gpsim)" VERBATIM)

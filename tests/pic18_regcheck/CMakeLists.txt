@@ -16,9 +16,10 @@ set(_args -DCC=${CMAKE_C_COMPILER} -DSHIM=${CMAKE_CURRENT_SOURCE_DIR}/shim -DGEN
 # Makefile.xc8 cannot run here (no XC8): check its dry run instead.
 find_program(DR_MAKE NAMES gmake make)
 if(DR_MAKE)
+  string(REPLACE ";" "|" _expected "${DR_PIC18_FIRMWARE_SOURCES_REL}")
   add_test(NAME xc8_makefile_dry_run
            COMMAND ${CMAKE_COMMAND} -DMAKE=${DR_MAKE} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}
-                   -P ${CMAKE_CURRENT_SOURCE_DIR}/xc8_dry_run.cmake)
+                   "-DEXPECTED=${_expected}" -P ${CMAKE_CURRENT_SOURCE_DIR}/xc8_dry_run.cmake)
   # Its rebuild rule, with a stand-in compiler: headers, CALIB's header, DEFS and OPT are tracked.
   add_test(NAME xc8_makefile_rebuilds
            COMMAND ${CMAKE_COMMAND} -DMAKE=${DR_MAKE} -DSRC=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}

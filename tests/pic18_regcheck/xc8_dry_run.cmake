@@ -3,7 +3,7 @@
 # one xc8-cc compile (the line with -o; the printf before it keeps the command for rebuilds) for the
 # PIC18F87J11 with the configured compiler and pack, naming every PIC18 source that exists (and nothing
 # host-only), and the MPLAB IPE command for the hex.
-#   cmake -DMAKE=... -DSRC=<project dir> -DOUT=<scratch dir> -P xc8_dry_run.cmake
+#   cmake -DMAKE=... -DSRC=<project dir> -DOUT=<scratch dir> "-DEXPECTED=a.c|b.c" -P xc8_dry_run.cmake
 cmake_minimum_required(VERSION 3.25)
 set(build ${OUT}/xc8-dry-run)
 execute_process(COMMAND ${MAKE} --no-print-directory -n -f Makefile.xc8 all flash
@@ -33,9 +33,13 @@ foreach(f IN LISTS listed)
     message(FATAL_ERROR "host-only source '${f}' is in the PIC18 build")
   endif()
 endforeach()
-file(GLOB expected RELATIVE ${SRC} ${SRC}/dead_reckoning/*.c ${SRC}/hal/pic18/*.c ${SRC}/hal/ps2_pic18/*.c
-     ${SRC}/firmware/*/*.c)
-list(FILTER expected EXCLUDE REGEX "host")
+# EXPECTED: firmware/CMakeLists.txt's list ("|"-separated), the sources the SDCC build compiles: the same set.
+string(REPLACE "|" ";" expected "${EXPECTED}")
+list(LENGTH expected n_expected)
+list(LENGTH listed n_listed)
+if(NOT n_expected EQUAL n_listed)
+  message(FATAL_ERROR "xc8-cc compiles ${n_listed} sources, firmware/CMakeLists.txt lists ${n_expected}:\n${listed}")
+endif()
 foreach(f IN LISTS expected)
   list(FIND listed ${f} i)
   if(i LESS 0)
