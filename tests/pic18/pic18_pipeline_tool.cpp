@@ -180,6 +180,17 @@ HostResult run_host(const Setup& s) {
     return r;
 }
 
+int write_file(const std::string& path, const std::string& text) {
+    std::ofstream f(path, std::ios::binary);
+    f << text;
+    f.close();
+    if (!f) {
+        std::cerr << path << ": cannot write\n";
+        return 1;
+    }
+    return 0;
+}
+
 int gen(const std::string& out_path) {
     const Setup s = make_setup();
     std::ostringstream o;
@@ -194,13 +205,7 @@ int gen(const std::string& out_path) {
         o << (m ? ", " : "") << "{" << p.cpi_x_q8 << "uL, " << p.cpi_y_q8 << "uL, " << p.yaw_bam32 << "uL}";
     }
     o << "}, " << s.cal.unit_cpi << "u, " << s.cal.pair_yaw_bam32 << "uL};\n";
-    std::ofstream f(out_path, std::ios::binary);
-    f << o.str();
-    if (!f) {
-        std::cerr << out_path << ": cannot write\n";
-        return 1;
-    }
-    return 0;
+    return write_file(out_path, o.str());
 }
 
 int script(const std::string& map_path, const std::string& cod, const std::string& log, const std::string& out_path) {
@@ -229,13 +234,7 @@ int script(const std::string& map_path, const std::string& cod, const std::strin
         }
     }
     o << "run\nquit\n";
-    std::ofstream f(out_path, std::ios::binary);
-    f << o.str();
-    if (!f) {
-        std::cerr << out_path << ": cannot write\n";
-        return 1;
-    }
-    return 0;
+    return write_file(out_path, o.str());
 }
 
 // One write the harness made: the register, the value and the cycle counter of the instruction.

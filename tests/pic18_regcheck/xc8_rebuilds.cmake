@@ -91,9 +91,19 @@ make_all("the Makefile edited" 1 "OPT=-O1" "CALIB=${cal}" "DFP=/opt/test-dfp/xc8
 file(GLOB fw_sources ${tree}/firmware/*/*.c)
 list(FILTER fw_sources EXCLUDE REGEX "host|main_pic18")
 list(GET fw_sources 0 gone)
-file(REMOVE ${gone})
-list(REMOVE_ITEM inputs ${gone})
-make_all("a source deleted" 1 "OPT=-O1" "CALIB=${cal}" "DFP=/opt/test-dfp/xc8")
+file(RENAME ${gone} ${gone}.away)
+# The sources are listed by name: a listed source that is missing stops the build, naming it.
+file(RELATIVE_PATH gone_rel ${tree} ${gone})
+execute_process(COMMAND ${MAKE} --no-print-directory -f Makefile.xc8 all XC8_CC=${root}/fake-xc8-cc BUILD_DIR=${build}
+                        "OPT=-O1" "CALIB=${cal}" "DFP=/opt/test-dfp/xc8"
+                WORKING_DIRECTORY ${tree} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0 OR NOT err MATCHES "${gone_rel}")
+  message(FATAL_ERROR "a listed source missing: make should fail naming ${gone_rel} (exit ${rc}):\n${out}\n${err}")
+endif()
+message("a listed source missing: make fails, naming it")
+file(RENAME ${gone}.away ${gone})
+execute_process(COMMAND touch ${gone})
+make_all("the source back" 1 "OPT=-O1" "CALIB=${cal}" "DFP=/opt/test-dfp/xc8")
 make_all("nothing changed after that" 0 "OPT=-O1" "CALIB=${cal}" "DFP=/opt/test-dfp/xc8")
 
 # The kept command is the recipe's compiler command, as make passes it to the shell (CALIB's quotes included).
