@@ -151,12 +151,16 @@ uint8_t ps2_sniff_levels(ps2_sniffer_t *s, uint32_t t_us, uint8_t clock, uint8_t
     uint8_t n = 0u;
     uint8_t c = (uint8_t)(clock != 0u ? 1u : 0u);
     uint8_t d = (uint8_t)(data != 0u ? 1u : 0u);
+    /* An edge is read with this sample's Data level d, whichever line changed first inside the sample
+     * (docs/ps2.md "Both lines in one sample"). A device sets Data only while Clock is high, so after a
+     * falling edge d is the level of the low phase; a host changes Data only while Clock is low, so at a
+     * release d is what it left there: low after a long Clock-low is a request-to-send. */
     if (c != s->clock) {
         if (c == 0u) {
-            n = on_falling(s, t_us, s->data, out);
+            n = on_falling(s, t_us, d, out);
             s->clock_fell_us = t_us;
         } else {
-            n = on_rising(s, t_us, s->data, out);
+            n = on_rising(s, t_us, d, out);
         }
         s->clock = c;
     }

@@ -66,7 +66,10 @@ typedef struct {
 
 void ps2_sniff_init(ps2_sniffer_t *s, uint8_t clock, uint8_t data, uint32_t t_us);
 /* New levels at t_us (either or both may have changed). Writes up to 2 frames to out[] and
- * returns how many. If both lines change at once, the edge samples the previous Data level. */
+ * returns how many. If both lines change in one call (one logic-analyzer sample), the Clock edge is
+ * read with the new Data level: after a falling edge it is the level of the low phase (a device
+ * changes Data only while Clock is high), and at a Clock release with Data low after a long low it
+ * is a request-to-send (a host changes Data only while Clock is low). */
 uint8_t ps2_sniff_levels(ps2_sniffer_t *s, uint32_t t_us, uint8_t clock, uint8_t data, ps2_sniff_frame_t out[2]);
 /* End of capture: reports a frame still in progress (as an error) and returns 0 or 1. */
 uint8_t ps2_sniff_finish(ps2_sniffer_t *s, ps2_sniff_frame_t *out);

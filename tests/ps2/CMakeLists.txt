@@ -8,7 +8,8 @@ add_executable(ps2_tests
   test_ps2_driver.cpp
   test_ps2_faults.cpp
   test_ps2_recovery.cpp
-  test_ps2_emulator.cpp)
+  test_ps2_emulator.cpp
+  test_ps2_sniffer.cpp)
 target_link_libraries(ps2_tests PRIVATE ps2 ps2_emulator hal_ps2_host GTest::gtest_main)
 target_compile_options(ps2_tests PRIVATE ${DR_CXX_WARNINGS})
 target_compile_definitions(ps2_tests PRIVATE DR_SHARED_DIR="${DR_SHARED_DIR}")
