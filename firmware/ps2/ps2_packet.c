@@ -12,16 +12,31 @@ static int16_t ps2_sign_extend9(uint8_t low, uint8_t negative)
     return v;
 }
 
+uint8_t ps2_packet_len_for_id(uint8_t device_id)
+{
+    return (uint8_t)(device_id == PS2_ID_WHEEL || device_id == PS2_ID_FIVE_BUTTON ? 4u : 3u);
+}
+
 uint8_t ps2_packet_decode(const uint8_t *bytes, uint8_t len, ps2_packet_t *out)
 {
+    return ps2_packet_decode_for_id(bytes, (uint8_t)(len >= 4u ? PS2_ID_WHEEL : PS2_ID_STANDARD), out);
+}
+
+uint8_t ps2_packet_decode_for_id(const uint8_t *bytes, uint8_t device_id, ps2_packet_t *out)
+{
     uint8_t b0 = bytes[0];
+    uint8_t z = 0u;
     out->dx_counts = ps2_sign_extend9(bytes[1], (uint8_t)(b0 & PS2_PKT_X_SIGN));
     out->dy_counts = ps2_sign_extend9(bytes[2], (uint8_t)(b0 & PS2_PKT_Y_SIGN));
-    out->dz_counts = (int8_t)0;
-    if (len >= 4u) {
-        out->dz_counts = (int8_t)(bytes[3] >= 128u ? (int16_t)bytes[3] - 256 : (int16_t)bytes[3]);
-    }
     out->buttons = (uint8_t)(b0 & 0x07u);
+    if (device_id == PS2_ID_WHEEL) {
+        z = bytes[3];
+    } else if (device_id == PS2_ID_FIVE_BUTTON) {
+        /* Z in the low nibble, sign-extended from its bit 3; buttons 4 and 5 in bits 4 and 5. */
+        z = (uint8_t)((bytes[3] & 0x08u) != 0u ? (bytes[3] | 0xF0u) : (bytes[3] & 0x0Fu));
+        out->buttons = (uint8_t)(out->buttons | (uint8_t)((bytes[3] & 0x30u) >> 1));
+    }
+    out->dz_counts = (int8_t)(z >= 128u ? (int16_t)z - 256 : (int16_t)z);
     out->flags = (uint8_t)PS2_PKT_OK;
     if ((b0 & PS2_PKT_X_OVF_BIT) != 0u) {
         out->flags = (uint8_t)(out->flags | (uint8_t)PS2_PKT_X_OVERFLOW);
@@ -34,7 +49,13 @@ uint8_t ps2_packet_decode(const uint8_t *bytes, uint8_t len, ps2_packet_t *out)
 
 void ps2_asm_init(ps2_assembler_t *a, uint8_t packet_len)
 {
-    a->len = (uint8_t)(packet_len == 4u ? 4u : 3u);
+    ps2_asm_init_for_id(a, (uint8_t)(packet_len == 4u ? PS2_ID_WHEEL : PS2_ID_STANDARD));
+}
+
+void ps2_asm_init_for_id(ps2_assembler_t *a, uint8_t device_id)
+{
+    a->device_id = device_id;
+    a->len = ps2_packet_len_for_id(device_id);
     a->count = 0u;
     a->buf[0] = 0u;
     a->buf[1] = 0u;
@@ -67,6 +88,6 @@ ps2_asm_result_t ps2_asm_push(ps2_assembler_t *a, uint8_t byte, uint32_t now_us,
         return r;
     }
     a->count = 0u;
-    (void)ps2_packet_decode(a->buf, a->len, out);
+    (void)ps2_packet_decode_for_id(a->buf, a->device_id, out);
     return PS2_ASM_PACKET;
 }

@@ -93,3 +93,44 @@ TEST(Ps2Assembler, AGapOfExactlyTheLimitKeepsThePacket) {
     EXPECT_EQ(ps2_asm_push(&a, 0x08, 3 * PS2_PACKET_GAP_US, &p), PS2_ASM_MORE);
     EXPECT_EQ(ps2_asm_push(&a, 0x05, 4 * PS2_PACKET_GAP_US + 1, &p), PS2_ASM_E_GAP);  // one over: dropped
 }
+
+// ID 4 (five buttons): byte 3 = [0, 0, button 5, button 4, Z3..Z0], Z from -8 to +7 (Chapweske, "The PS/2
+// Mouse Interface"); ID 3: the whole byte is Z. Read as ID 3, a button-4 press would turn into 16 wheel clicks.
+TEST(Ps2Packet, FiveButtonPacketsCarryZInTheLowNibbleAndButtons4And5) {
+    for (int z = -8; z <= 7; ++z) {
+        for (unsigned b45 = 0; b45 < 4; ++b45) {
+            const std::uint8_t b[4] = {0x09, 0x02, 0xFE, static_cast<std::uint8_t>((static_cast<unsigned>(z) & 0x0Fu) | (b45 << 4))};
+            ps2_packet_t p;
+            ASSERT_EQ(ps2_packet_decode_for_id(b, PS2_ID_FIVE_BUTTON, &p), 1u);
+            EXPECT_EQ(p.dz_counts, z) << z << " " << b45;
+            EXPECT_EQ(p.buttons, 0x01u | (b45 << 3)) << z << " " << b45;  // left, then buttons 4 and 5
+            EXPECT_EQ(p.dx_counts, 2);
+            EXPECT_EQ(p.dy_counts, 254);  // Y sign bit clear in byte 0
+        }
+        const std::uint8_t w[4] = {0x08, 0, 0, static_cast<std::uint8_t>(static_cast<unsigned>(z) & 0xFFu)};
+        ps2_packet_t p;
+        ps2_packet_decode_for_id(w, PS2_ID_WHEEL, &p);
+        EXPECT_EQ(p.dz_counts, z);
+        EXPECT_EQ(p.buttons, 0u);
+    }
+}
+
+TEST(Ps2Assembler, TheDeviceIdSetsTheLengthAndTheLayout) {
+    EXPECT_EQ(ps2_packet_len_for_id(PS2_ID_STANDARD), 3u);
+    EXPECT_EQ(ps2_packet_len_for_id(PS2_ID_WHEEL), 4u);
+    EXPECT_EQ(ps2_packet_len_for_id(PS2_ID_FIVE_BUTTON), 4u);
+    EXPECT_EQ(ps2_packet_len_for_id(0x08), 3u);  // an ID we do not know: the standard packet
+    ps2_assembler_t a;
+    ps2_asm_init_for_id(&a, PS2_ID_FIVE_BUTTON);
+    ps2_packet_t p;
+    EXPECT_EQ(ps2_asm_push(&a, 0x08, 0, &p), PS2_ASM_MORE);
+    EXPECT_EQ(ps2_asm_push(&a, 0x01, 1, &p), PS2_ASM_MORE);
+    EXPECT_EQ(ps2_asm_push(&a, 0x02, 2, &p), PS2_ASM_MORE);
+    EXPECT_EQ(ps2_asm_push(&a, 0x1F, 3, &p), PS2_ASM_PACKET);  // button 4, Z = -1
+    EXPECT_EQ(p.dz_counts, -1);
+    EXPECT_EQ(p.buttons, 0x08u);
+    ps2_asm_init(&a, 4);  // the length-only form keeps the ID 3 layout
+    EXPECT_EQ(a.device_id, PS2_ID_WHEEL);
+    ps2_asm_init(&a, 3);
+    EXPECT_EQ(a.device_id, PS2_ID_STANDARD);
+}
