@@ -129,11 +129,10 @@ void Ps2MouseEmulator::eval_host() {
         resend_.clear();
         if (!out_.empty()) {
             resend_.assign(out_.begin(), out_.end());
-        } else if (!last_chunk_.empty()) {
+        } else if (!last_chunk_.bytes.empty()) {
             resend_.push_back(last_chunk_);
         }
         out_.clear();
-        out_delay_.clear();
         out_pos_ = 0;
         front_started_ = false;
         rx_pulse_ = 1;
@@ -145,9 +144,18 @@ void Ps2MouseEmulator::eval_host() {
     }
 }
 
-void Ps2MouseEmulator::queue_chunk(std::vector<std::uint8_t> chunk, std::uint64_t delay_us) {
-    out_.push_back(std::move(chunk));
-    out_delay_.push_back(delay_us);
+void Ps2MouseEmulator::queue_chunk(std::vector<std::uint8_t> bytes, std::uint64_t delay_us) {
+    Chunk c;
+    c.bytes = std::move(bytes);
+    c.delay_us = delay_us;
+    queue(std::move(c));
+}
+
+void Ps2MouseEmulator::queue(Chunk chunk) { out_.push_back(std::move(chunk)); }
+
+std::uint32_t Ps2MouseEmulator::data_setup_us() const {
+    const std::uint32_t half = half_period_us();
+    return cfg_.data_setup_us ? std::min(*cfg_.data_setup_us, half) : half / 2;
 }
 
 void Ps2MouseEmulator::start_next_byte() {
@@ -156,9 +164,9 @@ void Ps2MouseEmulator::start_next_byte() {
         schedule(Phase::kIdle, kNever);
         return;
     }
-    if (out_pos_ == 0 && out_delay_.front() > 0) {
-        std::uint64_t d = out_delay_.front();
-        out_delay_.front() = 0;
+    if (out_pos_ == 0 && out_.front().delay_us > 0) {
+        std::uint64_t d = out_.front().delay_us;
+        out_.front().delay_us = 0;
         schedule(Phase::kDelay, now_ + d);
         return;
     }
@@ -168,7 +176,7 @@ void Ps2MouseEmulator::start_next_byte() {
         return;
     }
     front_started_ = true;
-    begin_tx_byte(out_.front()[out_pos_]);
+    begin_tx_byte(out_.front().bytes[out_pos_]);
 }
 
 void Ps2MouseEmulator::begin_tx_byte(std::uint8_t byte) {
@@ -223,7 +231,8 @@ void Ps2MouseEmulator::abort_tx() {
 
 void Ps2MouseEmulator::step_main() {
     const std::uint64_t half = half_period_us();
-    const std::uint64_t q = half / 2;  // Data set q before the falling edge, half - q after the rise
+    const std::uint64_t q = data_setup_us();  // our Data set q before the falling edge, half - q after the rise
+    const std::uint64_t rq = half / 2;        // host frames: the ACK and the release a quarter period from an edge
     switch (phase_) {
         case Phase::kOff:
         case Phase::kIdle:
@@ -265,15 +274,18 @@ void Ps2MouseEmulator::step_main() {
             // Byte sent.
             drive(false, false);
             log_frame('D', tx_byte_, !tx_fault_, true);
-            if (booting_ && out_.front().front() == 0xAA && out_pos_ + 1 == out_.front().size()) {
+            if (booting_ && out_.front().bytes.front() == 0xAA && out_pos_ + 1 == out_.front().bytes.size()) {
                 booting_ = false;  // AA 00 (or AA alone) done: answer a pending request-to-send now
                 host_dirty_ = true;
             }
             ++out_pos_;
-            if (out_pos_ >= out_.front().size()) {
+            if (out_pos_ >= out_.front().bytes.size()) {
                 last_chunk_ = out_.front();
+                if (last_chunk_.is_packet) {
+                    packets_.push_back(last_chunk_.packet);
+                    packets_.back().t_us = now_;
+                }
                 out_.pop_front();
-                out_delay_.pop_front();
                 out_pos_ = 0;
                 front_started_ = false;
             }
@@ -312,10 +324,10 @@ void Ps2MouseEmulator::step_main() {
                 rx_ones_ += d ? 1 : 0;
             } else if (rx_pulse_ == 10) {
                 rx_stop_ok_ = d;
-                schedule(Phase::kRxAckData, now_ + q);
+                schedule(Phase::kRxAckData, now_ + rq);
                 break;
             } else {
-                schedule(Phase::kRxRelease, now_ + q);
+                schedule(Phase::kRxRelease, now_ + rq);
                 break;
             }
             ++rx_pulse_;
@@ -325,7 +337,7 @@ void Ps2MouseEmulator::step_main() {
         case Phase::kRxAckData:
             if (!rx_ignore_) drive(false, true);
             rx_pulse_ = 11;
-            schedule(Phase::kRxFall, now_ + half - q);
+            schedule(Phase::kRxFall, now_ + half - rq);
             break;
         case Phase::kRxRelease: {
             drive(false, false);
@@ -354,7 +366,10 @@ void Ps2MouseEmulator::set_defaults() {
     report_t_ = kNever;
 }
 
-std::vector<std::uint8_t> Ps2MouseEmulator::latch_packet() {
+// A packet of the counts so far (Chapweske, "The PS/2 Mouse Interface": movement data packet; Intellimouse
+// Extensions for byte 4). ID 3: byte 4 = Z, -8..+7 in two's complement. ID 4: byte 4 = [0, 0, button 5, button 4,
+// Z3..Z0]. Clicks past -8..+7 are carried into the next packet.
+Ps2MouseEmulator::Chunk Ps2MouseEmulator::latch_packet() {
     if (source_) {
         Motion m = source_(now_);
         acc_dx_ += m.dx;
@@ -377,13 +392,26 @@ std::vector<std::uint8_t> Ps2MouseEmulator::latch_packet() {
     acc_dy_ = 0;
     std::uint8_t b0 = static_cast<std::uint8_t>(0x08u | (buttons_ & 0x07u) | (x < 0 ? 0x10u : 0u) | (y < 0 ? 0x20u : 0u) |
                                                 (xo ? 0x40u : 0u) | (yo ? 0x80u : 0u));
-    std::vector<std::uint8_t> pkt{b0, static_cast<std::uint8_t>(x & 0xFF), static_cast<std::uint8_t>(y & 0xFF)};
+    Chunk c;
+    c.bytes = {b0, static_cast<std::uint8_t>(x & 0xFF), static_cast<std::uint8_t>(y & 0xFF)};
+    c.is_packet = true;
+    c.packet = PacketRecord{now_, x, y, 0, static_cast<std::uint8_t>(buttons_ & 0x07u), 3};
     if (device_id_ == 3 || device_id_ == 4 || faults_.force_4byte) {
-        std::int64_t z = std::clamp<std::int64_t>(acc_dz_, -8, 7);
-        pkt.push_back(static_cast<std::uint8_t>(z & 0xFF));
+        const int z = static_cast<int>(std::clamp<std::int64_t>(acc_dz_, -8, 7));
+        acc_dz_ -= z;
+        reported_dz_ += z;
+        std::uint8_t b3 = static_cast<std::uint8_t>(static_cast<unsigned>(z) & 0xFFu);
+        if (device_id_ == 4) {
+            b3 = static_cast<std::uint8_t>((static_cast<unsigned>(z) & 0x0Fu) | ((buttons_ & 0x18u) << 1));
+            c.packet.buttons = static_cast<std::uint8_t>(buttons_ & 0x1Fu);
+        }
+        c.bytes.push_back(b3);
+        c.packet.dz = z;
+        c.packet.len = 4;
+    } else {
+        acc_dz_ = 0;  // a 3-byte packet has no wheel field
     }
-    acc_dz_ = 0;
-    return pkt;
+    return c;
 }
 
 void Ps2MouseEmulator::command(std::uint8_t b, bool parity_ok) {
@@ -411,7 +439,12 @@ void Ps2MouseEmulator::command(std::uint8_t b, bool parity_ok) {
             rates_[0] = rates_[1];
             rates_[1] = rates_[2];
             rates_[2] = b;
+            // The knocks (Chapweske, Intellimouse Extensions; Linux psmouse-base.c im_explorer_detect() sends the
+            // second after the first): 200,100,80 -> ID 3; then 200,200,80 -> ID 4 on a five-button mouse.
             if (cfg_.intellimouse && rates_[0] == 200 && rates_[1] == 100 && rates_[2] == 80) device_id_ = 3;
+            if (cfg_.intellimouse && cfg_.five_buttons && device_id_ == 3 && rates_[0] == 200 && rates_[1] == 200 &&
+                rates_[2] == 80)
+                device_id_ = 4;
             queue_chunk({0xFA}, reply);
         } else if (cmd == 0xE8 && b <= 3) {
             if (!faults_.ignore_resolution) resolution_ = b;
@@ -430,20 +463,21 @@ void Ps2MouseEmulator::command(std::uint8_t b, bool parity_ok) {
         case 0xFF:
             set_defaults();
             clear_counters();
-            device_id_ = 0;
+            device_id_ = cfg_.id_after_reset;
             queue_chunk({0xFA}, reply);
             if (faults_.bat_failures > 0) {
                 --faults_.bat_failures;
                 queue_chunk({0xFC}, cfg_.bat_us);
             } else {
-                queue_chunk({0xAA, 0x00}, cfg_.bat_us);
+                queue_chunk({0xAA, device_id_}, cfg_.bat_us);
                 booting_ = true;
             }
             break;
         case 0xFE: {
             bool first = true;
-            for (const auto& c : resend_) {
-                queue_chunk(c, first ? reply : cfg_.inter_byte_us);
+            for (Chunk c : resend_) {
+                c.delay_us = first ? reply : cfg_.inter_byte_us;
+                queue(std::move(c));
                 first = false;
             }
             break;
@@ -487,7 +521,7 @@ void Ps2MouseEmulator::command(std::uint8_t b, bool parity_ok) {
             break;
         case 0xEB:
             queue_chunk({0xFA}, reply);
-            queue_chunk(latch_packet(), cfg_.inter_byte_us);
+            queue_packet(cfg_.inter_byte_us);
             break;
         case 0xE9: {
             std::uint8_t st = static_cast<std::uint8_t>((remote_ ? 0x40u : 0u) | (reporting_ ? 0x20u : 0u) |
@@ -527,10 +561,16 @@ void Ps2MouseEmulator::stream_tick() {
     if ((acc_dx_ != 0 || acc_dy_ != 0 || acc_dz_ != 0) && out_.empty() && phase_ == Phase::kIdle) {
         auto saved = source_;
         source_ = nullptr;  // already sampled above
-        queue_chunk(latch_packet(), 0);
+        queue_packet(0);
         source_ = saved;
         start_next_byte();
     }
+}
+
+void Ps2MouseEmulator::queue_packet(std::uint64_t delay_us) {
+    Chunk c = latch_packet();
+    c.delay_us = delay_us;
+    queue(std::move(c));
 }
 
 void Ps2MouseEmulator::add_motion(int dx, int dy, int dz) {
@@ -549,10 +589,9 @@ void Ps2MouseEmulator::unplug() {
     dropped_dy_ += acc_dy_;
     acc_dx_ = acc_dy_ = acc_dz_ = 0;
     out_.clear();
-    out_delay_.clear();
     out_pos_ = 0;
     front_started_ = false;
-    last_chunk_.clear();
+    last_chunk_ = Chunk{};
     glitch_low_ = stuck_low_ = false;
     glitch_start_ = glitch_end_ = stuck_end_ = kNever;
     report_t_ = kNever;
@@ -565,12 +604,11 @@ void Ps2MouseEmulator::unplug() {
 void Ps2MouseEmulator::plug() {
     plugged_ = true;
     set_defaults();
-    device_id_ = 0;
+    device_id_ = cfg_.id_after_reset;
     out_.clear();
-    out_delay_.clear();
     out_pos_ = 0;
     if (cfg_.announce_at_powerup) {
-        queue_chunk({0xAA, 0x00}, cfg_.powerup_us);
+        queue_chunk({0xAA, device_id_}, cfg_.powerup_us);
         booting_ = true;
     }
     drive(false, false);
@@ -584,14 +622,13 @@ void Ps2MouseEmulator::spontaneous_reset(std::uint64_t bat_us, bool send_id) {
     dropped_dy_ += acc_dy_;
     acc_dx_ = acc_dy_ = acc_dz_ = 0;
     set_defaults();
-    device_id_ = 0;
+    device_id_ = cfg_.id_after_reset;
     out_.clear();
-    out_delay_.clear();
     out_pos_ = 0;
     front_started_ = false;
     drive(false, false);
     if (send_id) {
-        queue_chunk({0xAA, 0x00}, bat_us);
+        queue_chunk({0xAA, device_id_}, bat_us);
     } else {
         queue_chunk({0xAA}, bat_us);
     }
@@ -608,7 +645,6 @@ void Ps2MouseEmulator::send_unasked(std::vector<std::uint8_t> bytes) {
 
 void Ps2MouseEmulator::stick_clock(std::uint64_t duration_us) {
     out_.clear();
-    out_delay_.clear();
     out_pos_ = 0;
     front_started_ = false;
     booting_ = false;

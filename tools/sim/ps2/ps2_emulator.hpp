@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <deque>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -38,6 +39,11 @@ struct Motion {
 struct MouseConfig {
     std::uint32_t clock_hz = 12500;         // 10000..16700 (hardware.md §3)
     bool intellimouse = false;               // answers the knock (rates 200,100,80) with ID 3, 4-byte packets
+    bool five_buttons = false;               // with intellimouse: in ID 3 answers 200,200,80 with ID 4 (buttons 4/5)
+    // The ID that power-up and Reset leave. 0 as the IntelliMouse does (Chapweske, "The PS/2 Mouse Interface",
+    // Intellimouse Extensions: after power-on or reset it reports ID 00 and sends 3-byte packets); 3 or 4 model
+    // a mouse (or a switch in front of it) that stays in wheel mode across a Reset: AA is then followed by this ID.
+    std::uint8_t id_after_reset = 0;
     std::uint64_t rts_response_us = 120;     // request-to-send seen -> first clock edge (limit 15 ms)
     std::uint64_t reply_delay_us = 600;      // end of a host frame -> first reply byte (limit 20 ms)
     std::uint64_t inter_byte_us = 200;       // stop bit of one byte -> start of the next (capture: ~180 µs)
@@ -45,6 +51,9 @@ struct MouseConfig {
     std::uint64_t powerup_us = 500000;       // plug-in / power-on -> AA 00
     bool powered_at_start = true;            // powered (plugged) from construction on
     bool announce_at_powerup = true;         // sends AA 00 powerup_us after power-up (false: silent, ready at once)
+    // Device->host bits: Data is set this long before each falling edge (unset: a quarter clock period, about
+    // 20 µs at 12.5 kHz; the spec's range is 5-25 µs). 0 puts each Data change at the instant of the fall.
+    std::optional<std::uint32_t> data_setup_us;
 };
 
 // Fault injection. Counters are "the next N occurrences"; they count down as they are used.
@@ -67,6 +76,14 @@ struct Faults {
     std::uint64_t slow_reply_us = 0; // added before every reply
     std::uint64_t slow_rts_us = 0;   // added before clocking a host frame
     bool force_4byte = false;  // sends 4-byte packets whatever the ID (a mouse switched behind our back)
+};
+
+// A movement packet the mouse sent whole (its last stop bit clocked out), with what it carries.
+struct PacketRecord {
+    std::uint64_t t_us;   // end of its last byte
+    int dx, dy, dz;       // counts as encoded (dz 0 in a 3-byte packet)
+    std::uint8_t buttons; // b0 left, b1 right, b2 middle, b3 button 4, b4 button 5 (ID 4 only)
+    std::uint8_t len;     // 3 or 4 bytes
 };
 
 struct FrameRecord {
@@ -93,13 +110,14 @@ class Ps2MouseEmulator {
 
     // ---- motion ----
     void add_motion(int dx, int dy, int dz = 0);  // counts the sensor saw (accumulated)
-    void set_buttons(std::uint8_t buttons) { buttons_ = buttons; }
+    void set_buttons(std::uint8_t buttons) { buttons_ = buttons; }  // bits as PacketRecord::buttons
     // Optional: asked for the counts since its previous call whenever a packet is latched.
     void set_motion_source(std::function<Motion(std::uint64_t t_us)> source) { source_ = std::move(source); }
     // Counts handed out in latched packets (the truth the host should sum), counts dropped by
     // the mouse itself (9-bit overflow, reset, unplug), and counts not yet latched.
     std::int64_t reported_dx() const { return reported_dx_; }
     std::int64_t reported_dy() const { return reported_dy_; }
+    std::int64_t reported_dz() const { return reported_dz_; }  // wheel clicks latched into 4-byte packets
     std::int64_t dropped_dx() const { return dropped_dx_; }
     std::int64_t dropped_dy() const { return dropped_dy_; }
     std::int64_t pending_dx() const { return acc_dx_; }
@@ -120,6 +138,7 @@ class Ps2MouseEmulator {
 
     // ---- observations ----
     const std::vector<FrameRecord>& log() const { return log_; }
+    const std::vector<PacketRecord>& packets() const { return packets_; }  // sent whole, in order (FE resends too)
     bool remote_mode() const { return remote_; }
     bool reporting() const { return reporting_; }
     std::uint8_t device_id() const { return device_id_; }
@@ -162,9 +181,19 @@ class Ps2MouseEmulator {
     void abort_tx();
     void start_rx();
     void command(std::uint8_t byte, bool parity_ok);
-    void queue_chunk(std::vector<std::uint8_t> chunk, std::uint64_t delay_us);
+    // A reply or a packet, sent whole and resent whole after an inhibit.
+    struct Chunk {
+        std::vector<std::uint8_t> bytes;
+        std::uint64_t delay_us = 0;  // wait before its first byte
+        bool is_packet = false;      // a movement packet: logged in packets_ once sent whole
+        PacketRecord packet{};       // what it carries (is_packet)
+    };
+    void queue_chunk(std::vector<std::uint8_t> bytes, std::uint64_t delay_us);
+    void queue(Chunk chunk);
     void set_defaults();
-    std::vector<std::uint8_t> latch_packet();
+    Chunk latch_packet();
+    void queue_packet(std::uint64_t delay_us);
+    std::uint32_t data_setup_us() const;
     void log_frame(char dir, std::uint8_t byte, bool ok, bool completed);
     void stream_tick();
 
@@ -194,12 +223,11 @@ class Ps2MouseEmulator {
     bool tx_fault_ = false;
     std::uint64_t tx_stall_us_ = 0;  // Faults::stalls: extra silence after this byte
     // Output queue: chunks (a reply byte, or a whole packet) resent whole after an inhibit.
-    std::deque<std::vector<std::uint8_t>> out_;
-    std::deque<std::uint64_t> out_delay_;  // wait before each chunk's first byte
+    std::deque<Chunk> out_;
     std::size_t out_pos_ = 0;      // next byte of out_.front()
     bool front_started_ = false;
-    std::vector<std::uint8_t> last_chunk_;
-    std::vector<std::vector<std::uint8_t>> resend_;  // what an FE makes the mouse send again
+    Chunk last_chunk_;
+    std::vector<Chunk> resend_;    // what an FE makes the mouse send again
     // Host->device frame.
     int rx_pulse_ = 0;
     std::uint16_t rx_shift_ = 0;
@@ -217,10 +245,11 @@ class Ps2MouseEmulator {
     std::uint8_t rates_[3] = {0, 0, 0};
     std::uint8_t buttons_ = 0;
     std::int64_t acc_dx_ = 0, acc_dy_ = 0, acc_dz_ = 0;
-    std::int64_t reported_dx_ = 0, reported_dy_ = 0, dropped_dx_ = 0, dropped_dy_ = 0;
+    std::int64_t reported_dx_ = 0, reported_dy_ = 0, reported_dz_ = 0, dropped_dx_ = 0, dropped_dy_ = 0;
     std::function<Motion(std::uint64_t)> source_;
     // Observations.
     std::vector<FrameRecord> log_;
+    std::vector<PacketRecord> packets_;
     std::uint64_t host_clock_low_since_ = kNever;
     std::uint64_t min_inhibit_us_ = kNever;
     std::uint64_t max_host_frame_us_ = 0;
