@@ -1,7 +1,8 @@
 # SPDX-License-Identifier: MIT
-# The bit-level PS/2 mouse emulator (device side) on the hal/ps2_host bus model, and the
-# capture reader shared by drtool ps2-decode and the tests (it decodes with the firmware's code).
-add_library(ps2_emulator STATIC ps2_emulator.cpp ps2_capture.cpp)
+# The bit-level PS/2 mouse emulator (device side) on the hal/ps2_host bus model, a scripted host and a
+# sampling recorder that make captures with it, and the capture reader shared by drtool ps2-decode and
+# the tests (it decodes with the firmware's code).
+add_library(ps2_emulator STATIC ps2_emulator.cpp ps2_capture.cpp ps2_recorder.cpp ps2_host_model.cpp)
 target_include_directories(ps2_emulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ps2_emulator PUBLIC hal_ps2_host ps2 drtool_common)
 target_compile_options(ps2_emulator PRIVATE ${DR_CXX_WARNINGS})
