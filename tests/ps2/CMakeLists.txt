@@ -5,6 +5,7 @@ add_executable(ps2_tests
   test_ps2_frame.cpp
   test_ps2_packet.cpp
   test_ps2_captures.cpp
+  test_ps2_capture_emulated.cpp
   test_ps2_driver.cpp
   test_ps2_faults.cpp
   test_ps2_recovery.cpp
@@ -13,6 +14,10 @@ add_executable(ps2_tests
 target_link_libraries(ps2_tests PRIVATE ps2 ps2_emulator hal_ps2_host GTest::gtest_main)
 target_compile_options(ps2_tests PRIVATE ${DR_CXX_WARNINGS})
 target_compile_definitions(ps2_tests PRIVATE DR_SHARED_DIR="${DR_SHARED_DIR}")
+if(TARGET drtool)  # drtool ps2-decode's outputs on an emulated capture (test_ps2_capture_emulated.cpp)
+  target_compile_definitions(ps2_tests PRIVATE DR_DRTOOL="$<TARGET_FILE:drtool>")
+  add_dependencies(ps2_tests drtool)
+endif()
 gtest_discover_tests(ps2_tests PROPERTIES LABELS "ps2")
 
 # drtool ps2-decode end to end: the real capture (skipped with a reason when DR_SHARED_DIR lacks it) must

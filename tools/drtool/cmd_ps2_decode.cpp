@@ -51,15 +51,17 @@ ExitCode run_ps2_decode(const Ps2DecodeOptions& o) {
     }
     if (packets_out) {
         std::FILE* const out = packets_out->get();
-        std::fprintf(out, "t_us,b0,b1,b2,b3,left,right,middle,dx,dy,dz,x_ovf,y_ovf,cum_x,cum_y\n");
+        // button4/button5 are those of ID 04 packets (0 otherwise); dz is 0 in 3-byte packets.
+        std::fprintf(out, "t_us,b0,b1,b2,b3,left,right,middle,button4,button5,dx,dy,dz,x_ovf,y_ovf,cum_x,cum_y,cum_z\n");
         for (const auto& p : r.packets) {
             char b3[4] = "";
             if (p.len == 4) std::snprintf(b3, sizeof b3, "%02X", p.bytes[3]);
-            std::fprintf(out, "%.3f,%02X,%02X,%02X,%s,%d,%d,%d,%d,%d,%d,%d,%d,%" PRId64 ",%" PRId64 "\n", p.t_us,
-                         p.bytes[0], p.bytes[1], p.bytes[2], b3, p.packet.buttons & 1, (p.packet.buttons >> 1) & 1,
-                         (p.packet.buttons >> 2) & 1, p.packet.dx_counts, p.packet.dy_counts, p.packet.dz_counts,
+            const unsigned b = p.packet.buttons;
+            std::fprintf(out, "%.3f,%02X,%02X,%02X,%s,%u,%u,%u,%u,%u,%d,%d,%d,%d,%d,%" PRId64 ",%" PRId64 ",%" PRId64 "\n",
+                         p.t_us, p.bytes[0], p.bytes[1], p.bytes[2], b3, b & 1u, (b >> 1) & 1u, (b >> 2) & 1u, (b >> 3) & 1u,
+                         (b >> 4) & 1u, p.packet.dx_counts, p.packet.dy_counts, p.packet.dz_counts,
                          (p.packet.flags & PS2_PKT_X_OVERFLOW) ? 1 : 0, (p.packet.flags & PS2_PKT_Y_OVERFLOW) ? 1 : 0,
-                         p.cum_x, p.cum_y);
+                         p.cum_x, p.cum_y, p.cum_z);
         }
         packets_out->close();
     }
@@ -75,14 +77,24 @@ ExitCode run_ps2_decode(const Ps2DecodeOptions& o) {
         }
         std::int64_t cx = r.packets.empty() ? 0 : r.packets.back().cum_x;
         std::int64_t cy = r.packets.empty() ? 0 : r.packets.back().cum_y;
+        std::int64_t cz = r.packets.empty() ? 0 : r.packets.back().cum_z;
         for (const auto& p : r.packets)
             if (p.packet.flags != 0) ++overflow;
+        // The packet formats in use, in order: "3 bytes (ID 00)", or e.g. "3 bytes (ID 00), then 4 (ID 03)".
+        std::string formats;
+        for (const auto& c : r.framing) {
+            char one[40];
+            std::snprintf(one, sizeof one, formats.empty() ? "%u bytes (ID %02X)" : ", then %u (ID %02X)",
+                          static_cast<unsigned>(c.len), static_cast<unsigned>(c.device_id));
+            formats += one;
+        }
         std::FILE* s = (o.output == "-" || o.packets == "-") ? stderr : stdout;  // an output on stdout stays what it is
         std::fprintf(s,
                      "%s: %lu rows, %.3f s; frames: %u device, %u host, %u with bad parity, %u line errors; "
-                     "packets: %zu (%u with overflow, %u sync errors), sum dx=%" PRId64 " dy=%" PRId64 "\n",
-                     o.capture.c_str(), r.rows, r.duration_us / 1e6, d, h, bad_parity, errors, r.packets.size(), overflow,
-                     r.sync_errors, cx, cy);
+                     "packets: %zu of %s (%u with overflow, %u sync errors), sum dx=%" PRId64 " dy=%" PRId64
+                     " dz=%" PRId64 "\n",
+                     o.capture.c_str(), r.rows, r.duration_us / 1e6, d, h, bad_parity, errors, r.packets.size(),
+                     formats.c_str(), overflow, r.sync_errors, cx, cy, cz);
     }
     return ExitCode::kOk;
 }

@@ -7,6 +7,7 @@
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "errors.hpp"
 #include "trace.hpp"
@@ -199,82 +200,167 @@ CaptureResult decode_capture_file(const std::string& file, const CaptureOptions&
     if (!started) throw drtool::InputError(drtool::where(path, lineno, "no data rows"));
     if (ps2_sniff_finish(&sn, out) != 0) emit(out[0], t0);
     res.duration_us = t_last - t_first;
-    res.packets = find_packets(res.frames, &res.sync_errors);
+    PacketScan scan = find_packets(res.frames);
+    res.packets = std::move(scan.packets);
+    res.sync_errors = scan.sync_errors;
+    res.framing = std::move(scan.framing);
     return res;
 }
 
-std::vector<DecodedPacket> find_packets(const std::vector<DecodedFrame>& frames, unsigned* sync_errors) {
-    std::vector<DecodedPacket> pk;
-    unsigned sync = 0;
-    int expect = 0;          // reply bytes still expected for the last command
-    bool packet_reply = false;  // the last command's reply ends with a packet (EB)
-    bool arg_next = false;   // the next host byte is an argument
-    bool reporting = false;
-    std::uint8_t len = 3;
-    std::uint8_t prev_d = 0;
-    bool have_prev = false;
-    ps2_assembler_t a;
-    ps2_asm_init(&a, len);
-    double first_t = 0;
-    std::int64_t cx = 0, cy = 0;
-    for (const auto& f : frames) {
+namespace {
+
+// Walks the frames as the mouse and its host saw them: which device bytes answer which command, which are
+// movement packets, and which packet format the mouse is in.
+class PacketFinder {
+  public:
+    PacketFinder() {
+        ps2_asm_init_for_id(&asm_, PS2_ID_STANDARD);
+        scan_.framing.push_back(FramingChange{0.0, PS2_ID_STANDARD, 3});
+    }
+    void frame(const DecodedFrame& f) {
         if (f.error != PS2_SNIFF_OK) {
-            if (f.error != PS2_SNIFF_E_START) (void)ps2_asm_abort(&a);
-            continue;
+            if (f.error != PS2_SNIFF_E_START) (void)ps2_asm_abort(&asm_);
+            return;
         }
         if (f.dir == 'H') {
-            (void)ps2_asm_abort(&a);
-            packet_reply = false;
-            if (arg_next) {
-                arg_next = false;
-                expect = 1;
-                continue;
-            }
-            switch (f.byte) {
-                case 0xFF: expect = 3; reporting = false; break;
-                case 0xF2: expect = 2; break;
-                case 0xE9: expect = 4; break;
-                case 0xF3: case 0xE8: expect = 1; arg_next = true; break;
-                case 0xEB: expect = 1; packet_reply = true; break;
-                case 0xF4: expect = 1; reporting = true; break;
-                case 0xF5: case 0xF6: expect = 1; reporting = false; break;
-                case 0xFE: expect = 0; packet_reply = true; break;
-                default: expect = 1; break;
-            }
-            continue;
-        }
-        // Device byte.
-        if (have_prev && prev_d == 0xAA && f.byte == 0x00 && expect == 0) reporting = false;  // restarted
-        prev_d = f.byte;
-        have_prev = true;
-        if (expect > 0) {
-            --expect;
-            continue;
-        }
-        if (!reporting && !packet_reply) continue;
-        ps2_packet_t p;
-        std::uint8_t before = a.count;
-        if (before == 0) first_t = f.t_us;
-        std::uint8_t held[4] = {a.buf[0], a.buf[1], a.buf[2], a.buf[3]};
-        auto r = ps2_asm_push(&a, f.byte, static_cast<std::uint32_t>(std::llround(f.t_us)), &p);
-        if (r == PS2_ASM_E_SYNC) ++sync;
-        if (r == PS2_ASM_PACKET) {
-            DecodedPacket d{};
-            d.t_us = first_t;
-            d.len = a.len;
-            for (std::uint8_t i = 0; i + 1 < a.len; ++i) d.bytes[i] = held[i];
-            d.bytes[a.len - 1] = f.byte;
-            d.packet = p;
-            cx += p.dx_counts;
-            cy += p.dy_counts;
-            d.cum_x = cx;
-            d.cum_y = cy;
-            pk.push_back(d);
-            if (packet_reply) packet_reply = false;
+            host_byte(f);
+        } else {
+            device_byte(f);
         }
     }
-    if (sync_errors != nullptr) *sync_errors = sync;
-    return pk;
+    PacketScan take() { return std::move(scan_); }
+
+  private:
+    void host_byte(const DecodedFrame& f);
+    void device_byte(const DecodedFrame& f);
+    void reply_byte(const DecodedFrame& f);
+    void packet_byte(const DecodedFrame& f);
+    void rate_set(double t_us, std::uint8_t rate);
+    void set_id(double t_us, std::uint8_t id);
+
+    PacketScan scan_;
+    ps2_assembler_t asm_{};
+    int expect_ = 0;             // reply bytes still expected for the last command
+    int reply_pos_ = 0;          // reply bytes seen so far
+    int id_pos_ = -1;            // the reply byte that is the device ID (FF: 2, F2: 1), -1 none
+    std::uint8_t cmd_ = 0;       // the last command byte
+    bool packet_reply_ = false;  // the last command's reply ends with a packet (EB, FE)
+    bool arg_next_ = false;      // the next host byte is an argument of cmd_
+    bool reporting_ = false;
+    std::uint8_t rates_[3] = {0, 0, 0};  // the last sample rates set, newest last
+    bool aa_at_start_ = false;   // the previous device byte was AA where a packet would start
+    double first_t_ = 0;
+    std::int64_t cx_ = 0, cy_ = 0, cz_ = 0;
+};
+
+void PacketFinder::set_id(double t_us, std::uint8_t id) {
+    if (id != asm_.device_id) {
+        ps2_asm_init_for_id(&asm_, id);
+        scan_.framing.push_back(FramingChange{t_us, id, asm_.len});
+    }
+}
+
+// The IntelliMouse knocks (Chapweske, "The PS/2 Mouse Interface", Intellimouse Extensions; Linux psmouse-base.c
+// im_explorer_detect()): the ID they select holds until a Get ID or a Reset says what the mouse really did.
+void PacketFinder::rate_set(double t_us, std::uint8_t rate) {
+    rates_[0] = rates_[1];
+    rates_[1] = rates_[2];
+    rates_[2] = rate;
+    if (rates_[0] != 200 || rates_[2] != 80) return;
+    if (rates_[1] == 100) set_id(t_us, PS2_ID_WHEEL);
+    if (rates_[1] == 200) set_id(t_us, PS2_ID_FIVE_BUTTON);
+}
+
+void PacketFinder::host_byte(const DecodedFrame& f) {
+    (void)ps2_asm_abort(&asm_);  // a host frame inhibits the mouse: a packet in progress is resent whole
+    packet_reply_ = false;
+    aa_at_start_ = false;
+    reply_pos_ = 0;
+    id_pos_ = -1;
+    if (arg_next_) {
+        arg_next_ = false;
+        expect_ = 1;
+        if (cmd_ == 0xF3) rate_set(f.t_us, f.byte);
+        return;
+    }
+    cmd_ = f.byte;
+    switch (f.byte) {
+        case 0xFF: expect_ = 3; id_pos_ = 2; reporting_ = false; break;  // FA, AA, ID
+        case 0xF2: expect_ = 2; id_pos_ = 1; break;                      // FA, ID
+        case 0xE9: expect_ = 4; break;                                   // FA + 3 status bytes
+        case 0xF3: case 0xE8: expect_ = 1; arg_next_ = true; break;
+        case 0xEB: expect_ = 1; packet_reply_ = true; break;             // FA + packet
+        case 0xF4: expect_ = 1; reporting_ = true; break;
+        case 0xF5: case 0xF6: expect_ = 1; reporting_ = false; break;
+        case 0xFE: expect_ = 0; packet_reply_ = true; break;             // the packet again
+        default: expect_ = 1; break;
+    }
+}
+
+// A byte of a command's reply. A first byte other than FA (FE, FC) refuses the command: nothing else follows.
+void PacketFinder::reply_byte(const DecodedFrame& f) {
+    if (reply_pos_ == 0 && f.byte != 0xFA) {
+        expect_ = 0;
+        arg_next_ = false;
+        return;
+    }
+    if (cmd_ == 0xFF && reply_pos_ == 1 && f.byte != 0xAA) {  // FC: the self-test failed, no ID follows
+        expect_ = 0;
+        return;
+    }
+    if (reply_pos_ == id_pos_) set_id(f.t_us, f.byte);
+    ++reply_pos_;
+    --expect_;
+}
+
+void PacketFinder::device_byte(const DecodedFrame& f) {
+    const bool aa_before = aa_at_start_;
+    aa_at_start_ = false;
+    if (expect_ > 0) {
+        reply_byte(f);
+        return;
+    }
+    if (aa_before && f.byte == 0x00) {  // AA 00: the mouse restarted (power-up, or a reset of its own)
+        (void)ps2_asm_abort(&asm_);
+        reporting_ = false;
+        set_id(f.t_us, PS2_ID_STANDARD);
+        return;
+    }
+    if (f.byte == 0xAA && asm_.count == 0) aa_at_start_ = true;
+    if (!reporting_ && !packet_reply_) return;
+    packet_byte(f);
+}
+
+void PacketFinder::packet_byte(const DecodedFrame& f) {
+    ps2_packet_t p;
+    if (asm_.count == 0) first_t_ = f.t_us;
+    const std::uint8_t held[4] = {asm_.buf[0], asm_.buf[1], asm_.buf[2], asm_.buf[3]};
+    const auto r = ps2_asm_push(&asm_, f.byte, static_cast<std::uint32_t>(std::llround(f.t_us)), &p);
+    if (r == PS2_ASM_E_SYNC) ++scan_.sync_errors;
+    if (r != PS2_ASM_PACKET) return;
+    DecodedPacket d{};
+    d.t_us = first_t_;
+    d.len = asm_.len;
+    d.device_id = asm_.device_id;
+    for (std::uint8_t i = 0; i + 1 < asm_.len; ++i) d.bytes[i] = held[i];
+    d.bytes[asm_.len - 1] = f.byte;
+    d.packet = p;
+    cx_ += p.dx_counts;
+    cy_ += p.dy_counts;
+    cz_ += p.dz_counts;
+    d.cum_x = cx_;
+    d.cum_y = cy_;
+    d.cum_z = cz_;
+    scan_.packets.push_back(d);
+    packet_reply_ = false;
+}
+
+}  // namespace
+
+PacketScan find_packets(const std::vector<DecodedFrame>& frames) {
+    PacketFinder finder;
+    for (const auto& f : frames) finder.frame(f);
+    return finder.take();
 }
 
 }  // namespace ps2sim

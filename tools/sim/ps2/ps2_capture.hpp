@@ -43,16 +43,32 @@ struct DecodedPacket {
     double t_us;
     std::uint8_t bytes[4];
     std::uint8_t len;
+    std::uint8_t device_id;   // the ID whose layout decoded it (ps2_packet.h)
     ps2_packet_t packet;
     std::int64_t cum_x;
     std::int64_t cum_y;
+    std::int64_t cum_z;
+};
+
+// The packet format in use from t_us on: the mouse's device ID and its packet length.
+struct FramingChange {
+    double t_us;
+    std::uint8_t device_id;
+    std::uint8_t len;
+};
+
+struct PacketScan {
+    std::vector<DecodedPacket> packets;
+    unsigned sync_errors = 0;            // bytes that cannot start a packet of the format in use (bit 3 = 0)
+    std::vector<FramingChange> framing;  // the first entry is the format at the start (ID 00, 3 bytes)
 };
 
 struct CaptureResult {
     std::vector<DecodedFrame> frames;
     std::vector<DecodedPacket> packets;
     unsigned long rows = 0;
-    unsigned sync_errors = 0;   // bytes where a packet was expected but bit 3 was 0
+    unsigned sync_errors = 0;   // as PacketScan::sync_errors
+    std::vector<FramingChange> framing;
     double duration_us = 0;
 };
 
@@ -63,8 +79,10 @@ CaptureResult decode_capture_file(const std::string& path, const CaptureOptions&
 
 // The packets found in a frame sequence: replies to commands are skipped by command (FF: FA AA ID,
 // F2: FA ID, E9: FA + 3, F3/E8: FA + argument FA, EB: FA + packet); device bytes outside replies while
-// reporting is on (after F4) are stream packets; AA 00 outside a reset means the mouse restarted.
-std::vector<DecodedPacket> find_packets(const std::vector<DecodedFrame>& frames, unsigned* sync_errors);
+// reporting is on (after F4) are stream packets; AA 00 where a packet would start means the mouse restarted.
+// The packet format follows the device ID: the ID byte of a Reset's and of a Get ID's reply, and, until a Get
+// ID answers, the sample-rate knocks (200,100,80 -> 03; 200,200,80 -> 04), as ps2_packet.h describes.
+PacketScan find_packets(const std::vector<DecodedFrame>& frames);
 
 const char* sniff_error_name(ps2_sniff_error_t e);
 
