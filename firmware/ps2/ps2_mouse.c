@@ -133,7 +133,9 @@ static void become_ready(ps2_mouse_t *m)
     m->first_poll = 1u;
     m->lost_polls_row = 0u;
     inc16(&m->stats.inits_ok);
-    ps2_asm_init(&m->asm_, (uint8_t)(m->cfg.use_wheel != 0u && (m->device_id == 3u || m->device_id == 4u) ? 4u : 3u));
+    /* Framing follows the ID the mouse read back (F2), knock or not: a mouse that stays in wheel mode
+     * over the Reset sends 4-byte packets, whose dz poll_ok() then ignores (docs/ps2.md "Packet mode"). */
+    ps2_asm_init_for_id(&m->asm_, m->device_id);
 }
 
 static void step_ok(ps2_mouse_t *m, uint32_t now_us)
@@ -174,7 +176,9 @@ static void poll_ok(ps2_mouse_t *m, const ps2_packet_t *p)
 {
     accumulate(&m->dx_counts, p->dx_counts, &m->lost_flags);
     accumulate(&m->dy_counts, p->dy_counts, &m->lost_flags);
-    accumulate(&m->dz_counts, (int16_t)p->dz_counts, &m->lost_flags);
+    if (m->cfg.use_wheel != 0u) {
+        accumulate(&m->dz_counts, (int16_t)p->dz_counts, &m->lost_flags);
+    }
     m->buttons = p->buttons;
     m->polls_done++;
     inc16(&m->stats.packets);

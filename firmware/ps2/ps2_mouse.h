@@ -113,7 +113,7 @@ typedef struct {
 typedef struct {
     uint8_t resolution;       /* E8 argument: 0..3 = 1/2/4/8 counts/mm */
     uint8_t sample_rate_hz;   /* F3 argument: 10, 20, 40, 60, 80, 100 or 200 */
-    uint8_t use_wheel;        /* nonzero: send the IntelliMouse knock (200,100,80); 4-byte packets if ID 3/4 */
+    uint8_t use_wheel;        /* nonzero: send the IntelliMouse knock (200,100,80) and sum dz; 0: dz ignored */
     uint32_t powerup_wait_us; /* see PS2_POWERUP_WAIT_US */
 } ps2_mouse_config_t;
 
@@ -123,7 +123,7 @@ void ps2_mouse_config_default(ps2_mouse_config_t *cfg);
 typedef struct {
     ps2_mouse_config_t cfg;
     uint8_t state;            /* ps2_mouse_state_t */
-    uint8_t device_id;        /* from Reset / F2: 0 standard, 3 wheel, 4 five buttons */
+    uint8_t device_id;        /* from Reset / F2: 0 standard, 3 wheel, 4 five buttons; sets the packet format */
     /* Command engine. */
     uint8_t script[17];       /* init bytes */
     uint8_t script_replies[17]; /* per byte: replies after the ACK (FF: 2, F2: 1), or PS2_SCRIPT_ARG */

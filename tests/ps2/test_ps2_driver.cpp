@@ -113,6 +113,37 @@ TEST(Ps2Driver, IntelliMouseKnockGivesFourBytePacketsAndWheelCounts) {
     EXPECT_NEAR(static_cast<double>(dz), 30.0, 2.0);
 }
 
+// Our default sends no knock and expects 3-byte packets. A mouse that stays in wheel mode over the Reset (ID 03 or
+// 04 read back) is read in its 4-byte packets, its wheel ignored (docs/ps2.md "Packet mode"), rather than as
+// 3-byte packets with a stray 4th byte in every poll reply.
+TEST(Ps2Driver, AMouseStillInWheelModeAfterResetIsReadInItsFourBytePacketsWithTheWheelIgnored) {
+    for (int i : {3, 4}) {
+        const auto id = static_cast<std::uint8_t>(i);
+        ps2sim::MouseConfig sticky;
+        sticky.intellimouse = true;
+        sticky.five_buttons = id == 4;
+        sticky.id_after_reset = id;
+        Bench b(sticky, {});
+        ASSERT_TRUE(b.run_until_ready());
+        EXPECT_EQ(host_bytes(*b.emu[0]), expected_init(false));
+        EXPECT_EQ(ps2_driver_device_id(&b.drv, 0), id);
+        EXPECT_EQ(b.drv.port[0].mouse.asm_.len, 4u);
+        EXPECT_EQ(b.drv.port[1].mouse.asm_.len, 3u);
+        b.mover[0].set_velocity(b.t, 1500, -700);
+        b.mover[0].vz = 30;
+        b.emu[0]->set_buttons(0x09);  // left and button 4
+        b.mover[1].set_velocity(b.t, -900, 400);
+        b.start_sampling(10000);
+        b.run_for(1000000);
+        expect_exact_samples(b, 2);
+        for (const auto& r : b.samples) EXPECT_EQ(r.s.port[0].dz_counts, 0);
+        EXPECT_GE(b.emu[0]->reported_dz(), 25);  // the mouse did send its wheel
+        EXPECT_EQ(b.samples.back().s.port[0].buttons, id == 4 ? 0x09u : 0x01u);
+        expect_clean(b.stats(0));
+        expect_clean(b.stats(1));
+    }
+}
+
 TEST(Ps2Driver, TwoPortsAtDifferentClockRatesSampleTheSameInterval) {
     ps2sim::MouseConfig slow, fast;
     slow.clock_hz = 10000;
