@@ -15,11 +15,14 @@
 
 #include "hal_ps2_host.h"
 #include "ps2_capture.hpp"
+#include "ps2_capture_expect.hpp"
 #include "ps2_emulator.hpp"
 #include "ps2_host_model.hpp"
 #include "ps2_recorder.hpp"
 
 namespace {
+
+using ps2test::decoded_frames;
 
 using DataFall = ps2sim::HostTiming::DataFall;
 
@@ -128,13 +131,6 @@ std::vector<std::pair<char, int>> sent_frames(const Made& m) {
     std::vector<std::pair<char, int>> v;
     for (const auto& f : m.log)
         if (f.completed) v.emplace_back(f.dir, f.byte);
-    return v;
-}
-
-std::vector<std::pair<char, int>> decoded_frames(const ps2sim::CaptureResult& r) {
-    std::vector<std::pair<char, int>> v;
-    for (const auto& f : r.frames)
-        if (f.error == PS2_SNIFF_OK) v.emplace_back(f.dir, f.byte);
     return v;
 }
 
@@ -253,6 +249,18 @@ Scenario mode_scenario(std::uint64_t rate_hz) {
     return sc;
 }
 
+// Makes the capture, decodes it and requires what went over the bus: the frames, the packets, no sync error.
+ps2sim::CaptureResult capture_and_decode(const Scenario& sc, const std::string& name) {
+    const Made m = make_capture(sc, name);
+    EXPECT_FALSE(::testing::Test::HasFatalFailure());
+    auto r = ps2sim::decode_capture_file(m.path, {});
+    EXPECT_EQ(decoded_frames(r), sent_frames(m));
+    expect_packets_equal(r, m);
+    EXPECT_EQ(r.sync_errors, 0u);
+    std::filesystem::remove(m.path);
+    return r;
+}
+
 std::vector<int> framing_ids(const ps2sim::CaptureResult& r) {
     std::vector<int> v;
     for (const auto& c : r.framing) v.push_back(c.device_id);
@@ -267,13 +275,8 @@ TEST(Ps2EmulatedCaptureModes, DeviceDataChangingInTheSampleOfEachFallingEdge) {
     for (std::uint64_t rate : {500000u, 1000000u, 24000000u}) {
         Scenario sc = mode_scenario(rate);
         sc.mouse.data_setup_us = 0;
-        const Made m = make_capture(sc, "setup0_" + std::to_string(rate));
-        ASSERT_FALSE(HasFatalFailure());
-        const auto r = ps2sim::decode_capture_file(m.path, {});
-        EXPECT_EQ(decoded_frames(r), sent_frames(m)) << rate;
-        expect_packets_equal(r, m);
-        EXPECT_EQ(r.sync_errors, 0u);
-        std::filesystem::remove(m.path);
+        SCOPED_TRACE(rate);
+        capture_and_decode(sc, "setup0_" + std::to_string(rate));
     }
 }
 
@@ -281,18 +284,12 @@ TEST(Ps2EmulatedCaptureModes, DeviceDataChangingInTheSampleOfEachFallingEdge) {
 TEST(Ps2EmulatedCaptureModes, FiveButtonMouseDecodesButtons4And5AndItsWheel) {
     Scenario sc = mode_scenario(1000000);
     sc.mouse.five_buttons = true;
-    const Made m = make_capture(sc, "five_buttons");
-    ASSERT_FALSE(HasFatalFailure());
-    const auto r = ps2sim::decode_capture_file(m.path, {});
-    EXPECT_EQ(decoded_frames(r), sent_frames(m));
-    expect_packets_equal(r, m);
-    EXPECT_EQ(r.sync_errors, 0u);
+    const auto r = capture_and_decode(sc, "five_buttons");
     // 00 at the start, 03 after the first knock, 04 after the second (the Get IDs agree), 00 after the Reset.
     EXPECT_EQ(framing_ids(r), (std::vector<int>{0, 3, 4, 0}));
     unsigned extra = 0;
     for (const auto& p : r.packets) extra |= p.packet.buttons & 0x18u;
     EXPECT_EQ(extra, 0x18u);  // both extra buttons were seen pressed
-    std::filesystem::remove(m.path);
 }
 
 // A plain mouse ignores the knocks and says 00 when asked: the tentative 03 and 04 are dropped again, and its
@@ -300,15 +297,9 @@ TEST(Ps2EmulatedCaptureModes, FiveButtonMouseDecodesButtons4And5AndItsWheel) {
 TEST(Ps2EmulatedCaptureModes, APlainMouseThatAnswers00ToGetIdKeepsThreeBytePackets) {
     Scenario sc = mode_scenario(500000);
     sc.mouse.intellimouse = false;
-    const Made m = make_capture(sc, "plain");
-    ASSERT_FALSE(HasFatalFailure());
-    const auto r = ps2sim::decode_capture_file(m.path, {});
-    EXPECT_EQ(decoded_frames(r), sent_frames(m));
-    expect_packets_equal(r, m);
-    EXPECT_EQ(r.sync_errors, 0u);
+    const auto r = capture_and_decode(sc, "plain");
     EXPECT_EQ(framing_ids(r), (std::vector<int>{0, 3, 0, 4, 0}));
     for (const auto& p : r.packets) EXPECT_EQ(p.len, 3u);
-    std::filesystem::remove(m.path);
 }
 
 // find_packets on a hand-made frame list: the ID from Get ID, a byte that breaks the 4-byte framing (bit 3 of a

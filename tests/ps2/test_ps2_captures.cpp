@@ -12,8 +12,11 @@
 
 #include "errors.hpp"
 #include "ps2_capture.hpp"
+#include "ps2_capture_expect.hpp"
 
 namespace {
+
+using ps2test::decoded_frames;
 
 const std::string kDir = std::string(DR_SHARED_DIR) + "/data/ps2";
 
@@ -47,13 +50,6 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path) {
 std::vector<std::pair<char, int>> reference_frames(const std::string& path) {
     std::vector<std::pair<char, int>> v;
     for (const auto& r : read_csv(path)) v.emplace_back(r.at(3).at(0), std::stoi(r.at(4), nullptr, 16));
-    return v;
-}
-
-std::vector<std::pair<char, int>> decoded_frames(const ps2sim::CaptureResult& r) {
-    std::vector<std::pair<char, int>> v;
-    for (const auto& f : r.frames)
-        if (f.error == PS2_SNIFF_OK) v.emplace_back(f.dir, f.byte);
     return v;
 }
 
