@@ -2,6 +2,7 @@
 // ps2_recorder.cpp: the sampling logic analyzer (see ps2_recorder.hpp).
 #include "ps2_recorder.hpp"
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <stdexcept>
@@ -45,8 +46,9 @@ void Ps2BusRecorder::on_change(void* ctx, std::uint8_t, std::uint32_t t_us, std:
 }
 
 void Ps2BusRecorder::record(std::uint64_t t_ns, std::uint8_t clock, std::uint8_t data) {
-    const std::uint64_t k = sample_of_ns(t_ns);
-    if (k < rows_.back().sample) throw std::logic_error("Ps2BusRecorder: a change earlier than the last one");
+    // A change stamped at its microsecond after one placed later inside that microsecond (set_sub_us_ns())
+    // happened after it: it goes into the same sample, not an earlier one. (No exception: this runs from C.)
+    const std::uint64_t k = std::max(sample_of_ns(t_ns), rows_.back().sample);
     if (k == rows_.back().sample && rows_.size() > 1) {
         // Another change in the same sample: the sample shows the levels after all of them.
         rows_.back().clock = clock;
