@@ -5,13 +5,9 @@ add_library(drtool_common STATIC
   common/errors.cpp
   common/output_file.cpp
   common/trace.cpp
-  common/replay.cpp
-  common/replay_fast.cpp
-  common/step_block.cpp
-  common/trace_prefetch.cpp)
+  common/replay.cpp)
 target_include_directories(drtool_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common)
-find_package(Threads REQUIRED)
-target_link_libraries(drtool_common PUBLIC dead_reckoning dr_oracle fw_flags Threads::Threads)
+target_link_libraries(drtool_common PUBLIC dead_reckoning dr_oracle fw_flags)
 target_compile_options(drtool_common PRIVATE ${DR_CXX_WARNINGS})
 
 # Host-only libraries under tools/ (e.g. sim/: the simulated robot) come first so drtool can link them.

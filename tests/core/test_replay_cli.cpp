@@ -880,8 +880,8 @@ TEST_F(ReplayCli, OptionValuesThatAreNotNumbersOrOutOfRangeAreUsageErrors) {
         << none.out;
 }
 
-TEST_F(ReplayCli, TheReaderThreadGivesTheRowsOfTheSingleThreadedPath) {
-    // No column to carry: a second thread reads the file. A carried column (seq) or a pipe: one thread.
+TEST_F(ReplayCli, AFileAPipeAndACarriedColumnGiveTheSameRows) {
+    // The same counts from a file with a carried column (seq), a file of the four counts, and a pipe.
     std::string with_seq = big_trace(50000), counts_only;
     std::istringstream in(with_seq);
     for (std::string l; std::getline(in, l);) counts_only += (l[0] == '#' ? l : l.substr(l.find(',') + 1)) + "\n";

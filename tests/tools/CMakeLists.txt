@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Tests of the host tools (label: tools): drsim, and drtool simulate/replay/eval/plot/stats/export run as
 # a user runs them.
-add_executable(test_tools test_roundtrip.cpp test_table2.cpp test_plot.cpp test_stats_export.cpp test_bad_input.cpp test_clobber.cpp test_drsim.cpp test_docs_examples.cpp test_segments.cpp test_replay_fast.cpp)
+add_executable(test_tools test_roundtrip.cpp test_table2.cpp test_plot.cpp test_stats_export.cpp test_bad_input.cpp test_clobber.cpp test_drsim.cpp test_docs_examples.cpp test_segments.cpp)
 target_compile_definitions(test_tools PRIVATE DRTOOL_PATH="$<TARGET_FILE:drtool>" DR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(test_tools PRIVATE drsim GTest::gtest_main)
 target_compile_options(test_tools PRIVATE ${DR_CXX_WARNINGS})
@@ -22,11 +22,6 @@ add_executable(test_trace_io test_trace_io.cpp)
 target_link_libraries(test_trace_io PRIVATE drtool_common GTest::gtest_main)
 target_compile_options(test_trace_io PRIVATE ${DR_CXX_WARNINGS})
 gtest_discover_tests(test_trace_io PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
-# The replay's two-pass block step (scalar and AVX2) against dr_step, on millions of random samples.
-add_executable(test_step_block test_step_block.cpp)
-target_link_libraries(test_step_block PRIVATE drtool_common GTest::gtest_main)
-target_compile_options(test_step_block PRIVATE ${DR_CXX_WARNINGS})
-gtest_discover_tests(test_step_block PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
 # The README demo script is valid bash, and its pipeline (fw-sim or simulate, replay --check-board, replay,
 # eval, plot) runs to the end with this build's drtool (DEMO_DRTOOL: no package check, no build).
 add_test(NAME tools_run_demo_script_parses COMMAND bash -n ${PROJECT_SOURCE_DIR}/tools/run-demo.sh)

@@ -1,8 +1,7 @@
 // SPDX-License-Identifier: MIT
-// The trace reader's block reading and fast row parse (tools/common/trace.cpp), its reader thread
-// (trace_prefetch.cpp) and the replay output's number formatting (fixed_format.hpp), in process: every
-// block size gives the lines std::getline gives, the fast parse and the thread give the general path's
-// rows and errors, and put_fixed prints what printf prints.
+// The trace reader's block reading and fast row parse (tools/common/trace.cpp) and the replay output's number
+// formatting (fixed_format.hpp), in process: every block size gives the lines std::getline gives, the fast parse
+// gives the general path's rows and errors, and put_fixed prints what printf prints.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,7 +19,6 @@
 #include "fixed_format.hpp"
 #include "temp_dir_test.hpp"
 #include "trace.hpp"
-#include "trace_prefetch.hpp"
 
 namespace {
 
@@ -500,73 +498,6 @@ TEST_F(TraceIo, MetadataTheReplaySetsOnceMustNotChangeAfterTheFirstHeader) {
     EXPECT_EQ(err, late + ":3: baseline_counts = 1600 first appears after the first header row; it must come before it: "
                           "'# baseline_counts=1600'");
     EXPECT_EQ(rows.size(), 1u);
-}
-
-// ---- TracePrefetcher: the same rows and the same error, from a second thread ------------------------------
-
-std::pair<std::vector<Row>, std::string> read_all_ahead(const std::string& path) {
-    std::vector<Row> rows;
-    try {
-        TraceReader r(path);
-        drtool::TracePrefetcher ahead(r);
-        TraceSample s;
-        while (ahead.next(s)) {
-            EXPECT_TRUE(s.fields.empty());
-            rows.push_back({s.left_dx, s.left_dy, s.right_dx, s.right_dy, s.line, s.segment_start, {},
-                            s.has_seq ? std::optional<std::uint64_t>(s.seq) : std::nullopt});
-        }
-        EXPECT_FALSE(ahead.next(s));  // the end (or the error) comes once
-    } catch (const InputError& e) {
-        return {rows, e.what()};
-    }
-    return {rows, ""};
-}
-
-std::vector<Row> without_fields(std::vector<Row> rows) {
-    for (auto& r : rows) r.fields.clear();
-    return rows;
-}
-
-TEST_F(TraceIo, ThePrefetcherGivesTheReadersRowsAndErrorAcrossBatches) {
-    const std::size_t batch = drtool::TracePrefetcher::kBatchRows;
-    std::string text = "# baseline_counts=1600\nseq,left_dx,left_dy,right_dx,right_dy\n";
-    for (std::size_t i = 0; i < 3 * batch + 17; ++i) {
-        if (i == batch || i == batch + 1 || i == 2 * batch + 3) text += "# a comment\nseq,left_dx,left_dy,right_dx,right_dy\n";
-        text += std::to_string(i) + "," + std::to_string(static_cast<int>(i % 7) - 3) + ",10,1," + std::to_string(i % 100) + "\n";
-    }
-    const std::string good = write("good.csv", text);
-    const auto [rows, err] = read_all(good, LineSource::kDefaultBlockBytes);
-    ASSERT_EQ(err, "");
-    const auto [ahead_rows, ahead_err] = read_all_ahead(good);
-    EXPECT_EQ(ahead_err, "");
-    EXPECT_EQ(ahead_rows, without_fields(rows));
-    for (const std::size_t bad_at : {std::size_t{0}, std::size_t{5}, batch - 1, batch, 2 * batch + 1}) {
-        SCOPED_TRACE("bad row after " + std::to_string(bad_at) + " rows");
-        std::string t = "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n";
-        for (std::size_t i = 0; i < bad_at; ++i) t += "0,10,0," + std::to_string(i % 50) + "\n";
-        t += "0,10,?,10\n0,10,0,10\n";
-        const std::string bad = write("bad.csv", t);
-        const auto [r1, e1] = read_all(bad, LineSource::kDefaultBlockBytes);
-        const auto [r2, e2] = read_all_ahead(bad);
-        EXPECT_EQ(r2, without_fields(r1));
-        EXPECT_EQ(r2.size(), bad_at);
-        EXPECT_EQ(e2, e1);
-        EXPECT_EQ(e2, bad + ":" + std::to_string(bad_at + 3) + ": right_dx is not an integer ('?'): '0,10,?,10'");
-    }
-}
-
-TEST_F(TraceIo, ThePrefetcherStopsWhenItsReaderIsLeftEarly) {
-    // Far more rows than it reads ahead: the thread waits for room, and the destructor must stop it.
-    std::string text = "# baseline_counts=1600\nleft_dx,left_dy,right_dx,right_dy\n";
-    for (std::size_t i = 0; i < (drtool::TracePrefetcher::kMaxBatches + 4) * drtool::TracePrefetcher::kBatchRows; ++i)
-        text += "0,10,0,10\n";
-    const std::string path = write("many.csv", text);
-    for (int taken : {0, 1, 5000}) {
-        TraceReader r(path);
-        drtool::TracePrefetcher ahead(r);
-        TraceSample s;
-        for (int i = 0; i < taken; ++i) ASSERT_TRUE(ahead.next(s));
-    }  // returns: the thread was stopped and joined
 }
 
 // ---- put_fixed against printf -------------------------------------------------------------------------------

@@ -201,13 +201,10 @@ void Replayer::find_carried(const TraceReader& reader) {
     }
 }
 
-void Replayer::prepare(const TraceReader& reader, bool with_output) {
+void Replayer::prepare(const TraceReader& reader) {
     find_carried(reader);
     fw_flags_idx_ = reader.column_index("flags");
-    const bool board = settings_.check_board && !settings_.reference;
-    if (board) find_board_columns(reader);  // before any row: a trace without them fails at once
-    needs_fields_ = board || (with_output && !carried_.empty()) ||
-                    (settings_.calib && settings_.firmware_flags && fw_flags_idx_ >= 0);
+    if (settings_.check_board && !settings_.reference) find_board_columns(reader);  // before any row
 }
 
 void Replayer::check_board(const TraceReader& reader, unsigned long line, const std::vector<std::string_view>& fields) {
@@ -408,18 +405,6 @@ void Replayer::finish(const TraceReader* reader, std::FILE* out) {
     held_.clear();
     pending_.clear();
     dr_slip_state_reset(&slip_state_);
-}
-
-void Replayer::adopt(const dr_pose_t& pose, unsigned long long samples, unsigned long long saturated,
-                     std::int32_t max_abs_residual) {
-    core_pose_ = pose;
-    pose_.x_counts = pos_to_counts(core_pose_.x);
-    pose_.y_counts = pos_to_counts(core_pose_.y);
-    pose_.theta_deg = bam32_to_deg(core_pose_.heading_bam32);
-    pose_.theta_unwrapped_rad = std::nan("");
-    samples_ = samples;
-    saturated_ = saturated;
-    max_abs_residual_ = max_abs_residual;
 }
 
 std::string Replayer::board_mismatch_text() const {

@@ -74,13 +74,10 @@ class Replayer {
     // The CSV header: sample,x_counts,y_counts,theta_deg[,x_in,y_in],dtheta_deg,residual_x_counts,status[,flags],segment,
     // <extras>
     void write_header(std::FILE* out) const;
-    // Looks up now the trace's columns that step() uses (carried through, flags), so that step() reads
-    // nothing more from the reader than the sample unless it needs_fields() (optional: step() looks them
-    // up at the first row otherwise).
-    void prepare(const TraceReader& reader, bool with_output);
-    // After prepare(): whether step() reads the sample's fields (its carried-through, flags or board
-    // columns); if not, a sample with only the counts, line and segment start is enough.
-    bool needs_fields() const { return needs_fields_; }
+    // Looks up now the trace's columns that step() uses (carried through, flags, and the board's with check_board: a
+    // trace without them is an InputError here, before any row). Optional: step() looks them up at the first row
+    // otherwise.
+    void prepare(const TraceReader& reader);
     // One sample; writes its row when out != nullptr. Segment starts reset the pose.
     void step(const TraceReader& reader, const TraceSample& s, std::FILE* out);
     // Steps the counts without a reader (for in-process use). With a calibration the pose lags the
@@ -112,10 +109,6 @@ class Replayer {
     unsigned long long seq_breaks() const { return seq_breaks_; }
     const std::vector<std::string>& seq_notes() const { return seq_notes_; }
     void reset();
-    // Takes the result of a replay made elsewhere (replay_fast.hpp: the parallel replay of a file in its subset: one
-    // segment, no seq break, nothing skipped, no calibration, core not reference) as if step() had replayed it: the
-    // summary is then the one the sequential replay gives. The pose's theta_unwrapped_rad is not kept (NaN).
-    void adopt(const dr_pose_t& pose, unsigned long long samples, unsigned long long saturated, std::int32_t max_abs_residual);
 
   private:
     // Returns false when the calibrated path emitted no sample yet (detector priming).
@@ -137,7 +130,6 @@ class Replayer {
     std::vector<std::string> extras_;
     std::vector<std::size_t> carried_;  // indices in the trace's columns of extras_, found at the first row
     bool carried_known_ = false;
-    bool needs_fields_ = true;
     dr_config_t cfg_{};
     dr_pose_t core_pose_{};
     dr_oracle::Pose ref_pose_{};

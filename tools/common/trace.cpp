@@ -39,8 +39,6 @@ LineSource::LineSource(const std::string& path, std::size_t block_bytes)
         if (fd_ < 0) throw InputError(path + ": cannot open file for reading (" + std::strerror(fd_open_errno) + ")");
         owned_ = true;
     }
-    struct stat st {};
-    regular_ = ::fstat(fd_, &st) == 0 && S_ISREG(st.st_mode);
 }
 
 LineSource::~LineSource() {

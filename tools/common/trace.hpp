@@ -80,8 +80,6 @@ class LineSource {
     unsigned long line_number() const { return line_; }
     // True when the line next() gave last is the input's last and has no '\n' (a capture stopped in the middle of it).
     bool line_unterminated() const { return unterminated_; }
-    // True for a file on disk (or standard input redirected from one): reads never wait for a writer.
-    bool is_regular_file() const { return regular_; }
 
   private:
     bool refill();  // reads more after the unread bytes; false at the end of the input
@@ -90,7 +88,6 @@ class LineSource {
     int fd_ = -1;
     bool owned_ = false;
     bool eof_ = false;
-    bool regular_ = false;
     bool unterminated_ = false;
     std::vector<char> buf_;
     std::size_t begin_ = 0, end_ = 0;  // unread bytes: buf_[begin_, end_)
@@ -205,9 +202,6 @@ class TraceReader {
     std::vector<std::string> extra_columns() const;
     const std::string& name() const { return src_.name(); }
     unsigned long rows_read() const { return rows_; }
-    // The 1-based line number of the (first) header row: the data rows start on the next line.
-    unsigned long header_line() const { return header_line_; }
-    bool is_regular_file() const { return src_.is_regular_file(); }
     // Rows whose seq was not the previous row's + 1 in the text the reader expected, so that their digits were
     // parsed (the first row, breaks, leading zeros, rows the fast parse declined): a measure of the fast path.
     unsigned long long seq_rows_parsed() const { return seq_parsed_; }

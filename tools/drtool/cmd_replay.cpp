@@ -2,7 +2,6 @@
 // drtool replay: a trace through the fixed-point core (or the float64 equations), streaming.
 #include <cinttypes>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -13,10 +12,8 @@
 #include "dr_oracle.hpp"
 #include "errors.hpp"
 #include "replay.hpp"
-#include "replay_fast.hpp"
 #include "subcommand.hpp"
 #include "trace.hpp"
-#include "trace_prefetch.hpp"
 #include "units.hpp"
 #include "output_file.hpp"
 
@@ -81,14 +78,8 @@ ExitCode run_replay(const ReplayOptions& o) {
     }
 
     Replayer replayer(settings, reader.extra_columns());
-    // When step() needs only the counts and the input is a file, a second thread reads and parses the rows
-    // while this one steps the core (in order). A pipe is read here, so a live capture replays as it arrives.
-    replayer.prepare(reader, !o.output.empty());
-    // (Skipping bad lines, the reader's notes are shown as it makes them: one thread.)
-    const bool read_ahead = !replayer.needs_fields() && reader.is_regular_file() && !o.skip_bad_lines;
-    // Reading ahead, the only line the reader can leave out is a cut last one: its note is shown at the end, from
-    // this thread (the reader's thread must not write to stderr, where the progress line is).
-    if (!read_ahead) reader.set_skip_listener([&warn](const std::string& n) { warn("skipped " + n); });
+    replayer.prepare(reader);  // a --check-board trace without the board's columns fails here, before any row
+    reader.set_skip_listener([&warn](const std::string& n) { warn("skipped " + n); });
     if (out) replayer.write_header(out->get());
     // The summary line goes to stdout, or to stderr when the trajectory does (-o -), so the CSV stays a CSV.
     std::ostream& summary_out = (o.output == "-") ? std::cerr : std::cout;
@@ -101,8 +92,6 @@ ExitCode run_replay(const ReplayOptions& o) {
     };
     auto warn_seq = [&] {
         show_seq_notes();
-        if (read_ahead)
-            for (const std::string& n : reader.skip_notes()) warn("skipped " + n);
         if (reader.lines_skipped() > reader.lines_in_skip_notes())
             warn(count_text(reader.lines_skipped() - reader.lines_in_skip_notes(), "more line skipped", "more lines skipped") +
                  " (not shown)");
@@ -110,44 +99,10 @@ ExitCode run_replay(const ReplayOptions& o) {
             warn(count_text(replayer.seq_breaks() - replayer.seq_notes().size(), "more seq break", "more seq breaks") + " (not shown)");
     };
 
-    // The parallel replay (docs/replay-fast.md) for a file in its subset, all or nothing: with anything outside it the
-    // sequential replay below runs from the start, with its own messages. DRTOOL_REPLAY_SEQUENTIAL=1 in the environment
-    // keeps to the sequential replay (tests compare the two); DRTOOL_REPLAY_SHOW_PATH=1 says on stderr which one ran;
-    // DRTOOL_REPLAY_BLOCK_BYTES=N sets its block size (tests: many block boundaries in a small file);
-    // DRTOOL_REPLAY_NO_SIMD=1 has it parse and step without AVX2 (the same bits, slower); DRTOOL_REPLAY_THREADS=N
-    // sets its thread count (0 or unset: one per CPU, at most 8).
-    const bool show_path = std::getenv("DRTOOL_REPLAY_SHOW_PATH") != nullptr;
-    const bool fast_allowed = std::getenv("DRTOOL_REPLAY_SEQUENTIAL") == nullptr;
-    if (fast_allowed && !out && o.trace != "-" && reader.is_regular_file() && !o.reference && !o.check_board &&
-        !o.skip_bad_lines && !settings.calib && reader.lines_skipped() == 0) {
-        dr_config_t cfg{};
-        dr_config_init(&cfg, settings.baseline_counts);  // the Replayer has checked the baseline
-        std::string why;
-        FastReplayOptions fo;
-        if (const char* b = std::getenv("DRTOOL_REPLAY_BLOCK_BYTES")) fo.block_bytes = std::strtoull(b, nullptr, 10);
-        fo.allow_simd = std::getenv("DRTOOL_REPLAY_NO_SIMD") == nullptr;
-        if (const char* t = std::getenv("DRTOOL_REPLAY_THREADS")) fo.threads = static_cast<unsigned>(std::strtoul(t, nullptr, 10));
-        if (const auto r = replay_fast(o.trace, reader.header_line(), reader.columns(), cfg, &why, fo)) {
-            if (show_path) std::cerr << "drtool: replay: parallel\n";
-            replayer.adopt(r->pose, r->samples, r->saturated, r->max_abs_residual);
-            // the progress line the sequential replay shows on a terminal (every 65,536 rows, then the count), at the end
-            for (unsigned long long m = 0x10000u; m <= r->samples; m += 0x10000u) progress.update(m);
-            progress.update(r->samples);
-            progress.finish();
-            if (!o.quiet) summary_out << replayer.summary(reader) << '\n';
-            return ExitCode::kOk;
-        }
-        if (show_path) std::cerr << "drtool: replay: sequential (" << why << ")\n";
-    } else if (show_path) {
-        std::cerr << "drtool: replay: sequential (options or input)\n";
-    }
-
     TraceSample s;
     unsigned long long rows = 0;
     try {
-        std::optional<TracePrefetcher> ahead;  // joined before the handler below uses the reader
-        if (read_ahead) ahead.emplace(reader);
-        while (ahead ? ahead->next(s) : reader.next(s)) {
+        while (reader.next(s)) {
             replayer.step(reader, s, out ? out->get() : nullptr);
             if (replayer.seq_notes().size() != notes_shown) show_seq_notes();
             progress.update(++rows);
