@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -351,13 +352,25 @@ void TraceReader::parse_header(std::string_view line) {
     crc_idx_ = column_index(kCrcColumn);  // not the first (header_columns checked)
 }
 
-std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc0) {
-    unsigned crc = crc0;
-    for (const char c : text) {
-        crc ^= static_cast<unsigned char>(c);
-        for (int b = 0; b < 8; ++b) crc = (crc & 0x80u) != 0 ? ((crc << 1) ^ 0x07u) & 0xFFu : (crc << 1) & 0xFFu;
-    }
-    return static_cast<std::uint8_t>(crc);
+namespace {
+// CRC-8/SMBUS of the byte v, bit by bit (polynomial 0x07, most significant bit first): the definition.
+constexpr std::uint8_t crc8_of_byte(unsigned v) {
+    for (int b = 0; b < 8; ++b) v = (v & 0x80u) != 0 ? ((v << 1) ^ 0x07u) & 0xFFu : (v << 1) & 0xFFu;
+    return static_cast<std::uint8_t>(v);
+}
+// The same, for every byte, built at compile time from the definition (one lookup per byte: the bit loop was 80 % of
+// a board log's replay).
+constexpr std::array<std::uint8_t, 256> kCrc8Table = [] {
+    std::array<std::uint8_t, 256> t{};
+    for (unsigned v = 0; v < 256; ++v) t[v] = crc8_of_byte(v);
+    return t;
+}();
+static_assert(kCrc8Table[1] == 0x07 && kCrc8Table[0x80] == 0x89, "CRC-8/SMBUS: x^8 + x^2 + x + 1");
+}  // namespace
+
+std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc) {
+    for (const char c : text) crc = kCrc8Table[crc ^ static_cast<unsigned char>(c)];
+    return crc;
 }
 
 std::string crc8_mismatch(std::string_view v, std::string_view fld, int crc_column) {

@@ -132,8 +132,8 @@ std::string not_a_trace_hint(const TraceMetadata& meta, const std::vector<std::s
 
 // The optional column `crc8` (the firmware writes it last; fw-sim appends the truth after it): the CRC-8 of the row's
 // text before the comma that precedes it, as two hex digits. Polynomial 0x07, initial value 0, not reflected
-// (CRC-8/SMBUS: "123456789" gives 0xF4); computed here bit by bit, independently of the firmware's table
-// (firmware/log/fw_log.c), which the tests check against it.
+// (CRC-8/SMBUS: "123456789" gives 0xF4); computed here with a table built at compile time from the bitwise
+// definition, independently of the firmware's table (firmware/log/fw_log.c), which the tests check against it.
 inline constexpr const char* kCrcColumn = "crc8";
 inline constexpr const char* kCrcFirstColumnReason = "'crc8' cannot be the first column (it covers the text before it)";
 std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc = 0);  // crc: continues from a previous text's CRC
