@@ -1,15 +1,16 @@
 # SPDX-License-Identifier: MIT
 # Benchmarks: they PRINT figures and are not CTests (docs/benchmarks.md; tools/bench/run-benchmarks.sh).
 #   bench_avr         cycles per pose update on an ATmega1284P in simavr: fixed-point core vs float Eqs. 1-18
-#   bench_replay_run  host `drtool replay` throughput on a 10-million-row trace vs `wc -l`
+#   bench_replay_run  host `drtool replay` on an hour of the board's log and of the four counts, beside `wc -l`
 #   benchmarks        both
 add_executable(bench_replay bench_replay.cpp)
 target_include_directories(bench_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/avr)
-target_link_libraries(bench_replay PRIVATE dead_reckoning)
+# fw_log and hal_host: the board's log is written by the firmware's own writer, drained through the host HAL's UART.
+target_link_libraries(bench_replay PRIVATE dead_reckoning fw_log hal_host)
 target_compile_options(bench_replay PRIVATE ${DR_CXX_WARNINGS})
 add_custom_target(bench_replay_run
   COMMAND bench_replay $<TARGET_FILE:drtool>
-  COMMENT "Host replay throughput (10,000,000 rows) vs wc -l"
+  COMMENT "Host replay time (an hour at 100 Hz: board log and four counts) beside wc -l"
   USES_TERMINAL VERBATIM)
 add_dependencies(bench_replay_run bench_replay drtool)
 add_custom_target(benchmarks)

@@ -1,18 +1,18 @@
 // SPDX-License-Identifier: MIT
-// Benchmark (prints figures; not a test): host replay throughput. Writes a deterministic trace of N rows
-// (format v1, default 10,000,000 rows, ~180 MB) to a temporary file, then times on it, after one warm-up read (page
-// cache), the best of R runs (default 7) of `wc -l FILE` and `drtool replay FILE`, interleaved, and the best of 3 of
-// the sequential replay (DRTOOL_REPLAY_SEQUENTIAL=1) and of `drtool replay FILE -o /dev/null`; it prints replay_s,
-// replay_sequential_s, replay_devnull_s, wc_l_s and their ratios (target: replay within 3x of wc -l), the path the
-// replay took and whether its summary is the sequential replay's, byte for byte. Two floors
-// under replay_s are timed too: dr_step alone over the same rows in memory, and a plain scalar parse of the file's
-// integers (no checks, no core, no output) on one thread and on every core.
+// Benchmark (prints figures; not a test, no target): how long `drtool replay` takes, beside `wc -l` on the same file,
+// on two traces of the same drive (the 8-bit benchmark's curvy generator, D = 1600, 400 cpi, 100 Hz; default
+// 360,000 rows, an hour):
+//   board_log  the board's serial log, written by the firmware's own writer (firmware/log/fw_log.c: metadata block
+//              with meta_crc8, 11 columns seq,t_us,<4 counts>,flags,board_x_q8,board_y_q8,board_heading_bam32,crc8),
+//              drained through the host HAL's UART; the board pose is the core's over the same counts;
+//   counts     seq and the four counts (trace format v1's smallest useful form).
+// For each, after a warm-up read (page cache) and one checked run (the summary must count every row), the best of R
+// runs (default 7), interleaved, of `wc -l FILE`, `drtool replay FILE` and `drtool replay FILE -o /dev/null`. It
+// prints key=value lines (seconds, bytes, ratios to wc -l) and, as a floor, dr_step alone over the same rows in memory.
 //
-//   bench_replay DRTOOL [--rows N] [--repeat R] [--file PATH] [--keep]
+//   bench_replay DRTOOL [--rows N] [--repeat R] [--dir PATH] [--keep]
 #include <fcntl.h>
 #include <spawn.h>
-#include <sys/mman.h>
-#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -24,34 +24,37 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "dead_reckoning.h"
 #include "dr_avr_traces.hpp"
+#include "fw_board_config.h"
+#include "fw_log.h"
+#include "hal_host.hpp"
 
 extern char** environ;
 
 namespace {
 
-// Runs argv with stdout to the file `out` and stderr to the file `err` (both /dev/null unless given), with `env` added
-// to the environment (NAME=value entries); returns the wall time in seconds, or a negative value on failure.
-double timed_run(const std::vector<std::string>& args, const std::vector<std::string>& env = {}, const std::string& out = "/dev/null",
-                 const std::string& err = "/dev/null") {
+constexpr std::uint16_t kBaselineCounts = 1600;
+constexpr std::uint16_t kCpi = 400;
+constexpr std::uint16_t kSampleHz = 100;
+constexpr std::uint64_t kSeed = 0x7e9u;
+constexpr std::size_t kChunkRows = std::size_t{1} << 17;  // rows generated at a time (bounded memory)
+
+// Runs args with stdout to the file `out` and stderr to /dev/null; returns the wall time in seconds, or a negative
+// value if it could not run or did not exit 0.
+double timed_run(const std::vector<std::string>& args, const std::string& out = "/dev/null") {
     std::vector<char*> argv;
     for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
     argv.push_back(nullptr);
-    std::vector<char*> envp;
-    for (const auto& e : env) envp.push_back(const_cast<char*>(e.c_str()));
-    for (char** e = environ; *e != nullptr; ++e) envp.push_back(*e);
-    envp.push_back(nullptr);
     posix_spawn_file_actions_t fa;
     posix_spawn_file_actions_init(&fa);
     posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
     pid_t pid = 0;
     const auto t0 = std::chrono::steady_clock::now();
-    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), envp.data());
+    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
     posix_spawn_file_actions_destroy(&fa);
     if (rc != 0) return -1.0;
     int status = 0;
@@ -61,27 +64,25 @@ double timed_run(const std::vector<std::string>& args, const std::vector<std::st
     return std::chrono::duration<double>(t1 - t0).count();
 }
 
-[[noreturn]] void command_failed(const std::vector<std::string>& args) {
+std::string command_text(const std::vector<std::string>& args) {
     std::string cmd;
-    for (const auto& a : args) cmd += a + " ";
-    std::fprintf(stderr, "bench_replay: command failed: %s\n", cmd.c_str());
+    for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + a;
+    return cmd;
+}
+
+[[noreturn]] void fail(const std::string& what) {
+    std::fprintf(stderr, "bench_replay: %s\n", what.c_str());
     std::exit(1);
 }
 
-// A command and what it adds to the environment (NAME=value entries).
-struct Cmd {
-    std::vector<std::string> args;
-    std::vector<std::string> env;
-};
-
-// The best times of the commands, their runs interleaved (run 1 of each, then run 2 of each, ...), so that a slower
-// or faster spell of a shared machine falls on all of them alike.
-std::vector<double> best_of(const std::vector<Cmd>& cmds, int repeat) {
+// The best times of the commands, their runs interleaved (run 1 of each, then run 2 of each, ...), so that a slower or
+// faster spell of a shared machine falls on all of them alike.
+std::vector<double> best_of(const std::vector<std::vector<std::string>>& cmds, int repeat) {
     std::vector<double> best(cmds.size(), 1e300);
     for (int i = 0; i < repeat; ++i)
         for (std::size_t c = 0; c < cmds.size(); ++c) {
-            const double t = timed_run(cmds[c].args, cmds[c].env);
-            if (t < 0) command_failed(cmds[c].args);
+            const double t = timed_run(cmds[c]);
+            if (t < 0) fail("command failed: " + command_text(cmds[c]));
             best[c] = std::min(best[c], t);
         }
     return best;
@@ -97,29 +98,97 @@ std::string file_text(const std::string& path) {
     return s;
 }
 
-// What the command writes on stdout and on stderr (run once; tmp: a prefix for two files, removed).
-std::pair<std::string, std::string> output_of(const Cmd& cmd, const std::string& tmp) {
-    const std::string out = tmp + ".out", err = tmp + ".err";
-    if (timed_run(cmd.args, cmd.env, out, err) < 0) command_failed(cmd.args);
-    std::pair<std::string, std::string> r{file_text(out), file_text(err)};
-    std::filesystem::remove(out);
-    std::filesystem::remove(err);
-    return r;
+// Writes a trace: the rows of the curvy drive, as put_chunk turns each chunk of samples into text. The file is
+// fsynced, so that the kernel's writeback does not take a core during the timed runs.
+template <class PutChunk>
+void write_trace(const std::string& path, const std::string& head, std::size_t rows, PutChunk put_chunk) {
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    if (f == nullptr) fail(path + ": cannot create the trace");
+    bool ok = std::fwrite(head.data(), 1, head.size(), f) == head.size();
+    std::string text;
+    for (std::size_t base = 0; ok && base < rows; base += kChunkRows) {
+        const auto samples = dr_avr::curvy(kSeed + base, std::min(kChunkRows, rows - base), kBaselineCounts);
+        text.clear();
+        put_chunk(base, samples, text);
+        ok = std::fwrite(text.data(), 1, text.size(), f) == text.size();
+    }
+    ok = ok && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
+    if (std::fclose(f) != 0 || !ok) fail(path + ": cannot write the trace");
 }
 
-// The core alone over the same rows in memory (no parsing, no output): the floor under replay_s.
-double core_only_s(std::size_t rows, dr_pose_t& pose) {
+void put_int(std::string& out, long long v, char end) {
+    char tmp[24];
+    const auto r = std::to_chars(tmp, tmp + sizeof tmp, v);
+    out.append(tmp, r.ptr);
+    out.push_back(end);
+}
+
+// seq,left_dx,left_dy,right_dx,right_dy with the metadata the replay needs.
+void write_counts_trace(const std::string& path, std::size_t rows) {
+    const std::string head = "# format=dr_trace_v1\n# baseline_counts=" + std::to_string(kBaselineCounts) + "\n# cpi=" +
+                             std::to_string(kCpi) + "\n# sample_hz=" + std::to_string(kSampleHz) +
+                             "\n# source=tools/bench/bench_replay (curvy drive)\nseq,left_dx,left_dy,right_dx,right_dy\n";
+    write_trace(path, head, rows, [](std::size_t base, const std::vector<dr_avr::Sample>& samples, std::string& text) {
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const auto& s = samples[i];
+            put_int(text, static_cast<long long>(base + i), ',');
+            put_int(text, s.left_dx, ',');
+            put_int(text, s.left_dy, ',');
+            put_int(text, s.right_dx, ',');
+            put_int(text, s.right_dy, '\n');
+        }
+    });
+}
+
+// Everything the firmware's log ring holds, sent through the host HAL's UART (always ready), appended to text.
+void drain_log(fw_log_t& log, std::string& text) {
+    while (fw_log_pending(&log) != 0u) (void)fw_log_drain(&log);
+    text += hal_host::take_uart_output();
+}
+
+// The board's serial log of the drive, as the firmware writes it (fw_log_header, then fw_log_sample per sample).
+void write_board_log(const std::string& path, std::size_t rows) {
+    hal_host::reset();
+    hal_host::set_uart_byte_ns(0);
+    fw_log_t log;
+    fw_log_init(&log);
+    const fw_log_meta_t meta{FW_VERSION_STRING, kBaselineCounts, kCpi, kSampleHz};
+    if (fw_log_header(&log, &meta) != FW_LOG_OK) fail("fw_log_header refused the metadata block");
+    std::string head;
+    drain_log(log, head);
     dr_config_t cfg{};
-    dr_config_init(&cfg, 1600);
+    dr_config_init(&cfg, kBaselineCounts);
+    dr_pose_t pose{};
+    dr_pose_reset(&pose);
+    write_trace(path, head, rows, [&](std::size_t base, const std::vector<dr_avr::Sample>& samples, std::string& text) {
+        for (std::size_t i = 0; i < samples.size(); ++i) {
+            const auto& s = samples[i];
+            const dr_mouse_counts_t l{s.left_dx, s.left_dy}, r{s.right_dx, s.right_dy};
+            dr_step(&cfg, &pose, &l, &r, nullptr);
+            std::uint8_t ovf = 0;
+            const std::uint64_t n = base + i;
+            const fw_log_sample_t row{static_cast<std::uint16_t>(n & 0xFFFFu),
+                                      static_cast<std::uint32_t>((n + 1) * (1000000u / kSampleHz)),
+                                      s.left_dx, s.left_dy, s.right_dx, s.right_dy, 0u,
+                                      dr_pos_to_q8(pose.x, &ovf), dr_pos_to_q8(pose.y, &ovf), pose.heading_bam32};
+            if (fw_log_sample(&log, &row) != FW_LOG_OK) fail("fw_log_sample dropped a line");
+            drain_log(log, text);
+        }
+    });
+}
+
+// The core alone over the same rows in memory (no parsing, no output): a floor under any replay. Seconds.
+double core_only_s(std::size_t rows) {
+    dr_config_t cfg{};
+    dr_config_init(&cfg, kBaselineCounts);
+    dr_pose_t pose{};
     dr_pose_reset(&pose);
     double total = 0.0;
-    const std::size_t chunk = 1u << 17;
-    for (std::size_t base = 0; base < rows; base += chunk) {
-        const auto samples = dr_avr::curvy(0x7e9u + base, std::min(chunk, rows - base), 1600);
+    for (std::size_t base = 0; base < rows; base += kChunkRows) {
+        const auto samples = dr_avr::curvy(kSeed + base, std::min(kChunkRows, rows - base), kBaselineCounts);
         const auto t0 = std::chrono::steady_clock::now();
         for (const auto& s : samples) {
-            const dr_mouse_counts_t l{s.left_dx, s.left_dy};
-            const dr_mouse_counts_t r{s.right_dx, s.right_dy};
+            const dr_mouse_counts_t l{s.left_dx, s.left_dy}, r{s.right_dx, s.right_dy};
             dr_step_report_t rep;
             dr_step(&cfg, &pose, &l, &r, &rep);
         }
@@ -128,152 +197,41 @@ double core_only_s(std::size_t rows, dr_pose_t& pose) {
     return total;
 }
 
-// What a parse of the trace's data rows must find: checks that the parse floor below really read every field.
-struct RowSums {
-    std::uint64_t rows = 0;
-    std::uint64_t seq = 0;     // sum of the seq column
-    std::int64_t counts = 0;   // sum of (k + 1) * count for the four count columns k = 0..3 (catches a swap)
-    RowSums& operator+=(const RowSums& o) {
-        rows += o.rows;
-        seq += o.seq;
-        counts += o.counts;
-        return *this;
-    }
-    bool operator==(const RowSums&) const = default;
-};
-
-// Writes the trace: a curvy drive (the 8-bit benchmark's generator) at D = 1600, 400 cpi, 100 Hz.
-bool write_trace(const std::string& path, std::size_t rows, RowSums& sums) {
-    std::FILE* f = std::fopen(path.c_str(), "wb");
-    if (f == nullptr) return false;
-    std::fputs("# format=dr_trace_v1\n# baseline_counts=1600\n# cpi=400\n# sample_hz=100\n"
-               "# source=tools/bench/bench_replay (curvy drive, seed 0x7e9)\n"
-               "seq,left_dx,left_dy,right_dx,right_dy\n",
-               f);
-    std::vector<char> buf;
-    buf.reserve(1u << 22);
-    const std::size_t chunk = 1u << 17;
-    for (std::size_t base = 0; base < rows; base += chunk) {
-        const std::size_t n = std::min(chunk, rows - base);
-        const auto samples = dr_avr::curvy(0x7e9u + base, n, 1600);
-        buf.clear();
-        char tmp[24];
-        auto put = [&](long long v, char end) {
-            auto [p, ec] = std::to_chars(tmp, tmp + sizeof tmp, v);
-            (void)ec;
-            buf.insert(buf.end(), tmp, p);
-            buf.push_back(end);
-        };
-        for (std::size_t i = 0; i < n; ++i) {
-            const auto& s = samples[i];
-            put(static_cast<long long>(base + i), ',');
-            put(s.left_dx, ',');
-            put(s.left_dy, ',');
-            put(s.right_dx, ',');
-            put(s.right_dy, '\n');
-            sums.rows += 1;
-            sums.seq += base + i;
-            sums.counts += s.left_dx + 2 * s.left_dy + 3 * s.right_dx + 4 * s.right_dy;
-        }
-        if (std::fwrite(buf.data(), 1, buf.size(), f) != buf.size()) {
-            std::fclose(f);
-            return false;
-        }
-    }
-    // written back before any timing: the kernel's writeback of ~180 MB of dirty pages would otherwise take a core
-    // during the first runs
-    const bool synced = std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
-    return std::fclose(f) == 0 && synced;
-}
-
-
-// The data rows in [p, end) (seq,left_dx,left_dy,right_dx,right_dy, as write_trace writes them), parsed with the
-// simplest scalar loop: digits until the separator, no range check, no error path.
-RowSums parse_rows_plain(const char* p, const char* end) {
-    RowSums r;
-    while (p < end) {
-        std::uint64_t seq = 0;
-        while (*p != ',') seq = seq * 10 + static_cast<unsigned>(*p++ - '0');
-        ++p;
-        r.seq += seq;
-        for (int k = 1; k <= 4; ++k) {
-            const bool neg = *p == '-';
-            p += neg;
-            std::int64_t v = 0;
-            while (static_cast<unsigned>(*p - '0') < 10u) v = v * 10 + (*p++ - '0');
-            ++p;  // ',' or '\n'
-            r.counts += k * (neg ? -v : v);
-        }
-        ++r.rows;
-    }
-    return r;
-}
-
-// A floor under any replay that parses the text: the file mapped (page cache) and its data rows parsed by
-// parse_rows_plain on `threads` threads, each from a line boundary. Returns the wall time; `sums` gets what it read.
-double plain_parse_s(const std::string& path, unsigned threads, RowSums& sums) {
-    const auto t0 = std::chrono::steady_clock::now();
-    const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
-    struct stat st {};
-    if (fd < 0 || ::fstat(fd, &st) != 0) return -1.0;
-    const auto n = static_cast<std::size_t>(st.st_size);
-    void* map = ::mmap(nullptr, n, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd, 0);
-    ::close(fd);
-    if (map == MAP_FAILED) return -1.0;
-    const char* const base = static_cast<const char*>(map);
-    const char* const file_end = base + n;
-    static constexpr char kHeader[] = "right_dy\n";
-    const char* body = std::search(base, file_end, kHeader, kHeader + sizeof kHeader - 1);
-    if (body == file_end || file_end[-1] != '\n') {
-        ::munmap(map, n);
-        return -1.0;
-    }
-    body += sizeof kHeader - 1;
-    std::vector<const char*> cut(threads + 1, file_end);
-    cut[0] = body;
-    for (unsigned t = 1; t < threads; ++t) {
-        const char* q = body + (file_end - body) * static_cast<std::ptrdiff_t>(t) / static_cast<std::ptrdiff_t>(threads);
-        q = std::find(q, file_end, '\n');
-        cut[t] = q == file_end ? file_end : q + 1;
-    }
-    std::vector<RowSums> part(threads);
-    std::vector<std::thread> pool;
-    for (unsigned t = 1; t < threads; ++t) pool.emplace_back([&, t] { part[t] = parse_rows_plain(cut[t], cut[t + 1]); });
-    part[0] = parse_rows_plain(cut[0], cut[1]);
-    for (auto& th : pool) th.join();
-    ::munmap(map, n);
-    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    sums = RowSums{};
-    for (const auto& p : part) sums += p;
-    return s;
-}
-
-double best_plain_parse_s(const std::string& path, unsigned threads, int repeat, const RowSums& want) {
-    double best = 1e300;
-    for (int i = 0; i < repeat; ++i) {
-        RowSums got;
-        const double t = plain_parse_s(path, threads, got);
-        if (t < 0 || !(got == want)) {
-            std::fprintf(stderr, "bench_replay: the plain parse on %u thread(s) did not read the rows that were written\n", threads);
-            std::exit(1);
-        }
-        best = std::min(best, t);
-    }
-    return best;
+// Times one trace and prints its figures, each key prefixed with name.
+void report(const std::string& name, const std::string& drtool, const std::string& path, std::size_t rows, int repeat) {
+    (void)timed_run({"cat", path});  // warm the page cache
+    // One checked run: the summary must count every row, so that a replay that stopped early cannot look fast.
+    const std::string out = path + ".summary";
+    if (timed_run({drtool, "replay", path}, out) < 0) fail("command failed: " + drtool + " replay " + path);
+    const std::string summary = file_text(out);
+    std::filesystem::remove(out);
+    if (summary.find(": " + std::to_string(rows) + " samples;") == std::string::npos)
+        fail(path + ": the replay did not count " + std::to_string(rows) + " samples: " + summary);
+    const std::vector<double> t = best_of({{"wc", "-l", path}, {drtool, "replay", path}, {drtool, "replay", path, "-o", "/dev/null"}},
+                                          repeat);
+    std::printf("%s_bytes=%llu\n", name.c_str(), static_cast<unsigned long long>(std::filesystem::file_size(path)));
+    std::printf("%s_wc_l_s=%.4f\n", name.c_str(), t[0]);
+    std::printf("%s_replay_s=%.4f\n", name.c_str(), t[1]);
+    std::printf("%s_replay_o_s=%.4f\n", name.c_str(), t[2]);
+    std::printf("%s_replay_ratio=%.2f\n", name.c_str(), t[1] / t[0]);
+    std::printf("%s_replay_o_ratio=%.2f\n", name.c_str(), t[2] / t[0]);
+    std::printf("# %s: replay %.2f M rows/s, with -o /dev/null %.2f M rows/s, wc -l %.2f M rows/s\n", name.c_str(),
+                static_cast<double>(rows) / t[1] / 1e6, static_cast<double>(rows) / t[2] / 1e6, static_cast<double>(rows) / t[0] / 1e6);
+    std::fflush(stdout);
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
     if (argc < 2) {
-        std::fprintf(stderr, "usage: bench_replay DRTOOL [--rows N] [--repeat R] [--file PATH] [--keep]\n");
+        std::fprintf(stderr, "usage: bench_replay DRTOOL [--rows N] [--repeat R] [--dir PATH] [--keep]\n");
         return 2;
     }
     const std::string drtool = argv[1];
-    std::size_t rows = 10'000'000;
+    std::size_t rows = 3600u * kSampleHz;  // an hour at 100 Hz
     int repeat = 7;
     bool keep = false;
-    std::string path = (std::filesystem::temp_directory_path() / ("dr_bench_replay_" + std::to_string(getpid()) + ".csv")).string();
+    std::filesystem::path dir = std::filesystem::temp_directory_path();
     for (int i = 2; i < argc; ++i) {
         const std::string a = argv[i];
         if (a == "--keep") {
@@ -284,63 +242,30 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "bench_replay: %s needs a value\n", a.c_str());
             return 2;
         }
-        if (a == "--rows") rows = std::strtoull(argv[++i], nullptr, 10);
+        if (a == "--rows") rows = std::max<std::size_t>(1, std::strtoull(argv[++i], nullptr, 10));
         else if (a == "--repeat") repeat = std::max(1, std::atoi(argv[++i]));
-        else if (a == "--file") path = argv[++i];
+        else if (a == "--dir") dir = argv[++i];
         else {
             std::fprintf(stderr, "bench_replay: unknown option %s\n", a.c_str());
             return 2;
         }
     }
-    const auto t0 = std::chrono::steady_clock::now();
-    RowSums written;
-    if (!write_trace(path, rows, written)) {
-        std::fprintf(stderr, "bench_replay: %s: cannot write the trace\n", path.c_str());
-        return 1;
-    }
-    const double gen_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto bytes = std::filesystem::file_size(path);
-    std::printf("# trace: %s, %zu rows, %.1f MB (written in %.2f s); best of %d runs after a warm-up read\n", path.c_str(), rows,
-                static_cast<double>(bytes) / 1e6, gen_s, repeat);
+    const std::string tag = "dr_bench_replay_" + std::to_string(getpid());
+    const std::string board_path = (dir / (tag + "_board.log")).string(), counts_path = (dir / (tag + "_counts.csv")).string();
+    write_board_log(board_path, rows);
+    write_counts_trace(counts_path, rows);
+    std::printf("# %zu rows (%.2f h at %u Hz) of the same drive; best of %d interleaved runs after a warm-up read; files %s, %s\n",
+                rows, static_cast<double>(rows) / kSampleHz / 3600.0, kSampleHz, repeat, board_path.c_str(), counts_path.c_str());
+    std::printf("rows=%zu\n", rows);
     std::fflush(stdout);
-    timed_run({"cat", path});  // warm the page cache
-    // The summary line of `drtool replay FILE` (the parallel replay where the file allows it) must be the sequential
-    // replay's, byte for byte; and the path it took is printed, so that a fallback cannot pass for the fast path.
-    const auto [summary, shown] = output_of({{drtool, "replay", path}, {"DRTOOL_REPLAY_SHOW_PATH=1"}}, path);
-    const std::string summary_seq = output_of({{drtool, "replay", path}, {"DRTOOL_REPLAY_SEQUENTIAL=1"}}, path).first;
-    const std::string taken = shown.substr(0, shown.find('\n'));  // "drtool: replay: parallel" or "...: sequential (why)"
-    std::printf("# %s; summary %s the sequential replay's\n", taken.c_str(), summary == summary_seq ? "identical to" : "DIFFERS from");
-    std::fflush(stdout);
-    const std::vector<double> t = best_of({{{"wc", "-l", path}, {}}, {{drtool, "replay", path}, {}}}, repeat);
-    const double wc = t[0], replay = t[1];
-    const std::vector<double> t3 = best_of({{{drtool, "replay", path}, {"DRTOOL_REPLAY_SEQUENTIAL=1"}},
-                                            {{drtool, "replay", path, "-o", "/dev/null"}, {}}},
-                                           std::min(repeat, 3));
-    const double replay_seq = t3[0], replay_devnull = t3[1];
-    std::printf("wc_l_s=%.3f\n", wc);
-    std::printf("replay_s=%.3f\n", replay);
-    std::printf("ratio=%.2f\n", replay / wc);
-    std::printf("replay_sequential_s=%.3f\n", replay_seq);
-    std::printf("ratio_sequential=%.2f\n", replay_seq / wc);
-    std::printf("replay_devnull_s=%.3f\n", replay_devnull);
-    std::printf("ratio_devnull=%.2f\n", replay_devnull / wc);
-    dr_pose_t pose{};
+    report("board_log", drtool, board_path, rows, repeat);
+    report("counts", drtool, counts_path, rows, repeat);
     double core = 1e300;
-    for (int i = 0; i < repeat; ++i) core = std::min(core, core_only_s(rows, pose));
-    std::printf("# dr_step alone on the same rows in memory: %.3f s (%.1f ns per row; final x=%ld y=%ld counts)\n", core,
-                core * 1e9 / static_cast<double>(rows), static_cast<long>(pose.x.counts), static_cast<long>(pose.y.counts));
-    const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-    const double parse1 = best_plain_parse_s(path, 1, repeat, written);
-    const double parse_all = best_plain_parse_s(path, cores, repeat, written);
-    std::printf("parse_floor_1t_s=%.3f\n", parse1);
-    std::printf("parse_floor_s=%.3f\n", parse_all);
-    std::printf("ratio_parse_floor=%.2f\n", parse_all / wc);
-    std::printf("# plain scalar parse of the same file's integers (mapped from the page cache; no checks, no core, no output):"
-                " 1 thread %.3f s, %u threads %.3f s (%.1f ns per row per thread)\n",
-                parse1, cores, parse_all, parse_all * 1e9 * cores / static_cast<double>(rows));
-    std::printf("# rows/s: replay %.2f M, replay -o /dev/null %.2f M, wc -l %.2f M; target ratio <= 3: %s\n",
-                static_cast<double>(rows) / replay / 1e6, static_cast<double>(rows) / replay_devnull / 1e6,
-                static_cast<double>(rows) / wc / 1e6, (replay / wc <= 3.0) ? "met" : "MISSED");
-    if (!keep) std::filesystem::remove(path);
+    for (int i = 0; i < repeat; ++i) core = std::min(core, core_only_s(rows));
+    std::printf("dr_step_ns_per_row=%.1f\n", core * 1e9 / static_cast<double>(rows));
+    if (!keep) {
+        std::filesystem::remove(board_path);
+        std::filesystem::remove(counts_path);
+    }
     return 0;
 }

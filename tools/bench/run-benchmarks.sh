@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: MIT
 # The README's "Benchmarks": builds what they need and prints their figures (docs/benchmarks.md).
 #   tools/bench/run-benchmarks.sh [BUILD_DIR]      (default: build, the default preset's directory)
-# Environment: DR_BENCH_ROWS (replay trace rows, default 10000000), DR_BENCH_SAMPLES (AVR trace samples,
-# default 20000).
+# Environment: DR_BENCH_ROWS (replay trace rows, default 360000: an hour at 100 Hz), DR_BENCH_SAMPLES (AVR trace
+# samples, default 20000).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${1:-build}
@@ -28,6 +28,6 @@ else
   echo "bench_avr_cycles could not be built (avr-gcc, avr-libc, libsimavr-dev: tools/ensure-deps.sh)" >&2
 fi
 
-echo "== host replay throughput"
-"$build/tools/bench/bench_replay" "$build/tools/drtool" --rows "${DR_BENCH_ROWS:-10000000}"
+echo "== host replay time"
+"$build/tools/bench/bench_replay" "$build/tools/drtool" --rows "${DR_BENCH_ROWS:-360000}"
 [ "$avr_ok" = 1 ]
