@@ -22,6 +22,13 @@ add_executable(test_trace_io test_trace_io.cpp)
 target_link_libraries(test_trace_io PRIVATE drtool_common GTest::gtest_main)
 target_compile_options(test_trace_io PRIVATE ${DR_CXX_WARNINGS})
 gtest_discover_tests(test_trace_io PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
+# The cost of metadata lines grows with their number (heap allocations counted; its own binary: it replaces
+# operator new).
+add_executable(test_metadata_cost test_metadata_cost.cpp)
+target_include_directories(test_metadata_cost PRIVATE ${PROJECT_SOURCE_DIR}/tools/report)
+target_link_libraries(test_metadata_cost PRIVATE drtool_common GTest::gtest_main)
+target_compile_options(test_metadata_cost PRIVATE ${DR_CXX_WARNINGS})
+gtest_discover_tests(test_metadata_cost PROPERTIES LABELS tools DISCOVERY_TIMEOUT 60)
 # The README demo script is valid bash, and its pipeline (fw-sim or simulate, replay --check-board, replay,
 # eval, plot) runs to the end with this build's drtool (DEMO_DRTOOL: no package check, no build).
 add_test(NAME tools_run_demo_script_parses COMMAND bash -n ${PROJECT_SOURCE_DIR}/tools/run-demo.sh)

@@ -224,9 +224,16 @@ bool split_metadata(std::string_view comment, std::string_view& key, std::string
     return true;
 }
 
-void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
-                    unsigned long line, std::string_view text) {
-    meta.values[std::string(key)] = std::string(value);
+namespace {
+// The typed value of a known key, checked; empty for a key that has none.
+struct KnownValue {
+    std::optional<std::uint16_t> baseline_counts;
+    std::optional<double> cpi, sample_hz;
+};
+
+KnownValue checked_value(std::string_view key, std::string_view value, const std::string& file, unsigned long line,
+                         std::string_view text) {
+    KnownValue v;
     if (key == "baseline_counts") {
         long long d = 0;
         if (!parse_i64(value, d) || d < DR_BASELINE_MIN_COUNTS || d > DR_BASELINE_MAX_COUNTS)
@@ -234,7 +241,7 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
                                    "baseline_counts must be an integer in " + std::to_string(DR_BASELINE_MIN_COUNTS) + ".." +
                                        std::to_string(DR_BASELINE_MAX_COUNTS) + " (the core's range)",
                                    std::string(text)));
-        meta.baseline_counts = static_cast<std::uint16_t>(d);
+        v.baseline_counts = static_cast<std::uint16_t>(d);
     } else if (key == "cpi" || key == "sample_hz") {
         // The bounds every --cpi and --sample-hz takes (units.hpp): a cpi of 1e-300 would print inches of 1e300.
         const bool is_cpi = key == "cpi";
@@ -245,8 +252,28 @@ void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view 
                                    std::string(key) + " must be a number in " + number_text(lo) + ".." + number_text(hi) +
                                        (is_cpi ? " (counts per inch)" : " (samples per second)"),
                                    std::string(text)));
-        (is_cpi ? meta.cpi : meta.sample_hz) = c;
+        (is_cpi ? v.cpi : v.sample_hz) = c;
     }
+    return v;
+}
+
+// Records a checked entry: the text in meta.values (no copy of the key when it is there already), the typed value.
+void store(TraceMetadata& meta, std::string_view key, std::string_view value, const KnownValue& v) {
+    const auto it = meta.values.lower_bound(key);
+    if (it == meta.values.end() || it->first != key) {
+        meta.values.emplace_hint(it, std::string(key), std::string(value));
+    } else {
+        it->second.assign(value);
+    }
+    if (v.baseline_counts) meta.baseline_counts = v.baseline_counts;
+    if (v.cpi) meta.cpi = v.cpi;
+    if (v.sample_hz) meta.sample_hz = v.sample_hz;
+}
+}  // namespace
+
+void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
+                    unsigned long line, std::string_view text) {
+    store(meta, key, value, checked_value(key, value, file, line, text));
 }
 
 namespace {
@@ -272,11 +299,10 @@ void TraceReader::parse_comment(std::string_view line) {
     // Skipping, a `# format=` line after data rows is a new metadata block, which the firmware prints only after a
     // reset: it starts a segment even if the header row after it is garbled beyond recognition.
     if (skip_bad_ && rows_ > 0 && key == "format") pending_segment_ = true;
-    const std::optional<std::uint16_t> d0 = meta_.baseline_counts;
-    const std::optional<double> cpi0 = meta_.cpi;
-    // Applied to a copy, kept only if every check passes: a line that is refused (or skipped) changes nothing.
-    TraceMetadata m = meta_;
-    apply_metadata(m, key, value, src_.name(), src_.line_number(), line);
+    // Checked first and stored only if every check passes: a line that is refused (or skipped) changes nothing. The
+    // metadata is never copied: a trace of n metadata lines costs n lines' work (issue 25: a copy per line made 10,000
+    // distinct keys take 84 s).
+    const KnownValue v = checked_value(key, value, src_.name(), src_.line_number(), line);
     // The values the replay is set up with are set once: given again, they must be the same (the firmware prints its
     // block again after a reset), and after the first header row they may not appear for the first time.
     auto changed = [&](const char* name, const std::string& was, const std::string& now) {
@@ -290,20 +316,44 @@ void TraceReader::parse_comment(std::string_view line) {
                                          "as a trace of its own",
                                std::string(line)));
     };
-    if (m.baseline_counts != d0 && (d0 || !columns_.empty()))
-        changed("baseline_counts", d0 ? std::to_string(*d0) : std::string(), std::to_string(*m.baseline_counts));
-    if (m.cpi != cpi0 && (cpi0 || !columns_.empty()))
+    const std::optional<std::uint16_t>& d0 = meta_.baseline_counts;
+    const std::optional<double>& cpi0 = meta_.cpi;
+    if (v.baseline_counts && v.baseline_counts != d0 && (d0 || !columns_.empty()))
+        changed("baseline_counts", d0 ? std::to_string(*d0) : std::string(), std::to_string(*v.baseline_counts));
+    if (v.cpi && v.cpi != cpi0 && (cpi0 || !columns_.empty()))
         changed("cpi", cpi0 ? number_text(*cpi0) : std::string(), std::string(value));
-    meta_ = std::move(m);
+    store(meta_, key, value, v);
+}
+
+void MetaCrcCheck::begin_block(unsigned long line_no, const TraceMetadata& meta) {
+    from_ = line_no;
+    crc_ = 0;
+    undo_.clear();
+    baseline_before_ = meta.baseline_counts;
+    cpi_before_ = meta.cpi;
+    sample_hz_before_ = meta.sample_hz;
+}
+
+void MetaCrcCheck::take_back(TraceMetadata& meta) const {
+    for (auto u = undo_.rbegin(); u != undo_.rend(); ++u) {  // newest first: the oldest value of a key is left
+        if (u->was) {
+            meta.values.insert_or_assign(u->key, *u->was);
+        } else {
+            meta.values.erase(u->key);
+        }
+    }
+    meta.baseline_counts = baseline_before_;
+    meta.cpi = cpi_before_;
+    meta.sample_hz = sample_hz_before_;
 }
 
 bool MetaCrcCheck::comment(std::string_view line, std::string_view key, std::string_view value, TraceMetadata& meta,
                            const std::string& file, unsigned long line_no) {
     if (key != kMetaCrcKey) {
-        if (from_ == 0 || key == "format") {
-            from_ = line_no;
-            crc_ = 0;
-            before_ = meta;
+        if (from_ == 0 || key == "format") begin_block(line_no, meta);
+        if (!key.empty()) {  // a metadata line (applied after this): what its key held before it
+            const auto it = meta.values.find(key);
+            undo_.push_back({std::string(key), it == meta.values.end() ? std::nullopt : std::optional<std::string>(it->second)});
         }
         crc_ = crc8_smbus("\n", crc8_smbus(line, crc_));
         return false;
@@ -312,7 +362,10 @@ bool MetaCrcCheck::comment(std::string_view line, std::string_view key, std::str
     const unsigned got = from != 0 ? crc_ : 0u;  // no '#' line before it: the CRC of no text
     unsigned want = 0;
     const bool hex = parse_hex2(value, &want);
-    if (hex && want == got) return true;
+    if (hex && want == got) {
+        undo_.clear();
+        return true;
+    }
     // Which line was garbled is unknown: the message names the block's values, any of which may be the garbled one.
     std::string values;
     auto add_value = [&](const char* k, const std::string& v) { values += (values.empty() ? "" : ", ") + std::string(k) + "=" + v; };
@@ -330,7 +383,8 @@ bool MetaCrcCheck::comment(std::string_view line, std::string_view key, std::str
                       got);
         why = std::string(buf) + (values.empty() ? std::string() : "; the block's values are not used (" + values + ")");
     }
-    if (from != 0) meta = before_;  // skipping, a reader goes on with the values from before the block
+    if (from != 0) take_back(meta);  // skipping, a reader goes on with the values from before the block
+    undo_.clear();
     throw InputError(where(file, line_no, why, std::string(line)));
 }
 

@@ -30,7 +30,7 @@ namespace drtool {
 
 // Metadata of the trace (the '# key=value' lines seen so far).
 struct TraceMetadata {
-    std::map<std::string, std::string> values;
+    std::map<std::string, std::string, std::less<>> values;  // looked up by string_view without a copy
     std::optional<std::uint16_t> baseline_counts;
     std::optional<double> cpi;
     std::optional<double> sample_hz;
@@ -108,7 +108,8 @@ inline std::string_view trim(std::string_view s) {
 bool split_metadata(std::string_view comment, std::string_view& key, std::string_view& value);
 
 // Records one metadata entry in meta (meta.values, and the typed field of a known key after checking it).
-// Throws InputError "file:line: reason: 'text'" for a bad baseline_counts, cpi or sample_hz.
+// Throws InputError "file:line: reason: 'text'" for a bad baseline_counts, cpi or sample_hz, and then changes nothing.
+// Its cost does not depend on the number of entries meta has (but for the map's lookup).
 void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
                     unsigned long line, std::string_view text);
 
@@ -151,14 +152,30 @@ class MetaCrcCheck {
     // what it was before those lines (a reader that goes on uses none of the block's values) and InputError says
     // why, naming the block's values. Any other line is added to what the next meta_crc8 covers (a `# format=` line,
     // or the first '#' line after other_line(), starts it anew), and false is returned.
+    // The work per line does not depend on how many entries meta has (a log of what the covered lines change, not a
+    // copy of meta, is kept to put it back).
     bool comment(std::string_view line, std::string_view key, std::string_view value, TraceMetadata& meta,
                  const std::string& file, unsigned long line_no);
-    void other_line() { from_ = 0; }
+    void other_line() {
+        from_ = 0;
+        if (!undo_.empty()) undo_.clear();
+    }
 
   private:
+    void begin_block(unsigned long line_no, const TraceMetadata& meta);
+    void take_back(TraceMetadata& meta) const;  // meta as it was when the covered lines began
+
     std::uint8_t crc_ = 0;
     unsigned long from_ = 0;  // first line covered, 0: none since the last other line or meta_crc8 line
-    TraceMetadata before_;     // the metadata when the covered lines began
+    // Each covered metadata line's key and the value it had before that line (none: it was new), in order.
+    struct Undo {
+        std::string key;
+        std::optional<std::string> was;
+    };
+    std::vector<Undo> undo_;
+    // The typed values when the covered lines began.
+    std::optional<std::uint16_t> baseline_before_;
+    std::optional<double> cpi_before_, sample_hz_before_;
 };
 // "" when crc_field (of column crc_column, > 0) is the CRC-8 of row's text before it, else why not.
 std::string crc8_mismatch(std::string_view row, std::string_view crc_field, int crc_column);
