@@ -2,7 +2,8 @@
 # Benchmarks: they PRINT figures and are not CTests (docs/benchmarks.md; tools/bench/run-benchmarks.sh).
 #   bench_avr         cycles per pose update on an ATmega1284P in simavr: fixed-point core vs float Eqs. 1-18
 #   bench_replay_run  host `drtool replay` on an hour of the board's log and of the four counts, beside `wc -l`
-#   benchmarks        both
+#   bench_metadata_run  drtool reading 10^3..10^6 metadata lines: time per byte at each size (linear work)
+#   benchmarks        all three
 add_executable(bench_replay bench_replay.cpp)
 target_include_directories(bench_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/avr)
 # fw_log and hal_host: the board's log is written by the firmware's own writer, drained through the host HAL's UART.
@@ -13,8 +14,15 @@ add_custom_target(bench_replay_run
   COMMENT "Host replay time (an hour at 100 Hz: board log and four counts) beside wc -l"
   USES_TERMINAL VERBATIM)
 add_dependencies(bench_replay_run bench_replay drtool)
+add_executable(bench_metadata bench_metadata.cpp)
+target_compile_options(bench_metadata PRIVATE ${DR_CXX_WARNINGS})
+add_custom_target(bench_metadata_run
+  COMMAND bench_metadata $<TARGET_FILE:drtool>
+  COMMENT "drtool reading 10^3..10^6 metadata lines: time per byte"
+  USES_TERMINAL VERBATIM)
+add_dependencies(bench_metadata_run bench_metadata drtool)
 add_custom_target(benchmarks)
-add_dependencies(benchmarks bench_replay_run)
+add_dependencies(benchmarks bench_replay_run bench_metadata_run)
 
 if(NOT DR_BUILD_AVR)
   return()

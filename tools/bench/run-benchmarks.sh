@@ -11,7 +11,7 @@ jobs=$(nproc 2>/dev/null || echo 2)
 if [ ! -f "$build/CMakeCache.txt" ]; then
   cmake -S . -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo
 fi
-cmake --build "$build" -j "$jobs" --target drtool bench_replay
+cmake --build "$build" -j "$jobs" --target drtool bench_replay bench_metadata
 avr_ok=1
 cmake --build "$build" -j "$jobs" --target bench_avr_cycles || avr_ok=0
 
@@ -30,4 +30,7 @@ fi
 
 echo "== host replay time"
 "$build/tools/bench/bench_replay" "$build/tools/drtool" --rows "${DR_BENCH_ROWS:-360000}"
+
+echo "== metadata lines: time per byte"
+"$build/tools/bench/bench_metadata" "$build/tools/drtool"
 [ "$avr_ok" = 1 ]
