@@ -2,12 +2,14 @@
 #include "output_file.hpp"
 
 #include <fcntl.h>
+#include <stdio_ext.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <iostream>
 #include <optional>
 #include <utility>
 
@@ -101,69 +103,116 @@ void refuse_clobbering(const std::vector<FileArg>& inputs, const std::vector<Fil
     }
 }
 
+namespace {
+
+// " (reason)" for an errno value.
+std::string reason_text(int err) {
+    return err != 0 ? " (" + std::string(std::strerror(err)) + ")" : std::string(" (the system gave no reason)");
+}
+
+mode_t current_umask() {
+    const mode_t m = ::umask(0);
+    ::umask(m);
+    return m;
+}
+
+}  // namespace
+
 OutputFile::OutputFile(const std::string& path, std::string option, std::size_t buffer_bytes)
     : path_(path), option_(std::move(option)) {
     if (path == "-") {
-        f_ = stdout;
+        // Its own stream on descriptor 1 (to know why a write failed); what was written to stdout before comes first.
+        std::cout.flush();
+        std::fflush(stdout);
+        fd_ = STDOUT_FILENO;
     } else {
-        // O_EXCL first tells a file made here (removed again if the run fails before writing it) from one that was
-        // there (never truncated here: that waits for get()). EEXIST covers a folder too: the second open says EISDIR.
-        int fd = open_for_writing(path, O_EXCL);
-        created_ = fd >= 0;
-        if (fd < 0 && errno == EEXIST) fd = open_for_writing(path, 0);
-        if (fd < 0) throw InputError(label() + ": cannot open file for writing (" + std::strerror(errno) + ")");
-        f_ = ::fdopen(fd, "wb");  // "w" does not truncate a descriptor
-        if (f_ == nullptr) {
-            const int e = errno;
-            if (created_) ::unlink(path.c_str());
-            ::close(fd);
-            throw InputError(label() + ": cannot open file for writing (" + std::strerror(e) + ")");
+        struct stat st {};
+        const bool exists = ::stat(path.c_str(), &st) == 0;  // follows symbolic links
+        const auto cannot_open = [this](int e) { throw InputError(label() + ": cannot open file for writing" + reason_text(e)); };
+        if (exists && S_ISDIR(st.st_mode)) cannot_open(EISDIR);
+        if (exists && !S_ISREG(st.st_mode)) {  // a device, a FIFO: nothing to keep whole
+            fd_ = open_for_writing(path, 0);
+            if (fd_ < 0) cannot_open(errno);
+        } else {
+            // A file that is there keeps its protection: one this user may not write is not replaced either.
+            if (exists && ::access(path.c_str(), W_OK) != 0) cannot_open(errno);
+            target_ = future_location(path).string();  // a symbolic link's target is replaced, the link kept
+            const fs::path t(target_);
+            std::string temp = (t.parent_path() / ("." + t.filename().string() + ".drtool-XXXXXX")).string();
+            fd_ = ::mkostemp(temp.data(), O_CLOEXEC);
+            if (fd_ < 0) cannot_open(errno);
+            temp_ = temp;
+            (void)::fchmod(fd_, exists ? (st.st_mode & 07777) : (0666 & ~current_umask()));
+            if (exists) (void)!::fchown(fd_, st.st_uid, st.st_gid);  // as it was, where this user may (root)
         }
-        owned_ = true;
+    }
+    const cookie_io_functions_t io{nullptr, &OutputFile::write_cookie, nullptr, nullptr};
+    f_ = ::fopencookie(this, "w", io);
+    if (f_ == nullptr) {
+        const int e = errno;
+        if (!temp_.empty()) ::unlink(temp_.c_str());
+        if (fd_ != STDOUT_FILENO) ::close(fd_);
+        throw InputError(label() + ": cannot open file for writing" + reason_text(e));
     }
     if (buffer_bytes > 0) std::setvbuf(f_, nullptr, _IOFBF, buffer_bytes);
 }
 
-OutputFile::~OutputFile() {
-    if (!owned_) return;
-    if (created_ && !begun_) {
-        // Only the file this object made: not one that has since been put in its place.
-        struct stat mine {}, now {};
-        if (::fstat(::fileno(f_), &mine) == 0 && ::lstat(path_.c_str(), &now) == 0 && mine.st_dev == now.st_dev &&
-            mine.st_ino == now.st_ino)
-            ::unlink(path_.c_str());
+ssize_t OutputFile::write_cookie(void* self, const char* data, std::size_t n) {
+    auto* const o = static_cast<OutputFile*>(self);
+    std::size_t done = 0;
+    while (done < n) {
+        const ssize_t w = ::write(o->fd_, data + done, n - done);
+        if (w < 0 && errno == EINTR) continue;
+        if (w <= 0) {
+            if (o->write_errno_ == 0) o->write_errno_ = w < 0 ? errno : EIO;
+            return done > 0 ? static_cast<ssize_t>(done) : -1;
+        }
+        done += static_cast<std::size_t>(w);
     }
-    std::fclose(f_);
+    return static_cast<ssize_t>(n);
 }
 
-std::FILE* OutputFile::get() {
-    if (!begun_) {
-        begun_ = true;
-        struct stat st {};
-        if (owned_ && !created_ && ::fstat(::fileno(f_), &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 0 &&
-            ::ftruncate(::fileno(f_), 0) != 0)
-            throw InputError(label() + ": cannot empty the file to write it (" + std::strerror(errno) + ")");
+std::string OutputFile::label() const {
+    if (path_ == "-") return option_.empty() ? std::string("- (standard output)") : option_ + " - (standard output)";
+    return option_.empty() ? path_ : option_ + " " + path_;
+}
+
+OutputFile::~OutputFile() {
+    if (f_ == nullptr) return;  // closed
+    if (!temp_.empty()) {
+        __fpurge(f_);  // what is buffered for the temporary file would be removed with it
+        std::fclose(f_);
+        ::unlink(temp_.c_str());
+    } else {
+        std::fclose(f_);  // standard output, a device: what the run wrote goes out (rows before a failure)
     }
-    return f_;
+    if (fd_ != STDOUT_FILENO) ::close(fd_);
+}
+
+void OutputFile::fail(const std::string& what, int err) {
+    if (!temp_.empty()) ::unlink(temp_.c_str());
+    temp_.clear();
+    throw InputError(label() + ": " + what + reason_text(err));
 }
 
 void OutputFile::close() {
-    get();
-    errno = 0;
-    bool failed = std::fflush(f_) != 0 || std::ferror(f_) != 0;
-    int e = errno;
-    if (owned_) {
-        owned_ = false;
-        if (std::fclose(f_) != 0) {
-            failed = true;
-            if (e == 0) e = errno;
-        }
+    if (f_ == nullptr) return;
+    const bool flushed = std::fflush(f_) == 0 && std::ferror(f_) == 0;
+    std::fclose(f_);  // the stream only: the descriptor is closed below
+    f_ = nullptr;
+    int close_errno = 0;
+    if (fd_ != STDOUT_FILENO && ::close(fd_) != 0) close_errno = errno;
+    fd_ = -1;
+    if (!flushed || write_errno_ != 0) fail("write failed", write_errno_);
+    if (close_errno != 0) fail("write failed", close_errno);
+    if (!temp_.empty()) {
+        if (::rename(temp_.c_str(), target_.c_str()) != 0) fail("cannot put the output in place", errno);
+        temp_.clear();
     }
-    if (failed) throw InputError(label() + ": write failed" + (e != 0 ? " (" + std::string(std::strerror(e)) + ")" : std::string()));
 }
 
 void OutputFile::write_and_close(std::string_view text) {
-    std::fwrite(text.data(), 1, text.size(), get());
+    std::fwrite(text.data(), 1, text.size(), f_);  // a failure is recorded by write_cookie, and reported by close()
     close();
 }
 

@@ -1,11 +1,14 @@
 // SPDX-License-Identifier: MIT
 // An output of the host tools: a file, or standard output for "-". It is opened when the subcommand starts, before
-// any work, so that an output that cannot be written stops the run at once instead of after it, and it empties an
-// existing file only when the output begins. Every failure is an InputError that names the option and the path:
-// "-o PATH: cannot open file for writing (reason)" when opening, "-o PATH: write failed (reason)" when flushing or
-// closing. refuse_clobbering() checks first, before any output is opened, that no output is an input or another
-// output.
+// any work, so that an output that cannot be written stops the run at once instead of after it. A file is written to
+// a temporary file beside it (same folder) and renamed over it when the run ends, so that the file changes only then,
+// and whole: a run that fails or is killed leaves the file that was there as it was. Every failure is an InputError
+// that names the option and the path, and gives the system's reason: "-o PATH: cannot open file for writing (reason)"
+// when opening, "-o PATH: write failed (reason)" when writing, flushing or renaming. refuse_clobbering() checks first,
+// before any output is opened, that no output is an input or another output.
 #pragma once
+
+#include <sys/types.h>
 
 #include <cstddef>
 #include <cstdio>
@@ -20,36 +23,45 @@ namespace drtool {
 
 class OutputFile {
   public:
-    // Opens path for writing now (creating it), without emptying a file that is already there. option ("-o",
-    // "--log", ...; may be empty) comes before the path in the messages. buffer_bytes > 0 gives the stream a full
-    // buffer of that size (for outputs as long as their input).
+    // Opens path for writing now. option ("-o", "--log", ...; may be empty) comes before the path in the messages.
+    // buffer_bytes > 0 gives the stream a full buffer of that size (for outputs as long as their input).
+    //   "-": standard output.
+    //   a regular file, or a name not there yet: a temporary file ".NAME.drtool-XXXXXX" is made now in the folder of
+    //     the file (of its target, for a symbolic link), with the file's permissions (0666 less the umask for a new
+    //     one); close() renames it over the file. A folder where it cannot be made (missing, read-only) is an error
+    //     now. A run killed before close() leaves its temporary file behind, and the file as it was.
+    //   anything else (a device such as /dev/null, a FIFO): written in place.
     explicit OutputFile(const std::string& path, std::string option = std::string(), std::size_t buffer_bytes = 0);
-    // Without close(): a file this opened and never wrote is removed (a run that failed leaves no empty file), an
-    // existing file never written keeps its content, and one written keeps what was written (the rows up to a
-    // failure).
+    // Without close(): the temporary file is removed, and the file stays as it was (a run that failed leaves no
+    // empty file, and never a half-written one).
     ~OutputFile();
     OutputFile(const OutputFile&) = delete;
     OutputFile& operator=(const OutputFile&) = delete;
 
-    // The stream. The first call begins the output: it empties a regular file that was already there.
-    std::FILE* get();
+    // The stream.
+    std::FILE* get() { return f_; }
 
-    // Flushes (and closes a file); throws "write failed" if anything written did not reach it. An output closed
-    // without a get() is empty: close() is the end of a run that succeeded.
+    // Flushes, closes and renames the temporary file over the file: the end of a run that succeeded, or of one that
+    // keeps what it wrote (replay stopped by a bad row keeps the rows before it). Throws "write failed (reason)" if
+    // anything written did not reach the file (the file then stays as it was). An output closed without a write is
+    // empty. Standard output is flushed.
     void close();
 
-    // get(), the text, close().
+    // The text, then close().
     void write_and_close(std::string_view text);
 
   private:
-    std::string label() const { return option_.empty() ? path_ : option_ + " " + path_; }
+    std::string label() const;
+    [[noreturn]] void fail(const std::string& what, int err);
+    static ssize_t write_cookie(void* self, const char* data, std::size_t n);
 
     std::string path_;
     std::string option_;
     std::FILE* f_ = nullptr;
-    bool owned_ = false;    // a file this object closes (not stdout)
-    bool created_ = false;  // the file did not exist before this object opened it
-    bool begun_ = false;    // get() was called: the output has begun
+    int fd_ = -1;            // the descriptor a file's stream writes to (not standard output's)
+    std::string temp_;       // the temporary file, until close() renames it ("" when written in place)
+    std::string target_;     // what it is renamed to: the file, or a symbolic link's target
+    int write_errno_ = 0;    // the reason the first failed write gave
 };
 
 // The output of an option that may be absent: nullptr for an empty path, else an OutputFile opened now.
