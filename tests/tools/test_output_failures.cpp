@@ -56,6 +56,51 @@ class OutputFailures : public TempDirTest {
     std::string seg_, trace_, cap_, trials_, calib_;
 };
 
+// `drtool replay t.csv > /dev/full` exited 0, although without -o the summary line is the result; so did simulate -o F,
+// ps2-decode -o F, fw-sim and calibrate when standard output failed.
+TEST_F(OutputFailures, AResultOnStandardOutputThatCannotBeWrittenIsAnError) {
+    const char* const cases[] = {
+        "replay {trace}",
+        "replay {trace} -o {dir}/r.csv",
+        "replay {trace} --reference",
+        "simulate --segments {seg} -o {dir}/s.csv",
+        "ps2-decode {cap} --clock D0 --data D1 -o {dir}/f.csv",
+        "fw-sim --duration 2",
+        "fw-sim --duration 2 --log {dir}/l.log",
+        "calibrate --calib {calib} --side 10 --square-cw {trace} --square-ccw {trace} -o {dir}/c2.cal",
+        "eval {trace} -o {dir}/e.txt",  // writes nothing on stdout: must stay 0 (below)
+        "replay --help",
+    };
+    for (const char* c : cases) {
+        const std::string args = fill(c);
+        SCOPED_TRACE(args);
+        const Result ok = run(args);
+        ASSERT_EQ(ok.code, 0) << ok.err;
+        const Result r = run(args + " > /dev/full");
+        if (ok.out.empty()) {  // nothing promised on standard output
+            EXPECT_EQ(r.code, 0) << r.err;
+            continue;
+        }
+        EXPECT_EQ(r.code, 1) << r.err;
+        EXPECT_NE(r.err.find("drtool: error: standard output: write failed (No space left on device)"), std::string::npos) << r.err;
+    }
+}
+
+// The subcommands whose result goes to standard output by default (-o -) said so already; they still say it once.
+TEST_F(OutputFailures, AnOutputToStandardOutputThatFailsIsReportedOnce) {
+    for (const char* c : {"replay {trace} -o -", "simulate --segments {seg}", "eval {trace}", "plot {trace}", "export {trace}",
+                          "stats {trials}", "ps2-decode {cap} --clock D0 --data D1", "fw-sim --duration 2 --svg -"}) {
+        const std::string args = fill(c) + " > /dev/full";
+        SCOPED_TRACE(args);
+        const Result r = run(args);
+        EXPECT_EQ(r.code, 1) << r.err;
+        const std::string want = "(standard output): write failed (No space left on device)";
+        const std::size_t at = r.err.find(want);
+        EXPECT_NE(at, std::string::npos) << r.err;
+        EXPECT_EQ(r.err.find("write failed", at + want.size()), std::string::npos) << "reported twice: " << r.err;
+    }
+}
+
 // plot -o and fw-sim's --log, -o, --svg, --trajectory said "write failed" without the reason.
 TEST_F(OutputFailures, EveryWriteErrorGivesItsReason) {
     const struct {

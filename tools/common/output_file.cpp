@@ -216,4 +216,14 @@ void OutputFile::write_and_close(std::string_view text) {
     close();
 }
 
+std::string standard_output_failure() {
+    // std::cout writes through stdout (synced with stdio): stdout's buffer holds the text not yet written, and its
+    // flush says why it cannot be written (a write that failed before, with a full buffer, said it only then).
+    errno = 0;
+    const bool flush_failed = std::fflush(stdout) != 0;
+    const int e = errno;
+    if (!flush_failed && std::ferror(stdout) == 0 && !std::cout.fail()) return std::string();
+    return "standard output: write failed" + reason_text(flush_failed ? e : 0);
+}
+
 }  // namespace drtool

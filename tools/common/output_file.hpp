@@ -64,6 +64,11 @@ class OutputFile {
     int write_errno_ = 0;    // the reason the first failed write gave
 };
 
+// After a subcommand: flushes standard output as std::cout and stdout write it (summary lines, reports; an OutputFile
+// of "-" has a stream of its own and says itself what failed) and returns "standard output: write failed (reason)" if
+// anything written there did not reach it, else "".
+std::string standard_output_failure();
+
 // The output of an option that may be absent: nullptr for an empty path, else an OutputFile opened now.
 inline std::unique_ptr<OutputFile> open_output(const std::string& option, const std::string& path, std::size_t buffer_bytes = 0) {
     if (path.empty()) return nullptr;

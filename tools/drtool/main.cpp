@@ -6,6 +6,7 @@
 #include <iostream>
 
 #include "dead_reckoning.h"
+#include "output_file.hpp"
 #include "subcommand.hpp"
 
 namespace drtool {
@@ -42,9 +43,8 @@ int usage_error(const std::string& message) {
     return static_cast<int>(drtool::ExitCode::kUsage);
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
+// Parses the command line and runs the subcommand; the exit code.
+int run_drtool(int argc, char** argv) {
     CLI::App app{"drtool: replay, simulate, evaluate and plot two-mouse dead reckoning (core " DR_VERSION_STRING ")"};
     app.require_subcommand(1);
     app.set_version_flag("--version", DR_VERSION_STRING);
@@ -95,4 +95,18 @@ int main(int argc, char** argv) {
         return static_cast<int>(drtool::ExitCode::kBadInput);
     }
     return static_cast<int>(drtool::ExitCode::kUsage);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    int code = run_drtool(argc, argv);
+    // What went to standard output (a summary line, a report, the help) is a result too: a failure to write it is an
+    // error, even when the run itself succeeded.
+    const std::string failure = drtool::standard_output_failure();
+    if (!failure.empty()) {
+        std::cerr << "drtool: error: " << failure << '\n';
+        if (code == 0) code = static_cast<int>(drtool::ExitCode::kBadInput);
+    }
+    return code;
 }
