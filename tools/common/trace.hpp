@@ -30,7 +30,7 @@ namespace drtool {
 
 // Metadata of the trace (the '# key=value' lines seen so far).
 struct TraceMetadata {
-    std::map<std::string, std::string> values;
+    std::map<std::string, std::string, std::less<>> values;  // looked up by string_view without a copy
     std::optional<std::uint16_t> baseline_counts;
     std::optional<double> cpi;
     std::optional<double> sample_hz;
@@ -80,8 +80,6 @@ class LineSource {
     unsigned long line_number() const { return line_; }
     // True when the line next() gave last is the input's last and has no '\n' (a capture stopped in the middle of it).
     bool line_unterminated() const { return unterminated_; }
-    // True for a file on disk (or standard input redirected from one): reads never wait for a writer.
-    bool is_regular_file() const { return regular_; }
 
   private:
     bool refill();  // reads more after the unread bytes; false at the end of the input
@@ -90,7 +88,6 @@ class LineSource {
     int fd_ = -1;
     bool owned_ = false;
     bool eof_ = false;
-    bool regular_ = false;
     bool unterminated_ = false;
     std::vector<char> buf_;
     std::size_t begin_ = 0, end_ = 0;  // unread bytes: buf_[begin_, end_)
@@ -111,7 +108,8 @@ inline std::string_view trim(std::string_view s) {
 bool split_metadata(std::string_view comment, std::string_view& key, std::string_view& value);
 
 // Records one metadata entry in meta (meta.values, and the typed field of a known key after checking it).
-// Throws InputError "file:line: reason: 'text'" for a bad baseline_counts, cpi or sample_hz.
+// Throws InputError "file:line: reason: 'text'" for a bad baseline_counts, cpi or sample_hz, and then changes nothing.
+// Its cost does not depend on the number of entries meta has (but for the map's lookup).
 void apply_metadata(TraceMetadata& meta, std::string_view key, std::string_view value, const std::string& file,
                     unsigned long line, std::string_view text);
 
@@ -135,8 +133,8 @@ std::string not_a_trace_hint(const TraceMetadata& meta, const std::vector<std::s
 
 // The optional column `crc8` (the firmware writes it last; fw-sim appends the truth after it): the CRC-8 of the row's
 // text before the comma that precedes it, as two hex digits. Polynomial 0x07, initial value 0, not reflected
-// (CRC-8/SMBUS: "123456789" gives 0xF4); computed here bit by bit, independently of the firmware's table
-// (firmware/log/fw_log.c), which the tests check against it.
+// (CRC-8/SMBUS: "123456789" gives 0xF4); computed here with a table built at compile time from the bitwise
+// definition, independently of the firmware's table (firmware/log/fw_log.c), which the tests check against it.
 inline constexpr const char* kCrcColumn = "crc8";
 inline constexpr const char* kCrcFirstColumnReason = "'crc8' cannot be the first column (it covers the text before it)";
 std::uint8_t crc8_smbus(std::string_view text, std::uint8_t crc = 0);  // crc: continues from a previous text's CRC
@@ -154,14 +152,30 @@ class MetaCrcCheck {
     // what it was before those lines (a reader that goes on uses none of the block's values) and InputError says
     // why, naming the block's values. Any other line is added to what the next meta_crc8 covers (a `# format=` line,
     // or the first '#' line after other_line(), starts it anew), and false is returned.
+    // The work per line does not depend on how many entries meta has (a log of what the covered lines change, not a
+    // copy of meta, is kept to put it back).
     bool comment(std::string_view line, std::string_view key, std::string_view value, TraceMetadata& meta,
                  const std::string& file, unsigned long line_no);
-    void other_line() { from_ = 0; }
+    void other_line() {
+        from_ = 0;
+        if (!undo_.empty()) undo_.clear();
+    }
 
   private:
+    void begin_block(unsigned long line_no, const TraceMetadata& meta);
+    void take_back(TraceMetadata& meta) const;  // meta as it was when the covered lines began
+
     std::uint8_t crc_ = 0;
     unsigned long from_ = 0;  // first line covered, 0: none since the last other line or meta_crc8 line
-    TraceMetadata before_;     // the metadata when the covered lines began
+    // Each covered metadata line's key and the value it had before that line (none: it was new), in order.
+    struct Undo {
+        std::string key;
+        std::optional<std::string> was;
+    };
+    std::vector<Undo> undo_;
+    // The typed values when the covered lines began.
+    std::optional<std::uint16_t> baseline_before_;
+    std::optional<double> cpi_before_, sample_hz_before_;
 };
 // "" when crc_field (of column crc_column, > 0) is the CRC-8 of row's text before it, else why not.
 std::string crc8_mismatch(std::string_view row, std::string_view crc_field, int crc_column);
@@ -205,9 +219,6 @@ class TraceReader {
     std::vector<std::string> extra_columns() const;
     const std::string& name() const { return src_.name(); }
     unsigned long rows_read() const { return rows_; }
-    // The 1-based line number of the (first) header row: the data rows start on the next line.
-    unsigned long header_line() const { return header_line_; }
-    bool is_regular_file() const { return src_.is_regular_file(); }
     // Rows whose seq was not the previous row's + 1 in the text the reader expected, so that their digits were
     // parsed (the first row, breaks, leading zeros, rows the fast parse declined): a measure of the fast path.
     unsigned long long seq_rows_parsed() const { return seq_parsed_; }
