@@ -170,7 +170,7 @@ void write_board_log(const std::string& path, std::size_t rows) {
             const fw_log_sample_t row{static_cast<std::uint16_t>(n & 0xFFFFu),
                                       static_cast<std::uint32_t>((n + 1) * (1000000u / kSampleHz)),
                                       s.left_dx, s.left_dy, s.right_dx, s.right_dy, 0u,
-                                      dr_pos_to_q8(pose.x, &ovf), dr_pos_to_q8(pose.y, &ovf), pose.heading_bam32};
+                                      dr_pos_to_q8(&pose.x, &ovf), dr_pos_to_q8(&pose.y, &ovf), pose.heading_bam32};
             if (fw_log_sample(&log, &row) != FW_LOG_OK) fail("fw_log_sample dropped a line");
             drain_log(log, text);
         }
