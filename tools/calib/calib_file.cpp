@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: MIT
 #include "calib_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "errors.hpp"
 #include "trace.hpp"
@@ -32,12 +34,18 @@ std::uint32_t deg_to_bam32(double deg) {
     return static_cast<std::uint32_t>(static_cast<std::uint64_t>(std::llround(t * 4294967296.0)) & 0xFFFFFFFFu);
 }
 
+std::string mouse_cpi_range_text() {
+    return drtool::number_text(kMinMouseCpi) + ".." + drtool::number_text(kMaxMouseCpi) + " counts per inch (the core's range)";
+}
+
 std::uint16_t Calibration::baseline_counts() const {
     const double d = std::round(baseline_in * unit_cpi);
     if (!(d >= DR_BASELINE_MIN_COUNTS && d <= DR_BASELINE_MAX_COUNTS))
-        throw InputError("calibration: baseline " + std::to_string(baseline_in) + " in at " + std::to_string(unit_cpi) +
+        throw InputError("calibration: baseline_in = " + drtool::number_text(baseline_in) + " in at " + std::to_string(unit_cpi) +
                          " counts per inch is outside the core's range " + std::to_string(DR_BASELINE_MIN_COUNTS) + ".." +
-                         std::to_string(DR_BASELINE_MAX_COUNTS) + " counts");
+                         std::to_string(DR_BASELINE_MAX_COUNTS) + " counts (" +
+                         drtool::number_text(DR_BASELINE_MIN_COUNTS / static_cast<double>(unit_cpi)) + ".." +
+                         drtool::number_text(DR_BASELINE_MAX_COUNTS / static_cast<double>(unit_cpi)) + " in)");
     return static_cast<std::uint16_t>(d);
 }
 
@@ -66,12 +74,11 @@ Calibration read_calibration(const std::string& path) {
             dst = v;
         };
     };
-    // A mouse's counts per inch: what the core's Q8 format holds (DR_CAL_CPI_Q8_MIN..MAX / 256).
+    // A mouse's counts per inch: what the core's Q8 format holds, in whole-number bounds (kMinMouseCpi..kMaxMouseCpi).
     auto cpi = [&src](double& dst, const char* what) {
         return [&dst, what, &src](double v, const std::string& text, unsigned long ln) {
-            const double q8 = std::round(v * 256.0);
-            if (!(q8 >= DR_CAL_CPI_Q8_MIN && q8 <= DR_CAL_CPI_Q8_MAX))
-                throw InputError(where(src.name(), ln, std::string(what) + " must be in 1/256..8388607 counts per inch (the core's range)", text));
+            if (!(v >= kMinMouseCpi && v <= kMaxMouseCpi))
+                throw InputError(where(src.name(), ln, std::string(what) + " must be in " + mouse_cpi_range_text(), text));
             dst = v;
         };
     };
@@ -231,18 +238,32 @@ dr_cal_params_t to_core_params(const Calibration& c) {
     dr_cal_params_t p{};
     if (c.unit_cpi < 1 || c.unit_cpi > 65535) throw InputError("calibration: unit_cpi must be in 1..65535");
     p.unit_cpi = static_cast<std::uint16_t>(c.unit_cpi);
+    // unit_cpi / cpi is a Q24 coefficient of at least 2^-16 and at most 127 (dr_calib.h), of the cpi as the core holds it
+    // (Q8: cpi_q8 = round(cpi * 256)): cpi_q8 within unit_cpi * 256 / 127 .. unit_cpi * 2^24. In the message the lower
+    // bound is rounded up to 3 decimals, so that every cpi the message allows is taken.
+    const double q8_lo = std::ceil(c.unit_cpi * 256.0 / 127.0), q8_hi = c.unit_cpi * 16777216.0;
+    const double ratio_lo_cpi = std::max(kMinMouseCpi, std::ceil(q8_lo / 256.0 * 1000.0) / 1000.0);
+    const double ratio_hi_cpi = std::min(kMaxMouseCpi, q8_hi / 256.0);
+    const std::string ratio_text = "unit_cpi / cpi outside 2^-16..127 (the core's Q24 coefficients): at unit_cpi = " +
+                                   std::to_string(c.unit_cpi) + " each cpi_* must be in " + drtool::number_text(ratio_lo_cpi) +
+                                   ".." + drtool::number_text(ratio_hi_cpi);
     for (int i = 0; i < 2; ++i) {
-        const double qx = std::round(c.mouse[i].cpi_x * 256.0), qy = std::round(c.mouse[i].cpi_y * 256.0);
-        if (!(qx >= DR_CAL_CPI_Q8_MIN && qx <= DR_CAL_CPI_Q8_MAX && qy >= DR_CAL_CPI_Q8_MIN && qy <= DR_CAL_CPI_Q8_MAX))
-            throw InputError(std::string("calibration: ") + kMouse[i] + " cpi outside 1..8388607");
-        p.mouse[i].cpi_x_q8 = static_cast<std::uint32_t>(qx);
-        p.mouse[i].cpi_y_q8 = static_cast<std::uint32_t>(qy);
+        const std::pair<const char*, double> axes[2] = {{"cpi_x", c.mouse[i].cpi_x}, {"cpi_y", c.mouse[i].cpi_y}};
+        for (const auto& [axis, v] : axes) {
+            const std::string key = std::string(kMouse[i]) + "." + axis;
+            if (!(v >= kMinMouseCpi && v <= kMaxMouseCpi))
+                throw InputError("calibration: " + key + " = " + drtool::number_text(v) + " is outside " + mouse_cpi_range_text());
+            const double q8 = std::round(v * 256.0);
+            if (!(q8 >= q8_lo && q8 <= q8_hi))
+                throw InputError("calibration: " + key + " = " + drtool::number_text(v) + ": " + ratio_text);
+        }
+        p.mouse[i].cpi_x_q8 = static_cast<std::uint32_t>(std::round(c.mouse[i].cpi_x * 256.0));
+        p.mouse[i].cpi_y_q8 = static_cast<std::uint32_t>(std::round(c.mouse[i].cpi_y * 256.0));
         p.mouse[i].yaw_bam32 = deg_to_bam32(c.mouse[i].yaw_deg);
     }
     p.pair_yaw_bam32 = deg_to_bam32(c.pair_yaw_deg);
     dr_cal_t probe;
-    if (dr_cal_init(&probe, &p) != DR_CAL_OK)
-        throw InputError("calibration: unit_cpi / cpi outside 2^-16..127 (the core's Q24 coefficients)");
+    if (dr_cal_init(&probe, &p) != DR_CAL_OK) throw InputError("calibration: " + ratio_text);  // a rounding at the bounds
     return p;
 }
 

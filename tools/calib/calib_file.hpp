@@ -26,6 +26,12 @@
 
 namespace drcal {
 
+// A mouse's counts per inch, whole numbers the core's Q8 format holds (DR_CAL_CPI_Q8_MIN..MAX / 256 is 1..8388607.996).
+inline constexpr double kMinMouseCpi = DR_CAL_CPI_Q8_MIN / 256.0;
+inline constexpr double kMaxMouseCpi = static_cast<double>(DR_CAL_CPI_Q8_MAX / 256u);
+// "1..8388607 counts per inch (the core's range)", as every message about a cpi_* states it.
+std::string mouse_cpi_range_text();
+
 struct MouseCal {
     double cpi_x = 400.0;
     double cpi_y = 400.0;
@@ -56,7 +62,9 @@ void write_calibration(std::FILE* out, const Calibration& c);
 // The file's text as a string, rendered whole before any of it is written.
 std::string calibration_text(const Calibration& c);
 
-// The core's integer parameters (rounded to nearest: cpi * 256, yaw in 2^32 per turn).
+// The core's integer parameters (rounded to nearest: cpi * 256, yaw in 2^32 per turn). Throws drtool::InputError
+// naming the value: a cpi_* outside mouse_cpi_range_text(), or a unit_cpi / cpi_* outside the core's Q24 coefficients
+// (2^-16..127, with the cpi_* range that gives at this unit_cpi).
 dr_cal_params_t to_core_params(const Calibration& c);
 // The lateral gain K = D / o_y (Q16) the degraded mode uses, 0 when not used.
 std::int32_t lateral_gain_q16(const Calibration& c);
