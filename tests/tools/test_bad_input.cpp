@@ -482,9 +482,9 @@ TEST_F(BadInput, UnwritableOutputStopsTheRunBeforeItStarts) {
     }
 }
 
-// Outputs are opened before the inputs are read, but a file already there is emptied only when its output begins:
-// a run that fails on its input removes an output it created and leaves an existing one as it was; a run that
-// succeeds replaces the whole of a longer file.
+// Outputs are opened before the inputs are read, but a file already there is replaced only when the run ends: a run
+// that fails on its input creates no output and leaves an existing one as it was; a run that succeeds replaces the
+// whole of a longer file.
 TEST_F(BadInput, AnOutputChangesOnlyWhenTheRunWritesIt) {
     const std::string missing = path("missing.csv");
     const std::string out = path("out.txt");
