@@ -8,58 +8,20 @@
 // key=value pairs, one line per trace.
 //
 //   bench_metadata DRTOOL [--max-lines N] [--repeat R] [--dir PATH]
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <vector>
 
-extern char** environ;
+#include "bench_run.hpp"
 
 namespace {
 
-// Runs args with stdout and stderr to /dev/null; the wall time in seconds, or a negative value if it did not exit 0.
-double timed_run(const std::vector<std::string>& args) {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, "/dev/null", O_WRONLY, 0);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    pid_t pid = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) return -1.0;
-    int status = 0;
-    if (waitpid(pid, &status, 0) < 0) return -1.0;
-    const auto t1 = std::chrono::steady_clock::now();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1.0;
-    return std::chrono::duration<double>(t1 - t0).count();
-}
-
-double best_of(const std::vector<std::string>& args, int repeat) {
-    double best = 1e300;
-    for (int i = 0; i < repeat; ++i) {
-        const double t = timed_run(args);
-        if (t < 0) {
-            std::string cmd;
-            for (const auto& a : args) cmd += a + " ";
-            std::fprintf(stderr, "bench_metadata: command failed: %s\n", cmd.c_str());
-            std::exit(1);
-        }
-        best = std::min(best, t);
-    }
-    return best;
-}
+double best_of(const std::vector<std::string>& args, int repeat) { return drbench::best_of("bench_metadata", {args}, repeat)[0]; }
 
 // A trace of n distinct metadata keys (with a `# format=` line before each when blocks), then two data rows.
 std::uintmax_t write_trace(const std::string& path, std::size_t n, bool blocks) {
@@ -110,7 +72,7 @@ int main(int argc, char** argv) {
     for (const bool blocks : {false, true}) {
         for (std::size_t n = 1000; n <= max_lines; n *= 10) {
             const std::uintmax_t bytes = write_trace(path, n, blocks);
-            (void)timed_run({"cat", path});  // page cache
+            (void)drbench::timed_run({"cat", path});  // page cache
             const double replay = best_of({drtool, "replay", path}, repeat);
             const double skip = best_of({drtool, "replay", "--skip-bad-lines", path}, repeat);
             const double exp = best_of({drtool, "export", path, "-o", "/dev/null"}, repeat);

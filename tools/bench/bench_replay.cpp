@@ -11,9 +11,6 @@
 // prints key=value lines (seconds, bytes, ratios to wc -l) and, as a floor, dr_step alone over the same rows in memory.
 //
 //   bench_replay DRTOOL [--rows N] [--repeat R] [--dir PATH] [--keep]
-#include <fcntl.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,13 +23,12 @@
 #include <string>
 #include <vector>
 
+#include "bench_run.hpp"
 #include "dead_reckoning.h"
 #include "dr_avr_traces.hpp"
 #include "fw_board_config.h"
 #include "fw_log.h"
 #include "hal_host.hpp"
-
-extern char** environ;
 
 namespace {
 
@@ -42,50 +38,10 @@ constexpr std::uint16_t kSampleHz = 100;
 constexpr std::uint64_t kSeed = 0x7e9u;
 constexpr std::size_t kChunkRows = std::size_t{1} << 17;  // rows generated at a time (bounded memory)
 
-// Runs args with stdout to the file `out` and stderr to /dev/null; returns the wall time in seconds, or a negative
-// value if it could not run or did not exit 0.
-double timed_run(const std::vector<std::string>& args, const std::string& out = "/dev/null") {
-    std::vector<char*> argv;
-    for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_addopen(&fa, 2, "/dev/null", O_WRONLY, 0);
-    pid_t pid = 0;
-    const auto t0 = std::chrono::steady_clock::now();
-    const int rc = posix_spawnp(&pid, argv[0], &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    if (rc != 0) return -1.0;
-    int status = 0;
-    if (waitpid(pid, &status, 0) < 0) return -1.0;
-    const auto t1 = std::chrono::steady_clock::now();
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) return -1.0;
-    return std::chrono::duration<double>(t1 - t0).count();
-}
+[[noreturn]] void fail(const std::string& what) { drbench::fail("bench_replay", what); }
 
-std::string command_text(const std::vector<std::string>& args) {
-    std::string cmd;
-    for (const auto& a : args) cmd += (cmd.empty() ? "" : " ") + a;
-    return cmd;
-}
-
-[[noreturn]] void fail(const std::string& what) {
-    std::fprintf(stderr, "bench_replay: %s\n", what.c_str());
-    std::exit(1);
-}
-
-// The best times of the commands, their runs interleaved (run 1 of each, then run 2 of each, ...), so that a slower or
-// faster spell of a shared machine falls on all of them alike.
 std::vector<double> best_of(const std::vector<std::vector<std::string>>& cmds, int repeat) {
-    std::vector<double> best(cmds.size(), 1e300);
-    for (int i = 0; i < repeat; ++i)
-        for (std::size_t c = 0; c < cmds.size(); ++c) {
-            const double t = timed_run(cmds[c]);
-            if (t < 0) fail("command failed: " + command_text(cmds[c]));
-            best[c] = std::min(best[c], t);
-        }
-    return best;
+    return drbench::best_of("bench_replay", cmds, repeat);
 }
 
 std::string file_text(const std::string& path) {
@@ -199,10 +155,10 @@ double core_only_s(std::size_t rows) {
 
 // Times one trace and prints its figures, each key prefixed with name.
 void report(const std::string& name, const std::string& drtool, const std::string& path, std::size_t rows, int repeat) {
-    (void)timed_run({"cat", path});  // warm the page cache
+    (void)drbench::timed_run({"cat", path});  // warm the page cache
     // One checked run: the summary must count every row, so that a replay that stopped early cannot look fast.
     const std::string out = path + ".summary";
-    if (timed_run({drtool, "replay", path}, out) < 0) fail("command failed: " + drtool + " replay " + path);
+    if (drbench::timed_run({drtool, "replay", path}, out) < 0) fail("command failed: " + drtool + " replay " + path);
     const std::string summary = file_text(out);
     std::filesystem::remove(out);
     if (summary.find(": " + std::to_string(rows) + " samples;") == std::string::npos)
