@@ -165,7 +165,9 @@ ssize_t OutputFile::write_cookie(void* self, const char* data, std::size_t n) {
         if (w < 0 && errno == EINTR) continue;
         if (w <= 0) {
             if (o->write_errno_ == 0) o->write_errno_ = w < 0 ? errno : EIO;
-            return done > 0 ? static_cast<ssize_t>(done) : -1;
+            // Fewer bytes than asked is the error (glibc then sets the stream's error flag). Not -1: glibc's fwrite
+            // takes the count as unsigned and would then copy a byte past the caller's data into its buffer.
+            return static_cast<ssize_t>(done);
         }
         done += static_cast<std::size_t>(w);
     }
