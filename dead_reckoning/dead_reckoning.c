@@ -766,10 +766,9 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
      * is the mean of the two, i.e. k R(dtheta/2) (mean reading). Finite at dtheta = 0 (k = 1). */
     k_q30 = dr_chord_gain_q30(dtheta);
     dr_sin_cos_q30(psi, &s_q30, &c_q30);
-    dr_mul_s32_u32(s_q30, k_q30, &pa);
-    ks_q30 = dr_s64_shr_round(&pa, 30u, &ovf);
-    dr_mul_s32_u32(c_q30, k_q30, &pa);
-    kc_q30 = dr_s64_shr_round(&pa, 30u, &ovf);
+    /* k <= 1 (2^30 in Q30): k_q30 fits int32. */
+    ks_q30 = dr_mul_s32_s32_shr_round(s_q30, (int32_t)k_q30, 30u, &ovf);
+    kc_q30 = dr_mul_s32_s32_shr_round(c_q30, (int32_t)k_q30, 30u, &ovf);
     /* (Q30 * counts) = displacement * 2^31; to Q14: / 2^17. |result| <= 46341 * 2^14 < 2^30. */
     dr_mul_s32_s32(kc_q30, sum_x, &pa);
     dr_mul_s32_s32(ks_q30, sum_y, &pb);

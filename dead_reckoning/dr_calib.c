@@ -60,9 +60,7 @@ static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t *sca
 static int32_t dr_cal_mul_q30(int32_t a_q30, int32_t b_q24)
 {
     uint8_t ovf = 0u; /* |a| <= 2^30, |b| < 2^31: the result is below 2^31 */
-    dr_u64_t p;
-    dr_mul_s32_s32(a_q30, b_q24, &p);
-    return dr_s64_shr_round(&p, 30u, &ovf);
+    return dr_mul_s32_s32_shr_round(a_q30, b_q24, 30u, &ovf);
 }
 
 dr_cal_status_t dr_cal_init(dr_cal_t *cal, const dr_cal_params_t *p)
@@ -291,9 +289,7 @@ static int16_t dr_slip_to_s16(int32_t v, uint8_t *sat)
 static int32_t dr_slip_gain(int32_t k_q16, int16_t x)
 {
     uint8_t ovf = 0u; /* |K| < 2^31, |x| <= 2^15: < 2^30 after the shift */
-    dr_u64_t p;
-    dr_mul_s32_s32(k_q16, x, &p);
-    return dr_s64_shr_round(&p, 16u, &ovf);
+    return dr_mul_s32_s32_shr_round(k_q16, x, 16u, &ovf);
 }
 
 dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, const dr_mouse_counts_t *left,

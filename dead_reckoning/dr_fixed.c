@@ -196,3 +196,10 @@ uint32_t dr_mul_u32_u16_shr16(uint32_t a, uint16_t b)
     uint32_t lo = dr_mul_u16_u16((uint16_t)(a & 0xFFFFu), b);
     return hi + (lo >> 16);
 }
+
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t *overflow)
+{
+    dr_u64_t p;
+    dr_mul_s32_s32(a, b, &p);
+    return dr_s64_shr_round(&p, shift, overflow);
+}

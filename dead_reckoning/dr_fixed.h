@@ -52,6 +52,10 @@ void dr_u64_add(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *sum);
  * status); *overflow is left alone otherwise. */
 int32_t dr_s64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow);
 
+/* a * b / 2^shift rounded to nearest, ties to even (1 <= shift <= 62): dr_s64_shr_round of the exact product,
+ * with its *overflow contract. */
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t *overflow);
+
 /* Unsigned variant: v / 2^shift rounded to nearest, ties to even, as uint32 (0 <= shift <= 63).
  * Sets *overflow = 1 when the result exceeds 0xFFFFFFFF. */
 uint32_t dr_u64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow);
