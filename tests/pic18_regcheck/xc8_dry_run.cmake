@@ -33,7 +33,8 @@ foreach(f IN LISTS listed)
     message(FATAL_ERROR "host-only source '${f}' is in the PIC18 build")
   endif()
 endforeach()
-# EXPECTED: firmware/CMakeLists.txt's list ("|"-separated), the sources the SDCC build compiles: the same set.
+# EXPECTED: the list CMake read from firmware/pic18_sources.mk ("|"-separated), which the SDCC build compiles: the
+# Makefile must compile exactly these.
 string(REPLACE "|" ";" expected "${EXPECTED}")
 list(LENGTH expected n_expected)
 list(LENGTH listed n_listed)
