@@ -115,7 +115,9 @@ function(dr_pic18_part part stack_start)
             -P ${_here}/pic18_lkr.cmake
     DEPENDS ${DR_GPUTILS_DIR}/lkr/${chip}_g.lkr ${_here}/pic18_lkr.cmake VERBATIM)
   dr_pic18_objects(sfr_obj PART ${chip} DIR ${d}/sfr SOURCES ${sfr_c} DEPENDS ${sfr_h})
+  string(REGEX REPLACE "\\.o(;|$)" ".asm\\1" rt_asm "${rt_objs}")
   set(DR_PIC18_${part}_RUNTIME ${crt0} ${sfr_obj} ${lib} PARENT_SCOPE)
+  set(DR_PIC18_${part}_RUNTIME_ASM ${rt_asm} PARENT_SCOPE)
   set(DR_PIC18_${part}_SFR_DIR ${d}/sfr PARENT_SCOPE)
   set(DR_PIC18_${part}_SFR_H ${sfr_h} PARENT_SCOPE)
   set(DR_PIC18_${part}_LKR ${lkr} PARENT_SCOPE)
@@ -126,7 +128,7 @@ dr_pic18_part(p18f4620 0xE00)
 
 # ---- The firmware image for the PIC18F87J11 ------------------------------------------------------------------
 set(_fw_sources)
-foreach(f IN LISTS DR_PIC18_FIRMWARE_SOURCES_REL)  # firmware/CMakeLists.txt: the same list as Makefile.xc8's
+foreach(f IN LISTS DR_PIC18_FIRMWARE_SOURCES_REL)  # firmware/pic18_sources.mk: the list Makefile.xc8 includes
   list(APPEND _fw_sources ${PROJECT_SOURCE_DIR}/${f})
 endforeach()
 set(_fw_incs ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal/pic18
@@ -174,17 +176,8 @@ add_test(NAME pic18.pipeline_bitexact
 set_tests_properties(pic18.pipeline_bitexact PROPERTIES LABELS pic18 TIMEOUT 900)
 
 # ---- The memory report: target pic18_image prints it; pic18.image fails when the image does not fit ----------
-set(_fw_asm)
-foreach(o IN LISTS _fw_objs)
-  string(REGEX REPLACE "\\.o$" ".asm" a ${o})
-  list(APPEND _fw_asm ${a})
-endforeach()
-set(_rt ${DR_SDCC_PREFIX}/lib-src/pic16/libsdcc)
-file(GLOB _rt_src ${_rt}/char/*.c ${_rt}/int/*.c ${_rt}/long/*.c ${_rt}/gptr/gptr*.c ${_rt}/lregs/*.c ${_rt}/float/*.c)
-foreach(src IN LISTS _rt_src)
-  get_filename_component(n ${src} NAME_WE)
-  list(APPEND _fw_asm ${_out}/p18f87j11/rt/${n}.asm)
-endforeach()
+string(REGEX REPLACE "\\.o(;|$)" ".asm\\1" _fw_asm "${_fw_objs}")
+list(APPEND _fw_asm ${DR_PIC18_p18f87j11_RUNTIME_ASM})
 set(_report_cmd $<TARGET_FILE:pic18_pipeline_tool> report ${_out}/firmware/mousebot.map ${_pl}/ctest.log ${_fw_asm})
 add_custom_target(pic18_image
   COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620

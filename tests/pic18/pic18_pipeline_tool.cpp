@@ -275,6 +275,22 @@ bool read_log(const std::string& path, std::vector<Write>& out, std::string& err
     return true;
 }
 
+// The block after the last sample: the final pose (x counts, x frac, y counts, y frac, heading, heading frac) and
+// the software stack's peak, each as 4 bytes, low first. writes[k] must be the FINAL mark; k ends after the block.
+constexpr std::size_t kFinalWords = 7, kFinalStackPeak = 6;
+bool read_final_block(const std::vector<Write>& writes, std::size_t& k, std::uint32_t (&fin)[kFinalWords]) {
+    if (k >= writes.size() || !writes[k].mark || writes[k].value != kMarkFinal) return false;
+    ++k;
+    for (auto& word : fin) {
+        word = 0;
+        for (int b = 0; b < 4; ++b, ++k) {
+            if (k >= writes.size() || writes[k].mark) return false;
+            word |= static_cast<std::uint32_t>(writes[k].value) << (8 * b);
+        }
+    }
+    return true;
+}
+
 struct Stats {
     std::vector<std::uint64_t> v;
     void add(std::uint64_t x) { v.push_back(x); }
@@ -297,7 +313,7 @@ int check(const std::string& log_path, bool bench) {
         std::cerr << "pic18_pipeline_tool: " << err << "\n";
         return 2;
     }
-    // Walk the writes: per sample the four marks, then two CRC bytes; then FINAL and 28 bytes.
+    // Walk the writes: per sample the input request, the four marks and two CRC bytes; then the final block.
     const std::size_t n = s.samples.size();
     std::vector<std::array<std::uint64_t, 4>> marks(n);
     std::vector<std::uint16_t> crc(n);
@@ -321,15 +337,8 @@ int check(const std::string& log_path, bool bench) {
         }
         crc[i] = c;
     }
-    if (k >= writes.size() || !writes[k].mark || writes[k].value != kMarkFinal) return fail_at(n, "no final block");
-    ++k;
-    std::uint32_t fin[7] = {};
-    for (auto& word : fin) {
-        for (int b = 0; b < 4; ++b) {
-            if (k >= writes.size() || writes[k].mark) return fail_at(n, "final block cut short");
-            word |= static_cast<std::uint32_t>(writes[k++].value) << (8 * b);
-        }
-    }
+    std::uint32_t fin[kFinalWords] = {};
+    if (!read_final_block(writes, k, fin)) return fail_at(n, "no final block, or one cut short");
     for (std::size_t i = 0; i < n; ++i) {
         if (crc[i] != host.crc[i]) {
             std::cout << "pic18 pipeline: sample " << i << " (" << motion_name(s.samples[i].motion) << ", raw "
@@ -342,7 +351,7 @@ int check(const std::string& log_path, bool bench) {
     const std::uint32_t want[6] = {static_cast<std::uint32_t>(host.pose.x.counts), host.pose.x.frac_q16,
                                    static_cast<std::uint32_t>(host.pose.y.counts), host.pose.y.frac_q16,
                                    host.pose.heading_bam32, host.pose.heading_frac_q16};
-    for (int w = 0; w < 6; ++w) {
+    for (std::size_t w = 0; w < kFinalStackPeak; ++w) {
         if (fin[w] != want[w]) {
             std::cout << "pic18 pipeline: every per-sample CRC agrees, but final pose word " << w << " is " << fin[w]
                       << " on the chip and " << want[w] << " on the host\n";
@@ -358,7 +367,7 @@ int check(const std::string& log_path, bool bench) {
         first = false;
     }
     std::cout << "); final pose x " << host.pose.x.counts << " y " << host.pose.y.counts << " heading_bam32 "
-              << host.pose.heading_bam32 << "; software stack peak " << fin[6] << " B\n";
+              << host.pose.heading_bam32 << "; software stack peak " << fin[kFinalStackPeak] << " B\n";
     if (!bench) return 0;
 
     // Cycles per stage. dr_step's input is the slip window's oldest sample (7 samples back with the default
@@ -400,7 +409,7 @@ int check(const std::string& log_path, bool bench) {
     std::printf("pipeline_cycles_median=%llu\npipeline_cycles_max=%llu\nstep_cycles_median=%llu\nstep_cycles_max=%llu\n"
                 "stack_peak_bytes=%u\n",
                 (unsigned long long)pipe_all.median(), (unsigned long long)pipe_all.max(),
-                (unsigned long long)step_all.median(), (unsigned long long)step_all.max(), fin[6]);
+                (unsigned long long)step_all.median(), (unsigned long long)step_all.max(), fin[kFinalStackPeak]);
     return 0;
 }
 
@@ -543,12 +552,13 @@ int report(const std::string& map_path, const std::string& peak_log, const std::
         }
         std::size_t k = writes.size();
         for (std::size_t i = 0; i < writes.size(); ++i)
-            if (writes[i].mark && writes[i].value == kMarkFinal) k = i + 1;
-        if (k + 28 > writes.size()) {
+            if (writes[i].mark && writes[i].value == kMarkFinal) k = i;
+        std::uint32_t fin[kFinalWords] = {};
+        if (!read_final_block(writes, k, fin)) {
             std::cerr << peak_log << ": no final block (the pipeline run did not finish)\n";
             return 2;
         }
-        for (int b = 0; b < 4; ++b) peak |= static_cast<std::uint32_t>(writes[k + 24 + static_cast<std::size_t>(b)].value) << (8 * b);
+        peak = fin[kFinalStackPeak];
     }
     CallGraph g;
     if (!read_call_graph(asm_files, g)) return 2;
