@@ -23,7 +23,7 @@ extern "C" {
 /* Longest gap between two clock edges inside one frame, µs. The clock is 10-16.7 kHz, so falling
  * edges are 60-100 µs apart (hardware.md §3); a gap over 150 µs means an edge was lost and the
  * partial frame is discarded (hardware.md §3 "reset the receiver when no edge comes for ~100-200 µs";
- * TMK/QMK lack this, prior-art.md §5). */
+ * TMK/QMK lack this: hardware.md §3 "Pitfalls of existing PS/2 drivers", [TMK-INT], [QMK-INT]). */
 #define PS2_BIT_TIMEOUT_US 150u
 /* A whole frame must take at most 2 ms (hardware.md §3, host-to-device limit, applied to both). */
 #define PS2_FRAME_MAX_US 2000u

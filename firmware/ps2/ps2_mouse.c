@@ -61,7 +61,8 @@ static void build_script(ps2_mouse_t *m)
     script_add(m, PS2_CMD_SET_RATE, 0u);
     script_add(m, m->cfg.sample_rate_hz, PS2_SCRIPT_ARG);
     script_add(m, PS2_CMD_REMOTE, 0u);
-    /* Some mice need Enable even in remote mode (prior-art.md §5, necroware #2); harmless otherwise. */
+    /* Some mice need Enable even in remote mode (hardware.md §3 "Pitfalls": necroware/ps2-serial-mouse-adapter
+     * issue #2); harmless otherwise. */
     script_add(m, PS2_CMD_ENABLE, 0u);
     /* Read the settings back: a mouse that ACKs but ignores a setting would scale counts silently. */
     script_add(m, PS2_CMD_STATUS, 3u);

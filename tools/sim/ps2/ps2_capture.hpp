@@ -4,7 +4,9 @@
 // and the capture tests.
 //
 // Accepted CSV layouts (comment lines start with '#' or ';'):
-//   - the change-only CSV of ../shared/data/ps2: header sample,time_us,clock,data
+//   - the change-only edge CSV (docs/ps2.md "The change-only edge CSV"): '#' comments (one may carry
+//     samplerate_hz=N), then the header sample,time_us,clock,data; row 0 gives both levels at the
+//     start, each later row a change of Clock or Data
 //   - sigrok-cli / PulseView CSV export and Saleae Logic export: a time column (header "Time",
 //     "Time [s]", "Time[s]", "time_us", "Time [ms]", "Time [us]", "Time [ns]"; a bare "Time" is in
 //     seconds) and one column per channel, every row or change-only. Without a time column the
