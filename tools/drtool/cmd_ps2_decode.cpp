@@ -102,7 +102,7 @@ ExitCode run_ps2_decode(const Ps2DecodeOptions& o) {
 void setup(CLI::App& sub, Runner& run) {
     auto o = std::make_shared<Ps2DecodeOptions>();
     sub.add_option("capture", o->capture,
-                   "Capture CSV: the change-only format of shared/data/ps2 (sample,time_us,clock,data), or a "
+                   "Capture CSV: the change-only edge CSV (sample,time_us,clock,data; docs/ps2.md), or a "
                    "sigrok-cli/PulseView or Saleae Logic CSV export (a time column and one column per channel)")
         ->required();
     sub.add_option("-o,--output", o->output, "Frame list CSV (time_us,dir,byte,parity_ok,ack,error) to FILE, '-' = stdout")
