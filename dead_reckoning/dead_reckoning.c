@@ -111,16 +111,27 @@ static uint32_t dr_lerp_u32(const uint32_t *t, uint16_t i, uint16_t frac_q16)
  * combine products into a wider multiply). */
 static DR_INLINE uint32_t dr_mulu16(uint16_t a, uint16_t b)
 {
+#if defined(DR_MUL_U16_ASM)
+    return dr_mul_u16_u16(a, b);
+#else
     return (uint32_t)a * b;
+#endif
 }
 
 /* a * b modulo 2^32 (two's complement), inline: for sums of products whose total fits although a term may not
  * (avr-gcc calls its 32 x 16 __mulshisi3 directly, not the 32 x 32 __mulsi3). */
 static DR_INLINE uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b)
 {
+#if defined(DR_MUL_U16_ASM)
+    /* From two 16 x 16 products: a * b = a * (b mod 2^16) - (b < 0 ? a * 2^16 : 0), modulo 2^32. */
+    uint16_t bu = (uint16_t)b;
+    uint32_t p = dr_mul_u16_u16((uint16_t)(a & 0xFFFFu), bu) + (dr_mul_u16_u16((uint16_t)(a >> 16), bu) << 16);
+    return (b < 0) ? p - (a << 16) : p;
+#else
     int32_t wide = b;
     uint32_t bits = (uint32_t)wide; /* b modulo 2^32 */
     return a * bits;
+#endif
 }
 
 /* r * 4^k in [2^24, 2^26) for 1 <= r < 2^26, adding k to *n: steps of 16, 8, 4 and 2 bits (word and byte moves,

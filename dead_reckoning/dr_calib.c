@@ -12,15 +12,6 @@
 /* Smallest scale accepted: 2^-16 in Q24. */
 #define DR_CAL_COEF_MIN_Q24 0x100u
 
-/* Two's-complement reinterpretation of a uint32 as int32 without implementation-defined conversion. */
-static int32_t dr_cal_u32_to_s32(uint32_t u)
-{
-    if (u >= 0x80000000u) {
-        return (int32_t)(-(int32_t)(0xFFFFFFFFu - u)) - 1;
-    }
-    return (int32_t)u;
-}
-
 /* round(unit_cpi * 2^32 / cpi_q8) = (unit_cpi / cpi) in Q24, by restoring long division (48-bit
  * dividend, one bit at a time: configuration time only). Returns 0 when the result is out of range. */
 static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t *scale_q24)
@@ -114,23 +105,35 @@ void dr_cal_state_reset(dr_cal_state_t *st)
     st->carry_q24[1][1] = 0;
 }
 
-/* a * ra + b * rb + carry in Q24, rounded to a whole count; the remainder goes back to *carry. */
+/* a * ra + b * rb + carry in Q24, rounded to a whole count (nearest, ties to even); the remainder goes back to
+ * *carry. Written for a 16-bit machine: each Q24 coefficient is split into its signed top and unsigned bottom 16 bits,
+ * so the 47-bit products are four 16 x 16 ones, summed as hi * 2^16 + lo; every shift is by a constant number of
+ * bytes. (>> of a negative value is the arithmetic shift: dr_fixed.c checks it at compile time.) */
 static int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb, int32_t *carry_q24, uint8_t *sat)
 {
-    dr_u64_t acc;
-    dr_u64_t c;
-    uint8_t ovf = 0u;
+    /* |a|, |b| < 127 * 2^24: the tops are below 2^15 in magnitude, each top product below 2^30. */
+    int32_t hi = dr_mul_s16_s16((int16_t)(a_q24 >> 16), ra) + dr_mul_s16_s16((int16_t)(b_q24 >> 16), rb);
+    int32_t p = dr_mul_u16_s16((uint16_t)((uint32_t)a_q24 & 0xFFFFu), ra);
+    uint32_t lo = (uint32_t)p & 0xFFFFu;
+    uint32_t r;
     int32_t q;
-    dr_mul_s32_s32(a_q24, ra, &acc);
-    dr_mul_s32_s32(b_q24, rb, &c);
-    dr_u64_add(&acc, &c, &acc);
-    c.lo = (uint32_t)*carry_q24;
-    c.hi = (*carry_q24 < 0) ? 0xFFFFFFFFu : 0u;
-    dr_u64_add(&acc, &c, &acc);
-    /* |acc| < 2 * 2^15 * 2^31 + 2^23 < 2^48, so q fits int32 (ovf stays 0). */
-    q = dr_s64_shr_round(&acc, DR_CAL_COEF_SHIFT, &ovf);
-    /* acc - q * 2^24 is in [-2^23, 2^23]: its low 32 bits are the whole value. */
-    *carry_q24 = dr_cal_u32_to_s32(acc.lo - ((uint32_t)q << DR_CAL_COEF_SHIFT));
+    hi += p >> 16;
+    p = dr_mul_u16_s16((uint16_t)((uint32_t)b_q24 & 0xFFFFu), rb);
+    hi += p >> 16;
+    lo += (uint32_t)p & 0xFFFFu;
+    p = *carry_q24;
+    hi += p >> 16;
+    lo += (uint32_t)p & 0xFFFFu;
+    hi += (int32_t)(lo >> 16); /* the sum is hi * 2^16 + (lo & 0xFFFF), |sum| < 2^48: hi fits int32 */
+    /* q = floor(sum / 2^24), r = sum - q * 2^24 in [0, 2^24). */
+    q = hi >> 8;
+    r = (((uint32_t)hi & 0xFFu) << 16) | (lo & 0xFFFFu);
+    if (r > 0x800000u || (r == 0x800000u && ((uint32_t)q & 1u) != 0u)) {
+        ++q;
+        *carry_q24 = (int32_t)r - 0x1000000L; /* in [-2^23, 0) */
+    } else {
+        *carry_q24 = (int32_t)r; /* in [0, 2^23] */
+    }
     if (q > INT16_MAX) {
         *sat = 1u;
         return INT16_MAX;

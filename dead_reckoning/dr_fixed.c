@@ -35,10 +35,34 @@ int32_t dr_s32_shr_round(int32_t x, uint8_t shift)
     return q;
 }
 
+#if !defined(DR_MUL_U16_ASM)
 uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b)
 {
     return (uint32_t)a * b;
 }
+#endif
+
+#if !defined(DR_MUL_U16_ASM)
+int32_t dr_mul_u16_s16(uint16_t a, int16_t b)
+{
+    /* a * b = a * (b mod 2^16) - (b < 0 ? a * 2^16 : 0); |a * b| < 2^31. */
+    uint32_t p = dr_mul_u16_u16(a, (uint16_t)b);
+    if (b < 0) {
+        p -= (uint32_t)a << 16;
+    }
+    return (int32_t)p;
+}
+
+int32_t dr_mul_s16_s16(int16_t a, int16_t b)
+{
+    /* The same with both signs: also - (a < 0 ? b mod 2^16 * 2^16 : 0), modulo 2^32 (|a * b| <= 2^30). */
+    uint32_t p = (uint32_t)dr_mul_u16_s16((uint16_t)a, b);
+    if (a < 0) {
+        p -= (uint32_t)(uint16_t)b << 16;
+    }
+    return (int32_t)p;
+}
+#endif
 
 void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t *product)
 {

@@ -28,6 +28,13 @@ typedef struct {
  * widened operands into a full 32 x 32 library multiply (__mulsi3), three times slower than
  * __umulhisi3; behind a call it keeps the 16-bit multiply (docs/benchmarks.md). */
 uint32_t dr_mul_u16_u16(uint16_t a, uint16_t b);
+/* DR_MUL_U16_ASM = 1: dr_mul_u16_u16, dr_mul_u16_s16 and dr_mul_s16_s16 are assembly primitives (SDCC's PIC18
+ * port: dead_reckoning/pic18/dr_mul_pic18.asm, with the hardware multiplier; the C in dr_fixed.c is the reference
+ * they are tested against), and the core's inline products call them. */
+
+/* a * b, exact, for signed and mixed 16-bit operands (from dr_mul_u16_u16 and sign corrections). */
+int32_t dr_mul_s16_s16(int16_t a, int16_t b);
+int32_t dr_mul_u16_s16(uint16_t a, int16_t b);
 
 /* The 64-bit helpers take and give dr_u64_t through pointers only (no struct is passed, returned or assigned by
  * value: SDCC's PIC18 port accepts none of these). An output may be the same object as an input. */

@@ -46,7 +46,8 @@ set(DR_SDCC ${DR_SDCC_PREFIX}/bin/sdcc)
 set(_here ${CMAKE_CURRENT_SOURCE_DIR})
 set(_out ${CMAKE_CURRENT_BINARY_DIR})
 # --fomit-frame-pointer: no frame pointer (FSR2) set-up per call; -Wa,-w1: gpasm's "default destination" messages off.
-set(DR_SDCC_FLAGS -mpic16 --std-c99 --no-warn-non-free --fomit-frame-pointer -Wa,-w1 -I${DR_SDCC_PREFIX}/include/pic16)
+set(DR_SDCC_FLAGS -mpic16 --std-c99 --no-warn-non-free --fomit-frame-pointer --obanksel=9 --denable-peeps --optimize-cmp --optimize-df -Wa,-w1
+    -I${DR_SDCC_PREFIX}/include/pic16)
 
 # dr_pic18_objects(<var> PART <p18fxxxx> DIR <dir> INCLUDES ... SOURCES ... [DEPENDS ...]): one object per source.
 function(dr_pic18_objects var)
@@ -71,6 +72,26 @@ function(dr_pic18_objects var)
   endforeach()
   set(${var} ${objs} PARENT_SCOPE)
 endfunction()
+
+# dr_pic18_asm(<var> PART <p18fxxxx> DIR <dir> SOURCES ...): gpasm objects of hand-written assembly.
+function(dr_pic18_asm var)
+  cmake_parse_arguments(A "" "PART;DIR" "SOURCES" ${ARGN})
+  set(objs)
+  foreach(src IN LISTS A_SOURCES)
+    get_filename_component(n ${src} NAME_WE)
+    set(o ${A_DIR}/${n}.o)
+    add_custom_command(OUTPUT ${o}
+      COMMAND ${CMAKE_COMMAND} -E make_directory ${A_DIR}
+      COMMAND ${DR_GPASM} -c -p${A_PART} -w1 -o ${o} ${src}
+      DEPENDS ${src} COMMENT "gpasm (${A_PART}) ${n}" VERBATIM)
+    list(APPEND objs ${o})
+  endforeach()
+  set(${var} ${objs} PARENT_SCOPE)
+endfunction()
+
+# The core's assembly primitives for the PIC18 (dr_fixed.h: DR_MUL_U16_ASM).
+set(DR_PIC18_CORE_ASM ${PROJECT_SOURCE_DIR}/dead_reckoning/pic18/dr_mul_pic18.asm)
+set(DR_PIC18_CORE_DEFINES -DDR_MUL_U16_ASM=1)
 
 # dr_pic18_part(<part> <stack_start>): the SFR definitions, SDCC's runtime and the linker script for one part, in
 # ${_out}/<part>/. Sets DR_PIC18_<part>_{RUNTIME,SFR_DIR,LKR}.
@@ -137,12 +158,13 @@ set(_fw_incs ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/hal/incl
     ${DR_PIC18_p18f87j11_SFR_DIR})
 dr_pic18_objects(_fw_objs PART 18f87j11 DIR ${_out}/firmware INCLUDES ${_fw_incs}
   SOURCES ${_fw_sources} ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c
-  DEPENDS ${DR_PIC18_p18f87j11_SFR_H})
+  DEPENDS ${DR_PIC18_p18f87j11_SFR_H} DEFINES ${DR_PIC18_CORE_DEFINES})
+dr_pic18_asm(_fw_asm_objs PART 18f87j11 DIR ${_out}/firmware SOURCES ${DR_PIC18_CORE_ASM})
 set(DR_PIC18_FIRMWARE_HEX ${_out}/firmware/mousebot.hex)
 add_custom_command(OUTPUT ${DR_PIC18_FIRMWARE_HEX} ${_out}/firmware/mousebot.map
   COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f87j11_LKR} -o ${DR_PIC18_FIRMWARE_HEX} ${DR_PIC18_p18f87j11_RUNTIME}
-          ${_fw_objs}
-  DEPENDS ${_fw_objs} ${DR_PIC18_p18f87j11_RUNTIME} ${DR_PIC18_p18f87j11_LKR}
+          ${_fw_objs} ${_fw_asm_objs}
+  DEPENDS ${_fw_objs} ${_fw_asm_objs} ${DR_PIC18_p18f87j11_RUNTIME} ${DR_PIC18_p18f87j11_LKR}
   COMMENT "gplink: the PIC18F87J11 firmware image" VERBATIM)
 add_custom_target(pic18_firmware_image ALL DEPENDS ${DR_PIC18_FIRMWARE_HEX})
 
@@ -159,7 +181,9 @@ add_custom_command(OUTPUT ${_pl}/pic18_pipeline_data.c
 dr_pic18_objects(_pl_objs PART 18f4620 DIR ${_pl}
   INCLUDES ${_here} ${PROJECT_SOURCE_DIR}/dead_reckoning ${DR_PIC18_p18f4620_SFR_DIR}
   SOURCES ${_here}/pic18_pipeline.c ${_pl}/pic18_pipeline_data.c ${DR_CORE_SOURCES}
-  DEPENDS ${DR_PIC18_p18f4620_SFR_H})
+  DEPENDS ${DR_PIC18_p18f4620_SFR_H} DEFINES ${DR_PIC18_CORE_DEFINES})
+dr_pic18_asm(_pl_asm_objs PART 18f4620 DIR ${_pl} SOURCES ${DR_PIC18_CORE_ASM})
+list(APPEND _pl_objs ${_pl_asm_objs})
 # The firmware's runtime support without its stack (the harness sets its own).
 dr_pic18_objects(_pl_rt PART 18f4620 DIR ${_pl}/rt INCLUDES ${DR_PIC18_p18f4620_SFR_DIR}
   SOURCES ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c DEFINES -DHAL_PIC18_SDCC_OWN_STACK=1)
@@ -177,7 +201,7 @@ set_tests_properties(pic18.pipeline_bitexact PROPERTIES LABELS pic18 TIMEOUT 900
 
 # ---- The memory report: target pic18_image prints it; pic18.image fails when the image does not fit ----------
 string(REGEX REPLACE "\\.o(;|$)" ".asm\\1" _fw_asm "${_fw_objs}")
-list(APPEND _fw_asm ${DR_PIC18_p18f87j11_RUNTIME_ASM})
+list(APPEND _fw_asm ${DR_PIC18_p18f87j11_RUNTIME_ASM} ${DR_PIC18_CORE_ASM})
 set(_report_cmd $<TARGET_FILE:pic18_pipeline_tool> report ${_out}/firmware/mousebot.map ${_pl}/ctest.log ${_fw_asm})
 add_custom_target(pic18_image
   COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
