@@ -40,7 +40,7 @@
 /* round(2^62 / (2 pi)) = 733972625820500307, as 16-bit digits, most significant first. */
 static const uint16_t dr_inv_two_pi_q62[4] = {0x0A2Fu, 0x9836u, 0xE4E4u, 0x4153u};
 
-dr_config_status_t dr_config_init(dr_config_t *cfg, uint16_t baseline_counts)
+dr_config_status_t dr_config_init(dr_config_t DR_RAM *cfg, uint16_t baseline_counts)
 {
     uint32_t rem = 0u;
     uint16_t q[4];
@@ -90,7 +90,7 @@ dr_config_status_t dr_config_init(dr_config_t *cfg, uint16_t baseline_counts)
     return DR_CONFIG_OK;
 }
 
-void dr_pose_reset(dr_pose_t *pose)
+void dr_pose_reset(dr_pose_t DR_RAM *pose)
 {
     pose->x.counts = 0;
     pose->x.frac_q16 = 0u;
@@ -136,7 +136,7 @@ static DR_INLINE uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b)
 
 /* r * 4^k in [2^24, 2^26) for 1 <= r < 2^26, adding k to *n: steps of 16, 8, 4 and 2 bits (word and byte moves,
  * then two short shifts). */
-static DR_INLINE uint32_t dr_norm_sq_up(uint32_t r, int8_t *n)
+static DR_INLINE uint32_t dr_norm_sq_up(uint32_t r, int8_t DR_RAM *n)
 {
     int8_t k = *n;
     if (r < 0x400u) {
@@ -200,7 +200,7 @@ static DR_INLINE uint32_t dr_mul_u32_u32_top32(uint32_t a, uint32_t b)
 }
 
 /* *r = v * 2^shift as a 64-bit value, 0 <= shift <= 63 - bits(v): word, byte, then bit moves (short loops). */
-static void dr_u32_shl64(uint32_t v, uint8_t shift, dr_u64_t *r)
+static void dr_u32_shl64(uint32_t v, uint8_t shift, dr_u64_t DR_RAM *r)
 {
     uint32_t hi = 0u;
     uint32_t lo = v;
@@ -223,12 +223,12 @@ static void dr_u32_shl64(uint32_t v, uint8_t shift, dr_u64_t *r)
     r->lo = lo;
 }
 
-void dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t *dtheta_bam48,
-                         uint8_t *saturated)
+void dr_eq6_dtheta_bam48(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t DR_RAM *dtheta_bam48,
+                         uint8_t DR_RAM *saturated)
 {
     uint32_t a = dr_u32_abs(dy_counts);
     uint32_t b = dr_u32_abs(dx_counts);
-    dr_u64_t *mag = dtheta_bam48; /* |dtheta| in units of 2^-48 turn, negated at the end */
+    dr_u64_t DR_RAM *mag = dtheta_bam48; /* |dtheta| in units of 2^-48 turn, negated at the end */
 
     /* Eq. 6's sign comes from y_r - y_l; with y_r = y_l it is undefined and the rotation is 0. */
     if (dy_counts == 0) {
@@ -303,13 +303,13 @@ static DR_INLINE uint32_t dr_round_frac16(uint32_t q, uint16_t f)
 }
 
 /* A 48-bit binary angle (two's complement in a dr_u64_t) rounded to whole 2^-32 turn units. */
-static int32_t dr_bam48_to_bam32(const dr_u64_t *v)
+static int32_t dr_bam48_to_bam32(const dr_u64_t DR_RAM *v)
 {
     /* |v| < 2^47: the floor is bits 16..47, the fraction bits 0..15. */
     return (int32_t)dr_round_frac16((v->hi << 16) | (v->lo >> 16), (uint16_t)(v->lo & 0xFFFFu));
 }
 
-int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated)
+int32_t dr_eq6_dtheta_bam32(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t DR_RAM *saturated)
 {
     dr_u64_t d;
     dr_eq6_dtheta_bam48(cfg, dx_counts, dy_counts, &d, saturated);
@@ -327,7 +327,7 @@ static DR_INLINE int32_t dr_sin_quadrant_q30(uint32_t w)
                      ((dr_mul_u16_u16((uint16_t)(dr_sin_q24[i + 1u] - t0), (uint16_t)((w >> 5) & 0xFFFFu)) + 0x200u) >> 10));
 }
 
-void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30)
+void dr_sin_cos_q30(uint32_t angle_bam32, int32_t DR_RAM *sin_q30, int32_t DR_RAM *cos_q30)
 {
     uint8_t quadrant = (uint8_t)(angle_bam32 >> 30);
     uint32_t w = angle_bam32 & (DR_BAM32_QUARTER_TURN - 1u); /* angle within the quadrant */
@@ -377,7 +377,7 @@ uint32_t dr_chord_gain_q30(int32_t dtheta_bam32)
 
 /* pos += inc counts, frac16 / 2^16 more (0 <= frac16 < 2^16 before the carry), saturating at the int32
  * count limits (flagged). */
-static DR_NOINLINE void dr_pos_add_parts(dr_pos_t *pos, int32_t whole, uint32_t frac_add, uint8_t *saturated)
+static DR_NOINLINE void dr_pos_add_parts(dr_pos_t DR_RAM *pos, int32_t whole, uint32_t frac_add, uint8_t DR_RAM *saturated)
 {
     uint32_t frac = (uint32_t)pos->frac_q16 + frac_add;
     int32_t inc = whole + (int32_t)(frac >> 16); /* |inc| <= 2^17 + 1 */
@@ -398,7 +398,7 @@ static DR_NOINLINE void dr_pos_add_parts(dr_pos_t *pos, int32_t whole, uint32_t 
 }
 
 /* pos += d / 2^q (q = 14 or 15), saturating at the int32 count limits (flagged). */
-static void dr_pos_add_q(dr_pos_t *pos, int32_t d, uint8_t q, uint8_t *saturated)
+static void dr_pos_add_q(dr_pos_t DR_RAM *pos, int32_t d, uint8_t q, uint8_t DR_RAM *saturated)
 {
     int32_t whole = d >> q;                                       /* floor (arithmetic shift) */
     uint32_t rem = (uint32_t)d - ((uint32_t)whole << q);          /* [0, 2^q) */
@@ -481,7 +481,7 @@ static DR_INLINE uint32_t dr_gain_q23(uint32_t t_q24, uint16_t omk_q25)
 
 /* pos += d_q16 / 2^16 for |d_q16| < 2^24 (the fast path's step: |increment| <= 256 counts), saturating at the
  * int32 count limits: only a position whose top byte is 0x7F or 0x80 can reach them, and takes the full check. */
-static DR_INLINE void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *saturated)
+static DR_INLINE void dr_pos_add_q16(dr_pos_t DR_RAM *pos, int32_t d_q16, uint8_t DR_RAM *saturated)
 {
     uint8_t top = (uint8_t)((uint32_t)pos->counts >> 24);
     if (top == 0x7Fu || top == 0x80u) {
@@ -496,7 +496,7 @@ static DR_INLINE void dr_pos_add_q16(dr_pos_t *pos, int32_t d_q16, uint8_t *satu
 /* Fast path of Eqs. 7-17: world displacement k R(psi) S / 2 in Q16 counts for |dtheta| < pi/16 and
  * |S_x| + |S_y| <= 255, with 16-bit products only (and three 32 x 16 ones). psi in binary angle units. */
 static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam32, int16_t sum_x, int16_t sum_y,
-                                     int32_t *dx_q16, int32_t *dy_q16)
+                                     int32_t DR_RAM *dx_q16, int32_t DR_RAM *dy_q16)
 {
     /* psi rounded to 2^-27 turn: bits 31-30 the quadrant, then 9 index bits and 16 fraction bits (from its
      * words and bytes by short shifts: no 32-bit shift loop). */
@@ -556,7 +556,7 @@ static void dr_displacement_fast_q16(uint32_t psi_bam32, uint32_t dtheta_abs_bam
 /* Eqs. 5-6's square-root branch for the fast step (1 <= a, b <= 511: c^2 < 2^19): the same arithmetic as in
  * dr_eq6_dtheta_bam48, so both paths give the same bits. Returns |dtheta| * 2^-16 (binary-angle units; the
  * 16 fraction bits in *lo16), or DR_FAST_DTHETA_MAX_BAM32 when |dtheta| >= pi/16. */
-static uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b, uint16_t *lo16)
+static uint32_t dr_eq6_sqrt_fast(const dr_config_t DR_RAM *cfg, uint16_t a, uint16_t b, uint16_t DR_RAM *lo16)
 {
     int8_t n = 0; /* c^2 * 4^n in [2^24, 2^26): n = 3..12 */
     uint32_t m;
@@ -592,9 +592,9 @@ static uint32_t dr_eq6_sqrt_fast(const dr_config_t *cfg, uint16_t a, uint16_t b,
 /* The whole step for readings within DR_FAST_READING_MAX_COUNTS, |dtheta| < pi/16 and |S_x| + |S_y| <= 255:
  * 16-bit arithmetic where the values allow it, 16 x 16 products, no 64-bit emulation on the common path.
  * Readings outside those bounds go to dr_step_general() (a tail call, with the pose untouched). */
-static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_pose_t *pose,
-                                                    const dr_mouse_counts_t *left, const dr_mouse_counts_t *right,
-                                                    dr_step_report_t *report);
+static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose,
+                                                    const dr_mouse_counts_t DR_RAM *left, const dr_mouse_counts_t DR_RAM *right,
+                                                    dr_step_report_t DR_RAM *report);
 
 #if defined(DR_STEP_ASM)
 /* AVR build with the assembly fast step (dead_reckoning/avr/dr_step_avr.S, docs/avr.md): that file is dr_step and
@@ -604,8 +604,8 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_p
 
 #include "dr_step_avr.h"
 #define DR_STEP_C dr_step_c
-dr_step_status_t dr_step_c(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
-                           const dr_mouse_counts_t *right, dr_step_report_t *report);
+dr_step_status_t dr_step_c(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose, const dr_mouse_counts_t DR_RAM *left,
+                           const dr_mouse_counts_t DR_RAM *right, dr_step_report_t DR_RAM *report);
 #define DR_ASM_AGREES(name, cond) typedef char dr_step_avr_##name[(cond) ? 1 : -1]
 DR_ASM_AGREES(rot_mant, offsetof(dr_config_t, rot_mant) == DR_AVR_CFG_ROT_MANT);
 DR_ASM_AGREES(rot_shift, offsetof(dr_config_t, rot_shift) == DR_AVR_CFG_ROT_SHIFT);
@@ -642,8 +642,8 @@ DR_ASM_AGREES(hyp_exp_entry, sizeof(dr_hyp_exp[0]) == 1u);
 #define DR_STEP_C dr_step
 #endif
 
-dr_step_status_t DR_STEP_C(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
-                           const dr_mouse_counts_t *right, dr_step_report_t *report)
+dr_step_status_t DR_STEP_C(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose, const dr_mouse_counts_t DR_RAM *left,
+                           const dr_mouse_counts_t DR_RAM *right, dr_step_report_t DR_RAM *report)
 {
     int16_t xl = left->dx_counts;
     int16_t yl = left->dy_counts;
@@ -732,9 +732,9 @@ dr_step_status_t DR_STEP_C(const dr_config_t *cfg, dr_pose_t *pose, const dr_mou
 }
 
 /* The general path: any reading up to the int16 limits, any rotation (clamped below half a turn). */
-static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t *cfg, dr_pose_t *pose,
-                                                    const dr_mouse_counts_t *left, const dr_mouse_counts_t *right,
-                                                    dr_step_report_t *report)
+static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose,
+                                                    const dr_mouse_counts_t DR_RAM *left, const dr_mouse_counts_t DR_RAM *right,
+                                                    dr_step_report_t DR_RAM *report)
 {
     /* Eqs. 1-2: the readings (x_l, y_l), (x_r, y_r), counts, in each mouse's own axes. */
     int32_t xl = left->dx_counts;

@@ -92,7 +92,7 @@ typedef struct {
 
 /* *dst = *src, member by member (no struct assignment in on-chip code: SDCC's PIC18 port turns one into a
  * call to a memcpy its free runtime does not have). */
-static inline void dr_mouse_counts_copy(dr_mouse_counts_t *dst, const dr_mouse_counts_t *src)
+static inline void dr_mouse_counts_copy(dr_mouse_counts_t DR_RAM *dst, const dr_mouse_counts_t DR_RAM *src)
 {
     dst->dx_counts = src->dx_counts;
     dst->dy_counts = src->dy_counts;
@@ -108,16 +108,16 @@ typedef struct {
 } dr_step_report_t;
 
 /* Sets up cfg for a baseline of D = baseline_counts. Does every division of the core. */
-dr_config_status_t dr_config_init(dr_config_t *cfg, uint16_t baseline_counts);
+dr_config_status_t dr_config_init(dr_config_t DR_RAM *cfg, uint16_t baseline_counts);
 
 /* Start pose (0, 0, 0). */
-void dr_pose_reset(dr_pose_t *pose);
+void dr_pose_reset(dr_pose_t DR_RAM *pose);
 
 /* One sample: moves *pose by the arc that the two readings imply (Eqs. 1-18).
  * report may be NULL. Returns the DR_STEP_* flags (also in report->status). The five objects must not overlap
  * (the step reads the readings and the pose while it writes the pose and the report). */
-dr_step_status_t dr_step(const dr_config_t *cfg, dr_pose_t *pose, const dr_mouse_counts_t *left,
-                         const dr_mouse_counts_t *right, dr_step_report_t *report);
+dr_step_status_t dr_step(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose, const dr_mouse_counts_t DR_RAM *left,
+                         const dr_mouse_counts_t DR_RAM *right, dr_step_report_t DR_RAM *report);
 
 /* Position rounded to counts * 2^8 (nearest, ties to even). Sets *overflow = 1 if it does not fit
  * int32 (|value| >= 2^23 counts); *overflow is left alone otherwise. For logs and the LCD. */
@@ -133,16 +133,16 @@ int32_t dr_pos_to_counts(const dr_pos_t *pos);
  * (0 when dy = 0: see docs/equations.md). Written to *dtheta_bam48 in binary-angle units * 2^16 (2^48 per turn)
  * as a two's-complement 64-bit value (|value| < 2^47). Sets *saturated = 1 and gives just under half a
  * turn when the magnitude is >= pi. */
-void dr_eq6_dtheta_bam48(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t *dtheta_bam48,
-                         uint8_t *saturated);
+void dr_eq6_dtheta_bam48(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t DR_RAM *dtheta_bam48,
+                         uint8_t DR_RAM *saturated);
 
 /* The same rounded to whole binary-angle units (2^32 per turn). */
-int32_t dr_eq6_dtheta_bam32(const dr_config_t *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t *saturated);
+int32_t dr_eq6_dtheta_bam32(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts, uint8_t DR_RAM *saturated);
 
 /* sin and cos of a binary angle, Q30 (1.0 = 2^30), from the Q24 quarter-wave table with linear
  * interpolation (nodes set for zero-mean error): |error| <= 7.9e-7 (interpolation) + 3e-8 (the nodes'
  * rounding) + 1 LSB; exact at multiples of a quarter turn. */
-void dr_sin_cos_q30(uint32_t angle_bam32, int32_t *sin_q30, int32_t *cos_q30);
+void dr_sin_cos_q30(uint32_t angle_bam32, int32_t DR_RAM *sin_q30, int32_t DR_RAM *cos_q30);
 
 /* Eqs. 10-15 in continuous form: the chord gain k = sin(dtheta/2) / (dtheta/2), Q30, for
  * |dtheta_bam32| < 2^31. k = 1 at dtheta = 0 (the straight-line limit), 2/pi at half a turn. */

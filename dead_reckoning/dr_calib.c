@@ -14,7 +14,7 @@
 
 /* round(unit_cpi * 2^32 / cpi_q8) = (unit_cpi / cpi) in Q24, by restoring long division (48-bit
  * dividend, one bit at a time: configuration time only). Returns 0 when the result is out of range. */
-static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t *scale_q24)
+static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t DR_RAM *scale_q24)
 {
     uint32_t rem = 0u;
     uint32_t q = 0u;
@@ -54,7 +54,7 @@ static int32_t dr_cal_mul_q30(int32_t a_q30, int32_t b_q24)
     return dr_mul_s32_s32_shr_round(a_q30, b_q24, 30u, &ovf);
 }
 
-dr_cal_status_t dr_cal_init(dr_cal_t *cal, const dr_cal_params_t *p)
+dr_cal_status_t dr_cal_init(dr_cal_t DR_RAM *cal, const dr_cal_params_t *p)
 {
     uint8_t i;
     if (p->unit_cpi == 0u) {
@@ -86,7 +86,7 @@ dr_cal_status_t dr_cal_init(dr_cal_t *cal, const dr_cal_params_t *p)
     return DR_CAL_OK;
 }
 
-void dr_cal_init_identity(dr_cal_t *cal)
+void dr_cal_init_identity(dr_cal_t DR_RAM *cal)
 {
     uint8_t i;
     for (i = 0u; i < 2u; ++i) {
@@ -97,7 +97,7 @@ void dr_cal_init_identity(dr_cal_t *cal)
     }
 }
 
-void dr_cal_state_reset(dr_cal_state_t *st)
+void dr_cal_state_reset(dr_cal_state_t DR_RAM *st)
 {
     st->carry_q24[0][0] = 0;
     st->carry_q24[0][1] = 0;
@@ -109,7 +109,7 @@ void dr_cal_state_reset(dr_cal_state_t *st)
  * *carry. Written for a 16-bit machine: each Q24 coefficient is split into its signed top and unsigned bottom 16 bits,
  * so the 47-bit products are four 16 x 16 ones, summed as hi * 2^16 + lo; every shift is by a constant number of
  * bytes. (>> of a negative value is the arithmetic shift: dr_fixed.c checks it at compile time.) */
-static int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb, int32_t *carry_q24, uint8_t *sat)
+static int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb, int32_t DR_RAM *carry_q24, uint8_t DR_RAM *sat)
 {
     /* |a|, |b| < 127 * 2^24: the tops are below 2^15 in magnitude, each top product below 2^30. */
     int32_t hi = dr_mul_s16_s16((int16_t)(a_q24 >> 16), ra) + dr_mul_s16_s16((int16_t)(b_q24 >> 16), rb);
@@ -145,13 +145,13 @@ static int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb,
     return (int16_t)q;
 }
 
-dr_cal_apply_status_t dr_cal_apply(const dr_cal_t *cal, dr_cal_state_t *st, const dr_mouse_counts_t *raw_left,
-                                   const dr_mouse_counts_t *raw_right, dr_mouse_counts_t *out_left,
-                                   dr_mouse_counts_t *out_right)
+dr_cal_apply_status_t dr_cal_apply(const dr_cal_t DR_RAM *cal, dr_cal_state_t DR_RAM *st, const dr_mouse_counts_t DR_RAM *raw_left,
+                                   const dr_mouse_counts_t DR_RAM *raw_right, dr_mouse_counts_t DR_RAM *out_left,
+                                   dr_mouse_counts_t DR_RAM *out_right)
 {
     uint8_t sat = 0u;
-    const dr_mouse_counts_t *in[2];
-    dr_mouse_counts_t *out[2];
+    const dr_mouse_counts_t DR_RAM *in[2];
+    dr_mouse_counts_t DR_RAM *out[2];
     dr_mouse_counts_t tmp[2];
     uint8_t i;
     in[0] = raw_left;
@@ -159,7 +159,7 @@ dr_cal_apply_status_t dr_cal_apply(const dr_cal_t *cal, dr_cal_state_t *st, cons
     out[0] = out_left;
     out[1] = out_right;
     for (i = 0u; i < 2u; ++i) {
-        const int32_t *m = cal->m_q24[i];
+        const int32_t DR_RAM *m = cal->m_q24[i];
         tmp[i].dx_counts = dr_cal_axis(m[0], m[1], in[i]->dx_counts, in[i]->dy_counts, &st->carry_q24[i][0], &sat);
         tmp[i].dy_counts = dr_cal_axis(m[2], m[3], in[i]->dx_counts, in[i]->dy_counts, &st->carry_q24[i][1], &sat);
     }
@@ -171,7 +171,7 @@ dr_cal_apply_status_t dr_cal_apply(const dr_cal_t *cal, dr_cal_state_t *st, cons
 
 /* ---- Slip / lift-off detector ------------------------------------------------------------------ */
 
-void dr_slip_config_default(dr_slip_config_t *cfg)
+void dr_slip_config_default(dr_slip_config_t DR_RAM *cfg)
 {
     cfg->window_log2 = 3u;
     cfg->residual_floor_counts = 16u;
@@ -183,7 +183,7 @@ void dr_slip_config_default(dr_slip_config_t *cfg)
     cfg->rigid_projection = 1u;
 }
 
-dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t *cfg)
+dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t DR_RAM *cfg)
 {
     if (cfg->window_log2 > DR_SLIP_WINDOW_LOG2_MAX) {
         return DR_SLIP_CONFIG_E_WINDOW;
@@ -214,7 +214,7 @@ int32_t dr_slip_lateral_gain_q16(uint16_t baseline_counts, int32_t offset_y_coun
     return (offset_y_counts < 0) ? -(int32_t)q : (int32_t)q;
 }
 
-void dr_slip_state_reset(dr_slip_state_t *st)
+void dr_slip_state_reset(dr_slip_state_t DR_RAM *st)
 {
     uint8_t i;
     for (i = 0u; i < DR_SLIP_WINDOW_MAX; ++i) {
@@ -242,7 +242,7 @@ void dr_slip_state_reset(dr_slip_state_t *st)
 }
 
 /* |dx| + |dy| of one reading, counts (<= 65536). */
-static uint32_t dr_slip_motion(const dr_mouse_counts_t *m)
+static uint32_t dr_slip_motion(const dr_mouse_counts_t DR_RAM *m)
 {
     return dr_u32_abs(m->dx_counts) + dr_u32_abs(m->dy_counts);
 }
@@ -254,14 +254,14 @@ static uint32_t dr_slip_window_motion(int32_t x_sum, int32_t y_sum)
 }
 
 /* The motion before the window, scaled to a window of 2^window_log2 samples, counts. */
-static uint32_t dr_slip_before(const dr_slip_state_t *st, uint8_t mouse, uint8_t window_log2)
+static uint32_t dr_slip_before(const dr_slip_state_t DR_RAM *st, uint8_t mouse, uint8_t window_log2)
 {
     return ((uint32_t)st->before_q4[mouse] << window_log2) >> 4;
 }
 
 /* Judges a mouse that has just gone still: 1 = lift-off (it was moving and the other one kept its
  * motion), 2 = a manoeuvre. */
-static uint8_t dr_slip_onset(const dr_slip_config_t *cfg, const dr_slip_state_t *st, uint8_t still, uint32_t other_now)
+static uint8_t dr_slip_onset(const dr_slip_config_t DR_RAM *cfg, const dr_slip_state_t DR_RAM *st, uint8_t still, uint32_t other_now)
 {
     uint8_t other = (uint8_t)(1u - still);
     uint32_t other_before = dr_slip_before(st, other, cfg->window_log2);
@@ -275,7 +275,7 @@ static uint8_t dr_slip_onset(const dr_slip_config_t *cfg, const dr_slip_state_t 
 }
 
 /* v clamped to int16; sets *sat when it had to. */
-static int16_t dr_slip_to_s16(int32_t v, uint8_t *sat)
+static int16_t dr_slip_to_s16(int32_t v, uint8_t DR_RAM *sat)
 {
     if (v > INT16_MAX) {
         *sat = 1u;
@@ -295,8 +295,8 @@ static int32_t dr_slip_gain(int32_t k_q16, int16_t x)
     return dr_mul_s32_s32_shr_round(k_q16, x, 16u, &ovf);
 }
 
-dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, const dr_mouse_counts_t *left,
-                             const dr_mouse_counts_t *right, dr_mouse_counts_t *use_left, dr_mouse_counts_t *use_right)
+dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t DR_RAM *st, const dr_mouse_counts_t DR_RAM *left,
+                             const dr_mouse_counts_t DR_RAM *right, dr_mouse_counts_t DR_RAM *use_left, dr_mouse_counts_t DR_RAM *use_right)
 {
     uint8_t n = (uint8_t)(1u << cfg->window_log2);
     uint8_t mask = (uint8_t)(n - 1u);

@@ -85,19 +85,19 @@ typedef enum {
 typedef uint8_t dr_cal_apply_status_t;
 
 /* Computes M for both mice from p (does every division and the sin/cos of the calibration). */
-dr_cal_status_t dr_cal_init(dr_cal_t *cal, const dr_cal_params_t *p);
+dr_cal_status_t dr_cal_init(dr_cal_t DR_RAM *cal, const dr_cal_params_t *p);
 
 /* Identity calibration (M = I): the raw counts pass through unchanged. */
-void dr_cal_init_identity(dr_cal_t *cal);
+void dr_cal_init_identity(dr_cal_t DR_RAM *cal);
 
 /* Zero carried remainders (at power-up and whenever the pose is reset). */
-void dr_cal_state_reset(dr_cal_state_t *st);
+void dr_cal_state_reset(dr_cal_state_t DR_RAM *st);
 
 /* One sample: out = M raw + carried remainder, rounded to nearest (ties to even), the new remainder
  * kept. Returns DR_CAL_APPLY_* flags. No division. */
-dr_cal_apply_status_t dr_cal_apply(const dr_cal_t *cal, dr_cal_state_t *st, const dr_mouse_counts_t *raw_left,
-                                   const dr_mouse_counts_t *raw_right, dr_mouse_counts_t *out_left,
-                                   dr_mouse_counts_t *out_right);
+dr_cal_apply_status_t dr_cal_apply(const dr_cal_t DR_RAM *cal, dr_cal_state_t DR_RAM *st, const dr_mouse_counts_t DR_RAM *raw_left,
+                                   const dr_mouse_counts_t DR_RAM *raw_right, dr_mouse_counts_t DR_RAM *out_left,
+                                   dr_mouse_counts_t DR_RAM *out_right);
 
 /* ---- Slip / lift-off detector ------------------------------------------------------------------ */
 
@@ -198,8 +198,8 @@ typedef struct {
 /* Defaults: 8-sample window, residual floor 16 counts + 1/32 of the motion, still floor 2 counts at
  * 1/16 of the other mouse, 8 clean samples to clear, no one-mouse rotation (lateral_gain_q16 = 0),
  * rigid projection on. */
-void dr_slip_config_default(dr_slip_config_t *cfg);
-dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t *cfg);
+void dr_slip_config_default(dr_slip_config_t DR_RAM *cfg);
+dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t DR_RAM *cfg);
 
 /* K = D / o_y in Q16 for lateral_gain_q16 (configuration time; has the division). Returns 0 when
  * |o_y| < D / 4 (the gain would amplify the x noise more than 4x) or K does not fit. */
@@ -207,7 +207,7 @@ int32_t dr_slip_lateral_gain_q16(uint16_t baseline_counts, int32_t offset_y_coun
 
 /* Empty window, normal mode (also after any change of the config). To flush at the end of a
  * recording, call dr_slip_step() N - 1 more times with zero readings. */
-void dr_slip_state_reset(dr_slip_state_t *st);
+void dr_slip_state_reset(dr_slip_state_t DR_RAM *st);
 
 /* One sample of calibrated readings (pair frame) in; out the readings dr_step() should use for the
  * oldest sample of the window, and that sample's flags. In normal mode the readings as they came (x
@@ -217,8 +217,8 @@ void dr_slip_state_reset(dr_slip_state_t *st);
  * from the lateral constraint or none). Which mouse is trusted: the moving one on a lift signature,
  * else, on a residual, the one with the larger |sum of x| over the window (a slipping or lifted mouse
  * reads a fraction of its motion, and rigidity says both x should be equal). No division. */
-dr_slip_flags_t dr_slip_step(const dr_slip_config_t *cfg, dr_slip_state_t *st, const dr_mouse_counts_t *left,
-                             const dr_mouse_counts_t *right, dr_mouse_counts_t *use_left, dr_mouse_counts_t *use_right);
+dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t DR_RAM *st, const dr_mouse_counts_t DR_RAM *left,
+                             const dr_mouse_counts_t DR_RAM *right, dr_mouse_counts_t DR_RAM *use_left, dr_mouse_counts_t DR_RAM *use_right);
 
 #ifdef __cplusplus
 }

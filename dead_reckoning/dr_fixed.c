@@ -64,7 +64,7 @@ int32_t dr_mul_s16_s16(int16_t a, int16_t b)
 }
 #endif
 
-void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t *product)
+void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t DR_RAM *product)
 {
     uint16_t al = (uint16_t)(a & 0xFFFFu);
     uint16_t ah = (uint16_t)(a >> 16);
@@ -82,14 +82,14 @@ void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t *product)
     product->lo = lo;
 }
 
-void dr_u64_neg(const dr_u64_t *v, dr_u64_t *neg)
+void dr_u64_neg(const dr_u64_t DR_RAM *v, dr_u64_t DR_RAM *neg)
 {
     uint32_t lo = v->lo;
     neg->hi = 0u - v->hi - ((lo != 0u) ? 1u : 0u);
     neg->lo = 0u - lo;
 }
 
-void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t *product)
+void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t DR_RAM *product)
 {
     dr_mul_u32_u32(dr_u32_abs(a), b, product);
     if (a < 0) {
@@ -97,7 +97,7 @@ void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t *product)
     }
 }
 
-void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t *product)
+void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t DR_RAM *product)
 {
     dr_mul_u32_u32(dr_u32_abs(a), dr_u32_abs(b), product);
     if ((a < 0) != (b < 0)) {
@@ -105,7 +105,7 @@ void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t *product)
     }
 }
 
-void dr_u64_sub(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *diff)
+void dr_u64_sub(const dr_u64_t DR_RAM *a, const dr_u64_t DR_RAM *b, dr_u64_t DR_RAM *diff)
 {
     uint32_t alo = a->lo;
     uint32_t blo = b->lo;
@@ -113,7 +113,7 @@ void dr_u64_sub(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *diff)
     diff->lo = alo - blo;
 }
 
-void dr_u64_add(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *sum)
+void dr_u64_add(const dr_u64_t DR_RAM *a, const dr_u64_t DR_RAM *b, dr_u64_t DR_RAM *sum)
 {
     uint32_t lo = a->lo + b->lo;
     sum->hi = a->hi + b->hi + ((lo < a->lo) ? 1u : 0u);
@@ -121,7 +121,7 @@ void dr_u64_add(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *sum)
 }
 
 /* *q = floor(v / 2^shift) as a 64-bit value (logical shift of the words; sign handled by callers). */
-static void dr_u64_shr(const dr_u64_t *v, uint8_t shift, dr_u64_t *q)
+static void dr_u64_shr(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q)
 {
     uint32_t hi = v->hi;
     uint32_t lo = v->lo;
@@ -138,7 +138,7 @@ static void dr_u64_shr(const dr_u64_t *v, uint8_t shift, dr_u64_t *q)
 }
 
 /* Rounding increment for v / 2^shift with ties to even, given the truncated quotient's low bit. */
-static uint8_t dr_round_up(const dr_u64_t *v, uint8_t shift, uint32_t q_lo)
+static uint8_t dr_round_up(const dr_u64_t DR_RAM *v, uint8_t shift, uint32_t q_lo)
 {
     /* The discarded bits are v mod 2^shift; compare them with half = 2^(shift-1). */
     uint32_t below_hi;
@@ -168,7 +168,7 @@ static uint8_t dr_round_up(const dr_u64_t *v, uint8_t shift, uint32_t q_lo)
     return 0u;
 }
 
-void dr_u64_shr_round64(const dr_u64_t *v, uint8_t shift, dr_u64_t *q)
+void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q)
 {
     uint8_t up;
     dr_u64_t t;
@@ -178,7 +178,7 @@ void dr_u64_shr_round64(const dr_u64_t *v, uint8_t shift, dr_u64_t *q)
     q->hi = t.hi + ((q->lo < t.lo) ? 1u : 0u);
 }
 
-uint32_t dr_u64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow)
+uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow)
 {
     dr_u64_t q;
     uint8_t up;
@@ -193,7 +193,7 @@ uint32_t dr_u64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow)
     return r;
 }
 
-int32_t dr_s64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow)
+int32_t dr_s64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow)
 {
     /* Work on the magnitude: rounding ties to even is symmetric under negation. */
     uint8_t negative = (uint8_t)((v->hi >> 31) & 1u);
@@ -221,7 +221,7 @@ uint32_t dr_mul_u32_u16_shr16(uint32_t a, uint16_t b)
     return hi + (lo >> 16);
 }
 
-int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t *overflow)
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow)
 {
     dr_u64_t p;
     dr_mul_s32_s32(a, b, &p);

@@ -18,6 +18,17 @@
 extern "C" {
 #endif
 
+/* DR_RAM qualifies a pointer to RAM. SDCC's PIC18 port makes an unqualified pointer generic: 3 bytes, and every access
+ * through it a call into its runtime that first asks which memory it points to (about 30 cycles); __data makes it a
+ * 2-byte RAM pointer, read in a few instructions. The core's functions take their objects through DR_RAM pointers, so
+ * callers pass the addresses of objects in RAM (not of const objects, which SDCC puts in program memory; the
+ * calibration's parameters, read once by dr_cal_init, may be anywhere). Other compilers: nothing. */
+#if defined(__SDCC_pic16)
+#define DR_RAM __data
+#else
+#define DR_RAM
+#endif
+
 /* A 64-bit two's-complement value held as two 32-bit words: value = hi * 2^32 + lo. */
 typedef struct {
     uint32_t hi;
@@ -40,38 +51,38 @@ int32_t dr_mul_u16_s16(uint16_t a, int16_t b);
  * value: SDCC's PIC18 port accepts none of these). An output may be the same object as an input. */
 
 /* *product = a * b, exact (unsigned 32 x 32 -> 64 from four 16 x 16 -> 32 products). */
-void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t *product);
+void dr_mul_u32_u32(uint32_t a, uint32_t b, dr_u64_t DR_RAM *product);
 
 /* *product = a * b, exact, with a signed: the product as a two's-complement 64-bit value. */
-void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t *product);
+void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t DR_RAM *product);
 
 /* *product = a * b, exact, both signed. */
-void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t *product);
+void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t DR_RAM *product);
 
 /* *diff = a - b and *sum = a + b on two's-complement 64-bit values (wrap modulo 2^64). */
-void dr_u64_sub(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *diff);
-void dr_u64_add(const dr_u64_t *a, const dr_u64_t *b, dr_u64_t *sum);
+void dr_u64_sub(const dr_u64_t DR_RAM *a, const dr_u64_t DR_RAM *b, dr_u64_t DR_RAM *diff);
+void dr_u64_add(const dr_u64_t DR_RAM *a, const dr_u64_t DR_RAM *b, dr_u64_t DR_RAM *sum);
 
 /* Value of the two's-complement 64-bit v divided by 2^shift (1 <= shift <= 62), rounded to
  * nearest, ties to even, as int32. Returns 0 and sets *overflow = 1 when the rounded
  * result is outside the symmetric range -(2^31 - 1)..2^31 - 1 (-2^31 is refused too: the
  * magnitude is rounded, and its negation always fits; the caller reports a saturation
  * status); *overflow is left alone otherwise. */
-int32_t dr_s64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow);
+int32_t dr_s64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
 
 /* a * b / 2^shift rounded to nearest, ties to even (1 <= shift <= 62): dr_s64_shr_round of the exact product,
  * with its *overflow contract. */
-int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t *overflow);
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow);
 
 /* Unsigned variant: v / 2^shift rounded to nearest, ties to even, as uint32 (0 <= shift <= 63).
  * Sets *overflow = 1 when the result exceeds 0xFFFFFFFF. */
-uint32_t dr_u64_shr_round(const dr_u64_t *v, uint8_t shift, uint8_t *overflow);
+uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
 
 /* *q = v / 2^shift rounded to nearest, ties to even, as a 64-bit value (v unsigned, 0 <= shift <= 63). */
-void dr_u64_shr_round64(const dr_u64_t *v, uint8_t shift, dr_u64_t *q);
+void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q);
 
 /* *neg = -v modulo 2^64. */
-void dr_u64_neg(const dr_u64_t *v, dr_u64_t *neg);
+void dr_u64_neg(const dr_u64_t DR_RAM *v, dr_u64_t DR_RAM *neg);
 
 /* (a * b) / 2^16, truncated toward zero, exact otherwise: a 32 x 16 -> 48 bit product's top 32 bits
  * for a < 2^32 and b < 2^16 (result < 2^32). Used for table interpolation. */

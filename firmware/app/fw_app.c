@@ -36,7 +36,7 @@ static int32_t fw_time_diff(uint32_t a_us, uint32_t b_us)
     return (int32_t)(a_us - b_us);
 }
 
-static void fw_app_init_pipeline(fw_app_t *app)
+static void fw_app_init_pipeline(fw_app_t DR_RAM *app)
 {
 #ifdef FW_CALIBRATION_HEADER
     {
@@ -60,7 +60,7 @@ static uint8_t fw_lcd_flags(uint16_t flags);
 
 /* Re-formats the pose screen into the LCD's frame buffer (the renderer pushes it out over the next
  * passes). */
-static void fw_app_refresh_lcd(fw_app_t *app)
+static void fw_app_refresh_lcd(fw_app_t DR_RAM *app)
 {
     char row0[FW_LCD_COLS];
     char row1[FW_LCD_COLS];
@@ -69,7 +69,7 @@ static void fw_app_refresh_lcd(fw_app_t *app)
     fw_lcd_set_row(&app->lcd, 1u, row1);
 }
 
-void fw_app_init(fw_app_t *app, uint32_t now_us)
+void fw_app_init(fw_app_t DR_RAM *app, uint32_t now_us)
 {
     ps2_mouse_config_t mcfg;
     ps2_mouse_config_default(&mcfg);
@@ -97,7 +97,7 @@ void fw_app_init(fw_app_t *app, uint32_t now_us)
 #error "the baseline must be at least DR_BASELINE_MIN_COUNTS (16) counts"
 #endif
 
-void fw_app_reset_pose(fw_app_t *app)
+void fw_app_reset_pose(fw_app_t DR_RAM *app)
 {
     fw_app_init_pipeline(app);
     app->header_pending = 1u;
@@ -130,7 +130,7 @@ static void fw_app_take_sample(fw_app_t *app, uint32_t now_us, uint16_t extra_fl
 }
 
 /* The sample's computation, a few passes later (FW_PROCESS_DELAY_US). */
-static void fw_app_process_sample(fw_app_t *app)
+static void fw_app_process_sample(fw_app_t DR_RAM *app)
 {
     const ps2_sample_t *sp = &app->pending;
     const uint32_t now_us = app->pending_t_us;
@@ -242,7 +242,7 @@ static void fw_app_leds(const fw_app_t *app)
     hal_leds_write(m);
 }
 
-void fw_app_step(fw_app_t *app, uint32_t now_us)
+void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us)
 {
     uint8_t events;
     uint8_t owed;

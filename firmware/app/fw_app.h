@@ -81,10 +81,10 @@ typedef struct {
 
 /* Power-up at now_us: everything initialised, the path idle (start with the RB0 button), the
  * metadata header queued. hal_board_init() must have run. */
-void fw_app_init(fw_app_t *app, uint32_t now_us);
+void fw_app_init(fw_app_t DR_RAM *app, uint32_t now_us);
 
 /* One main-loop pass at now_us (hal_time_us()). Bounded work, never waits. */
-void fw_app_step(fw_app_t *app, uint32_t now_us);
+void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us);
 
 /* PS/2 Clock falling edge on port (0 left, 1 right) at t_us, with the port's Data level as the vector read it
  * (ps2_driver_clock_isr): call from the edge interrupt. */
@@ -92,7 +92,7 @@ void fw_app_ps2_edge(fw_app_t *app, uint8_t port, uint8_t data_bit, uint32_t t_u
 
 /* Back to the start pose (reset button): pose, calibration remainders and slip window cleared, a new
  * metadata header queued (the log's next segment). */
-void fw_app_reset_pose(fw_app_t *app);
+void fw_app_reset_pose(fw_app_t DR_RAM *app);
 
 /* Nonzero while a pass has work to do right away (LCD bytes to push, log bytes to send, a PS/2 poll
  * or command in flight, the header pending). The host world advances virtual time in small steps

@@ -27,7 +27,7 @@ extern "C" {
  * (its FW_FLAG_*_MISSING / FW_FLAG_*_LOST bit in flags) is replaced by the other one's reading when the
  * other is complete: a rigid translation with the heading held. Adds FW_FLAG_DEGRADED when it does.
  * Returns the new flags. Run on the calibrated readings, before the slip detector. */
-uint16_t fw_flags_substitute_incomplete(uint16_t flags, dr_mouse_counts_t *left, dr_mouse_counts_t *right);
+uint16_t fw_flags_substitute_incomplete(uint16_t flags, dr_mouse_counts_t DR_RAM *left, dr_mouse_counts_t DR_RAM *right);
 
 #ifdef __cplusplus
 }
