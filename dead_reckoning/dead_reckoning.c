@@ -11,17 +11,6 @@
 #define DR_BAM32_QUARTER_TURN 0x40000000u
 #define DR_Q30_ONE 0x40000000u
 
-/* Keeps a function out of line: dr_step's general path and its fast step each get their own small stack
- * frame on 8-bit MCUs instead of one large frame that every access must reach through (an optimisation
- * hint only; other compilers ignore it). */
-#if defined(__GNUC__)
-#define DR_NOINLINE __attribute__((noinline))
-#define DR_INLINE __attribute__((always_inline)) inline
-#else
-#define DR_NOINLINE
-#define DR_INLINE
-#endif
-
 /* The fast step's roundings to nearest, ties to even, are written without data-dependent branches where int is
  * wider than 16 bits (host CPUs, whose branch predictors miss such a branch about half the time: 64 -> 34 ns per
  * step), and as compare-and-branch on 8- and 16-bit MCUs (a branch costs a cycle or two there, the branch-free

@@ -109,7 +109,7 @@ void dr_cal_state_reset(dr_cal_state_t DR_RAM *st)
  * *carry. Written for a 16-bit machine: each Q24 coefficient is split into its signed top and unsigned bottom 16 bits,
  * so the 47-bit products are four 16 x 16 ones, summed as hi * 2^16 + lo; every shift is by a constant number of
  * bytes. (>> of a negative value is the arithmetic shift: dr_fixed.c checks it at compile time.) */
-static int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb, int32_t DR_RAM *carry_q24, uint8_t DR_RAM *sat)
+static DR_INLINE int16_t dr_cal_axis(int32_t a_q24, int32_t b_q24, int16_t ra, int16_t rb, int32_t DR_RAM *carry_q24, uint8_t DR_RAM *sat)
 {
     /* |a|, |b| < 127 * 2^24: the tops are below 2^15 in magnitude, each top product below 2^30. */
     int32_t hi = dr_mul_s16_s16((int16_t)(a_q24 >> 16), ra) + dr_mul_s16_s16((int16_t)(b_q24 >> 16), rb);
@@ -242,26 +242,26 @@ void dr_slip_state_reset(dr_slip_state_t DR_RAM *st)
 }
 
 /* |dx| + |dy| of one reading, counts (<= 65536). */
-static uint32_t dr_slip_motion(const dr_mouse_counts_t DR_RAM *m)
+static DR_INLINE uint32_t dr_slip_motion(const dr_mouse_counts_t DR_RAM *m)
 {
     return dr_u32_abs(m->dx_counts) + dr_u32_abs(m->dy_counts);
 }
 
 /* |sum x| + |sum y| over the window: the mouse's displacement (L1), counts. */
-static uint32_t dr_slip_window_motion(int32_t x_sum, int32_t y_sum)
+static DR_INLINE uint32_t dr_slip_window_motion(int32_t x_sum, int32_t y_sum)
 {
     return dr_u32_abs(x_sum) + dr_u32_abs(y_sum);
 }
 
 /* The motion before the window, scaled to a window of 2^window_log2 samples, counts. */
-static uint32_t dr_slip_before(const dr_slip_state_t DR_RAM *st, uint8_t mouse, uint8_t window_log2)
+static DR_INLINE uint32_t dr_slip_before(const dr_slip_state_t DR_RAM *st, uint8_t mouse, uint8_t window_log2)
 {
     return ((uint32_t)st->before_q4[mouse] << window_log2) >> 4;
 }
 
 /* Judges a mouse that has just gone still: 1 = lift-off (it was moving and the other one kept its
  * motion), 2 = a manoeuvre. */
-static uint8_t dr_slip_onset(const dr_slip_config_t DR_RAM *cfg, const dr_slip_state_t DR_RAM *st, uint8_t still, uint32_t other_now)
+static DR_INLINE uint8_t dr_slip_onset(const dr_slip_config_t DR_RAM *cfg, const dr_slip_state_t DR_RAM *st, uint8_t still, uint32_t other_now)
 {
     uint8_t other = (uint8_t)(1u - still);
     uint32_t other_before = dr_slip_before(st, other, cfg->window_log2);
@@ -275,7 +275,7 @@ static uint8_t dr_slip_onset(const dr_slip_config_t DR_RAM *cfg, const dr_slip_s
 }
 
 /* v clamped to int16; sets *sat when it had to. */
-static int16_t dr_slip_to_s16(int32_t v, uint8_t DR_RAM *sat)
+static DR_INLINE int16_t dr_slip_to_s16(int32_t v, uint8_t DR_RAM *sat)
 {
     if (v > INT16_MAX) {
         *sat = 1u;
@@ -289,7 +289,7 @@ static int16_t dr_slip_to_s16(int32_t v, uint8_t DR_RAM *sat)
 }
 
 /* K * x in counts (K Q16), rounded. */
-static int32_t dr_slip_gain(int32_t k_q16, int16_t x)
+static DR_INLINE int32_t dr_slip_gain(int32_t k_q16, int16_t x)
 {
     uint8_t ovf = 0u; /* |K| < 2^31, |x| <= 2^15: < 2^30 after the shift */
     return dr_mul_s32_s32_shr_round(k_q16, x, 16u, &ovf);

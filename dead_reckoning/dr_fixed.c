@@ -2,20 +2,10 @@
 /* dr_fixed.c: wide products and rounding shifts from 16 x 16 -> 32 bit multiplies. */
 #include "dr_fixed.h"
 
-uint32_t dr_u32_abs(int32_t x)
-{
-    /* Negate in unsigned arithmetic: defined for INT32_MIN too. */
-    return (x < 0) ? (uint32_t)(0u - (uint32_t)x) : (uint32_t)x;
-}
-
 /* C99 leaves the right shift of a negative value to the implementation; gcc, clang, avr-gcc and XC8
  * all shift arithmetically (floor). This fails to compile on a compiler that does not. */
 typedef char dr_fixed_requires_arithmetic_right_shift[((-8L >> 1) == -4L && (-1L >> 5) == -1L) ? 1 : -1];
 
-int32_t dr_s32_asr(int32_t x, uint8_t shift)
-{
-    return x >> shift; /* floor(x / 2^shift): arithmetic shift, checked above */
-}
 
 int32_t dr_s32_shr_round(int32_t x, uint8_t shift)
 {

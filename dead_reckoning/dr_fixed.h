@@ -29,6 +29,22 @@ extern "C" {
 #define DR_RAM
 #endif
 
+/* DR_INLINE: inline this static function; DR_NOINLINE: keep it out of line. gcc: dr_step's general path and its
+ * fast step each get their own small stack frame on 8-bit MCUs instead of one large frame that every access must
+ * reach through. SDCC inlines a static inline function, and each call it saves costs tens of cycles on the PIC18
+ * (the arguments go through the software stack and the callee saves the registers it uses). Optimisation hints
+ * only; other compilers ignore them. */
+#if defined(__GNUC__)
+#define DR_NOINLINE __attribute__((noinline))
+#define DR_INLINE __attribute__((always_inline)) inline
+#elif defined(__SDCC)
+#define DR_NOINLINE
+#define DR_INLINE inline
+#else
+#define DR_NOINLINE
+#define DR_INLINE
+#endif
+
 /* A 64-bit two's-complement value held as two 32-bit words: value = hi * 2^32 + lo. */
 typedef struct {
     uint32_t hi;
@@ -92,11 +108,19 @@ uint32_t dr_mul_u32_u16_shr16(uint32_t a, uint16_t b);
  * the implementation-defined right shift of negative values. */
 int32_t dr_s32_shr_round(int32_t x, uint8_t shift);
 
-/* floor(x / 2^shift) for signed x (0 <= shift <= 31), portable arithmetic shift. */
-int32_t dr_s32_asr(int32_t x, uint8_t shift);
+/* floor(x / 2^shift) for signed x (0 <= shift <= 31): the arithmetic shift (C99 leaves >> of a negative value to the
+ * implementation; gcc, clang, avr-gcc, XC8 and SDCC shift arithmetically, and dr_fixed.c fails to compile on a
+ * compiler that does not). */
+static DR_INLINE int32_t dr_s32_asr(int32_t x, uint8_t shift)
+{
+    return x >> shift;
+}
 
-/* |x| as uint32 (defined for INT32_MIN). */
-uint32_t dr_u32_abs(int32_t x);
+/* |x| as uint32 (defined for INT32_MIN: the negation is unsigned). */
+static DR_INLINE uint32_t dr_u32_abs(int32_t x)
+{
+    return (x < 0) ? (uint32_t)(0u - (uint32_t)x) : (uint32_t)x;
+}
 
 #ifdef __cplusplus
 }
