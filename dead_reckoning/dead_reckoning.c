@@ -6,6 +6,7 @@
 #include <stddef.h>
 
 #include "dr_fixed.h"
+#include "dr_fixed_inline.h"
 #include "dr_tables.h"
 
 #define DR_BAM32_QUARTER_TURN 0x40000000u
@@ -215,8 +216,8 @@ static void dr_u32_shl64(uint32_t v, uint8_t shift, dr_u64_t DR_RAM *r)
 void dr_eq6_dtheta_bam48(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts, dr_u64_t DR_RAM *dtheta_bam48,
                          uint8_t DR_RAM *saturated)
 {
-    uint32_t a = dr_u32_abs(dy_counts);
-    uint32_t b = dr_u32_abs(dx_counts);
+    uint32_t a = dr_u32_abs_inl(dy_counts);
+    uint32_t b = dr_u32_abs_inl(dx_counts);
     dr_u64_t DR_RAM *mag = dtheta_bam48; /* |dtheta| in units of 2^-48 turn, negated at the end */
 
     /* Eq. 6's sign comes from y_r - y_l; with y_r = y_l it is undefined and the rotation is 0. */
@@ -349,7 +350,7 @@ uint32_t dr_chord_gain_q30(int32_t dtheta_bam32)
 {
     /* k = sin(phi/2)/(phi/2) = 1 - omk(phi^2); the table is indexed by phi^2 because omk is nearly
      * linear in it (omk = phi^2/24 - phi^4/1920 + ...), so linear interpolation is accurate to ~2e-7. */
-    uint32_t p = dr_u32_abs(dtheta_bam32);
+    uint32_t p = dr_u32_abs_inl(dtheta_bam32);
     uint8_t ovf = 0u;
     uint32_t u;
     uint32_t omk_q32;
@@ -387,7 +388,7 @@ static DR_NOINLINE void dr_pos_add_parts(dr_pos_t DR_RAM *pos, int32_t whole, ui
 }
 
 /* pos += d / 2^q (q = 14 or 15), saturating at the int32 count limits (flagged). */
-static void dr_pos_add_q(dr_pos_t DR_RAM *pos, int32_t d, uint8_t q, uint8_t DR_RAM *saturated)
+static DR_INLINE void dr_pos_add_q(dr_pos_t DR_RAM *pos, int32_t d, uint8_t q, uint8_t DR_RAM *saturated)
 {
     int32_t whole = d >> q;                                       /* floor (arithmetic shift) */
     uint32_t rem = (uint32_t)d - ((uint32_t)whole << q);          /* [0, 2^q) */
@@ -823,4 +824,9 @@ int32_t dr_pos_to_counts(const dr_pos_t *pos)
         return (pos->counts == INT32_MAX) ? INT32_MAX : pos->counts + 1;
     }
     return pos->counts;
+}
+
+void dr_mouse_counts_copy(dr_mouse_counts_t DR_RAM *dst, const dr_mouse_counts_t DR_RAM *src)
+{
+    dr_mouse_counts_copy_inl(dst, src);
 }

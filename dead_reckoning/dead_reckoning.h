@@ -92,11 +92,7 @@ typedef struct {
 
 /* *dst = *src, member by member (no struct assignment in on-chip code: SDCC's PIC18 port turns one into a
  * call to a memcpy its free runtime does not have). */
-static inline void dr_mouse_counts_copy(dr_mouse_counts_t DR_RAM *dst, const dr_mouse_counts_t DR_RAM *src)
-{
-    dst->dx_counts = src->dx_counts;
-    dst->dy_counts = src->dy_counts;
-}
+void dr_mouse_counts_copy(dr_mouse_counts_t DR_RAM *dst, const dr_mouse_counts_t DR_RAM *src);
 
 /* What one step measured and applied. */
 typedef struct {

@@ -6,6 +6,7 @@
 
 #include "dead_reckoning.h"
 #include "dr_fixed.h"
+#include "dr_fixed_inline.h"
 
 /* Largest coefficient magnitude accepted: 127 in Q24 (keeps M raw + carry well inside 2^47). */
 #define DR_CAL_COEF_MAX_Q24 0x7F000000u
@@ -164,8 +165,8 @@ dr_cal_apply_status_t dr_cal_apply(const dr_cal_t DR_RAM *cal, dr_cal_state_t DR
         tmp[i].dy_counts = dr_cal_axis(m[2], m[3], in[i]->dx_counts, in[i]->dy_counts, &st->carry_q24[i][1], &sat);
     }
     /* Written last so that out may alias raw. */
-    dr_mouse_counts_copy(out[0], &tmp[0]);
-    dr_mouse_counts_copy(out[1], &tmp[1]);
+    dr_mouse_counts_copy_inl(out[0], &tmp[0]);
+    dr_mouse_counts_copy_inl(out[1], &tmp[1]);
     return (dr_cal_apply_status_t)(sat ? (unsigned)DR_CAL_APPLY_SATURATED : 0u);
 }
 
@@ -196,7 +197,7 @@ dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t DR_RAM *cfg)
 
 int32_t dr_slip_lateral_gain_q16(uint16_t baseline_counts, int32_t offset_y_counts)
 {
-    uint32_t a = dr_u32_abs(offset_y_counts);
+    uint32_t a = dr_u32_abs_inl(offset_y_counts);
     uint32_t num = (uint32_t)baseline_counts << 16;
     uint32_t q;
     uint32_t r;
@@ -244,13 +245,13 @@ void dr_slip_state_reset(dr_slip_state_t DR_RAM *st)
 /* |dx| + |dy| of one reading, counts (<= 65536). */
 static DR_INLINE uint32_t dr_slip_motion(const dr_mouse_counts_t DR_RAM *m)
 {
-    return dr_u32_abs(m->dx_counts) + dr_u32_abs(m->dy_counts);
+    return dr_u32_abs_inl(m->dx_counts) + dr_u32_abs_inl(m->dy_counts);
 }
 
 /* |sum x| + |sum y| over the window: the mouse's displacement (L1), counts. */
 static DR_INLINE uint32_t dr_slip_window_motion(int32_t x_sum, int32_t y_sum)
 {
-    return dr_u32_abs(x_sum) + dr_u32_abs(y_sum);
+    return dr_u32_abs_inl(x_sum) + dr_u32_abs_inl(y_sum);
 }
 
 /* The motion before the window, scaled to a window of 2^window_log2 samples, counts. */
@@ -316,8 +317,8 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t
     dr_slip_flags_t trust = 0u;
 
     /* The newest sample into the window. */
-    dr_mouse_counts_copy(&st->left[st->idx], left);
-    dr_mouse_counts_copy(&st->right[st->idx], right);
+    dr_mouse_counts_copy_inl(&st->left[st->idx], left);
+    dr_mouse_counts_copy_inl(&st->right[st->idx], right);
     st->residual_sum += (int32_t)right->dx_counts - (int32_t)left->dx_counts;
     st->x_l_sum += left->dx_counts;
     st->x_r_sum += right->dx_counts;
@@ -335,14 +336,14 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t
         return (dr_slip_flags_t)DR_SLIP_PRIMING;
     }
     old = (uint8_t)((st->idx + 1u) & mask); /* the oldest of the N samples now held */
-    dr_mouse_counts_copy(&ol, &st->left[old]);
-    dr_mouse_counts_copy(&orr, &st->right[old]);
+    dr_mouse_counts_copy_inl(&ol, &st->left[old]);
+    dr_mouse_counts_copy_inl(&orr, &st->right[old]);
 
     /* The tests, on the whole window (the oldest sample and the N - 1 after it). */
     ml = dr_slip_window_motion(st->x_l_sum, st->y_l_sum);
     mr = dr_slip_window_motion(st->x_r_sum, st->y_r_sum);
     thr = (uint32_t)cfg->residual_floor_counts + ((ml + mr) >> cfg->residual_rel_shift);
-    res_flag = (uint8_t)((dr_u32_abs(st->residual_sum) > thr) ? 1u : 0u);
+    res_flag = (uint8_t)((dr_u32_abs_inl(st->residual_sum) > thr) ? 1u : 0u);
     still[0] = (uint8_t)((ml + cfg->still_floor_counts < (mr >> cfg->still_ratio_shift) &&
                           st->path_l_sum <= (st->path_r_sum >> DR_SLIP_STILL_PATH_SHIFT)) ? 1u : 0u);
     still[1] = (uint8_t)((mr + cfg->still_floor_counts < (ml >> cfg->still_ratio_shift) &&
@@ -371,7 +372,7 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t
         if (st->mode != 0u) {
             trust = st->mode; /* keep the mouse chosen when the episode began */
         } else {
-            trust = (dr_slip_flags_t)((dr_u32_abs(st->x_l_sum) >= dr_u32_abs(st->x_r_sum)) ? DR_SLIP_DEGRADED_LEFT_ONLY
+            trust = (dr_slip_flags_t)((dr_u32_abs_inl(st->x_l_sum) >= dr_u32_abs_inl(st->x_r_sum)) ? DR_SLIP_DEGRADED_LEFT_ONLY
                                                                                            : DR_SLIP_DEGRADED_RIGHT_ONLY);
         }
     }
@@ -389,25 +390,25 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t
 
     /* The oldest sample out, with the distrusted mouse replaced by the rigid-body reading. */
     if (st->mode == (dr_slip_flags_t)DR_SLIP_DEGRADED_LEFT_ONLY) {
-        dr_mouse_counts_copy(use_left, &ol);
+        dr_mouse_counts_copy_inl(use_left, &ol);
         use_right->dx_counts = ol.dx_counts;
         use_right->dy_counts = dr_slip_to_s16((int32_t)ol.dy_counts - dr_slip_gain(cfg->lateral_gain_q16, ol.dx_counts), &sat);
     } else if (st->mode == (dr_slip_flags_t)DR_SLIP_DEGRADED_RIGHT_ONLY) {
-        dr_mouse_counts_copy(use_right, &orr);
+        dr_mouse_counts_copy_inl(use_right, &orr);
         use_left->dx_counts = orr.dx_counts;
         use_left->dy_counts = dr_slip_to_s16((int32_t)orr.dy_counts + dr_slip_gain(cfg->lateral_gain_q16, orr.dx_counts), &sat);
     } else if (cfg->rigid_projection != 0u) {
         /* Both x = (x_l + x_r) / 2, the odd count carried: the sum of x over time is kept exactly. */
         int32_t sum = (int32_t)ol.dx_counts + (int32_t)orr.dx_counts + (int32_t)st->half_carry;
-        int32_t half = dr_s32_asr(sum, 1u);
+        int32_t half = dr_s32_asr_inl(sum, 1u);
         st->half_carry = (uint8_t)(sum - 2 * half);
-        dr_mouse_counts_copy(use_left, &ol);
-        dr_mouse_counts_copy(use_right, &orr);
+        dr_mouse_counts_copy_inl(use_left, &ol);
+        dr_mouse_counts_copy_inl(use_right, &orr);
         use_left->dx_counts = (int16_t)half; /* sum in [-65536, 65535]: half fits int16 */
         use_right->dx_counts = (int16_t)half;
     } else {
-        dr_mouse_counts_copy(use_left, &ol);
-        dr_mouse_counts_copy(use_right, &orr);
+        dr_mouse_counts_copy_inl(use_left, &ol);
+        dr_mouse_counts_copy_inl(use_right, &orr);
     }
     flags |= st->mode;
     if (sat) {
@@ -423,8 +424,8 @@ dr_slip_flags_t dr_slip_step(const dr_slip_config_t DR_RAM *cfg, dr_slip_state_t
     st->path_l_sum -= dr_slip_motion(&ol);
     st->path_r_sum -= dr_slip_motion(&orr);
     /* The dropped sample joins the "before the window" average. */
-    st->before_q4[0] += dr_s32_asr((int32_t)(dr_slip_motion(&ol) << 4) - st->before_q4[0], DR_SLIP_EMA_SHIFT);
-    st->before_q4[1] += dr_s32_asr((int32_t)(dr_slip_motion(&orr) << 4) - st->before_q4[1], DR_SLIP_EMA_SHIFT);
+    st->before_q4[0] += dr_s32_asr_inl((int32_t)(dr_slip_motion(&ol) << 4) - st->before_q4[0], DR_SLIP_EMA_SHIFT);
+    st->before_q4[1] += dr_s32_asr_inl((int32_t)(dr_slip_motion(&orr) << 4) - st->before_q4[1], DR_SLIP_EMA_SHIFT);
     st->idx = old;
     return flags;
 }

@@ -2,6 +2,8 @@
 /* dr_fixed.c: wide products and rounding shifts from 16 x 16 -> 32 bit multiplies. */
 #include "dr_fixed.h"
 
+#include "dr_fixed_inline.h"
+
 /* C99 leaves the right shift of a negative value to the implementation; gcc, clang, avr-gcc and XC8
  * all shift arithmetically (floor). This fails to compile on a compiler that does not. */
 typedef char dr_fixed_requires_arithmetic_right_shift[((-8L >> 1) == -4L && (-1L >> 5) == -1L) ? 1 : -1];
@@ -15,7 +17,7 @@ int32_t dr_s32_shr_round(int32_t x, uint8_t shift)
     if (shift == 0u) {
         return x;
     }
-    q = dr_s32_asr(x, shift);
+    q = dr_s32_asr_inl(x, shift);
     /* rem = x - q * 2^shift in [0, 2^shift), computed modulo 2^32. */
     rem = (uint32_t)x - ((uint32_t)q << shift);
     half = (uint32_t)1u << (shift - 1u);
@@ -81,7 +83,7 @@ void dr_u64_neg(const dr_u64_t DR_RAM *v, dr_u64_t DR_RAM *neg)
 
 void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t DR_RAM *product)
 {
-    dr_mul_u32_u32(dr_u32_abs(a), b, product);
+    dr_mul_u32_u32(dr_u32_abs_inl(a), b, product);
     if (a < 0) {
         dr_u64_neg(product, product);
     }
@@ -89,7 +91,7 @@ void dr_mul_s32_u32(int32_t a, uint32_t b, dr_u64_t DR_RAM *product)
 
 void dr_mul_s32_s32(int32_t a, int32_t b, dr_u64_t DR_RAM *product)
 {
-    dr_mul_u32_u32(dr_u32_abs(a), dr_u32_abs(b), product);
+    dr_mul_u32_u32(dr_u32_abs_inl(a), dr_u32_abs_inl(b), product);
     if ((a < 0) != (b < 0)) {
         dr_u64_neg(product, product);
     }
@@ -158,16 +160,6 @@ static uint8_t dr_round_up(const dr_u64_t DR_RAM *v, uint8_t shift, uint32_t q_l
     return 0u;
 }
 
-void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q)
-{
-    uint8_t up;
-    dr_u64_t t;
-    dr_u64_shr(v, shift, &t);
-    up = dr_round_up(v, shift, t.lo); /* before *q is written: q may be v */
-    q->lo = t.lo + up;
-    q->hi = t.hi + ((q->lo < t.lo) ? 1u : 0u);
-}
-
 uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow)
 {
     dr_u64_t q;
@@ -204,6 +196,23 @@ int32_t dr_s64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM
     return negative ? -(int32_t)mag : (int32_t)mag;
 }
 
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow)
+{
+    dr_u64_t p;
+    dr_mul_s32_s32(a, b, &p);
+    return dr_s64_shr_round(&p, shift, overflow);
+}
+
+void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q)
+{
+    uint8_t up;
+    dr_u64_t t;
+    dr_u64_shr(v, shift, &t);
+    up = dr_round_up(v, shift, t.lo); /* before *q is written: q may be v */
+    q->lo = t.lo + up;
+    q->hi = t.hi + ((q->lo < t.lo) ? 1u : 0u);
+}
+
 uint32_t dr_mul_u32_u16_shr16(uint32_t a, uint16_t b)
 {
     uint32_t hi = dr_mul_u16_u16((uint16_t)(a >> 16), b);
@@ -211,9 +220,13 @@ uint32_t dr_mul_u32_u16_shr16(uint32_t a, uint16_t b)
     return hi + (lo >> 16);
 }
 
-int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow)
+/* The public forms of dr_fixed_inline.h's functions. */
+int32_t dr_s32_asr(int32_t x, uint8_t shift)
 {
-    dr_u64_t p;
-    dr_mul_s32_s32(a, b, &p);
-    return dr_s64_shr_round(&p, shift, overflow);
+    return dr_s32_asr_inl(x, shift);
+}
+
+uint32_t dr_u32_abs(int32_t x)
+{
+    return dr_u32_abs_inl(x);
 }

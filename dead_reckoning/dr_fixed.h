@@ -88,11 +88,11 @@ int32_t dr_s64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM
 
 /* a * b / 2^shift rounded to nearest, ties to even (1 <= shift <= 62): dr_s64_shr_round of the exact product,
  * with its *overflow contract. */
-int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow);
+uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
 
 /* Unsigned variant: v / 2^shift rounded to nearest, ties to even, as uint32 (0 <= shift <= 63).
  * Sets *overflow = 1 when the result exceeds 0xFFFFFFFF. */
-uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow);
 
 /* *q = v / 2^shift rounded to nearest, ties to even, as a 64-bit value (v unsigned, 0 <= shift <= 63). */
 void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q);
@@ -111,16 +111,10 @@ int32_t dr_s32_shr_round(int32_t x, uint8_t shift);
 /* floor(x / 2^shift) for signed x (0 <= shift <= 31): the arithmetic shift (C99 leaves >> of a negative value to the
  * implementation; gcc, clang, avr-gcc, XC8 and SDCC shift arithmetically, and dr_fixed.c fails to compile on a
  * compiler that does not). */
-static DR_INLINE int32_t dr_s32_asr(int32_t x, uint8_t shift)
-{
-    return x >> shift;
-}
+int32_t dr_s32_asr(int32_t x, uint8_t shift);
 
-/* |x| as uint32 (defined for INT32_MIN: the negation is unsigned). */
-static DR_INLINE uint32_t dr_u32_abs(int32_t x)
-{
-    return (x < 0) ? (uint32_t)(0u - (uint32_t)x) : (uint32_t)x;
-}
+/* |x| as uint32 (defined for INT32_MIN). */
+uint32_t dr_u32_abs(int32_t x);
 
 #ifdef __cplusplus
 }

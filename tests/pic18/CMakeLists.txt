@@ -45,7 +45,8 @@ endif()
 set(DR_SDCC ${DR_SDCC_PREFIX}/bin/sdcc)
 set(_here ${CMAKE_CURRENT_SOURCE_DIR})
 set(_out ${CMAKE_CURRENT_BINARY_DIR})
-# --fomit-frame-pointer: no frame pointer (FSR2) set-up per call; -Wa,-w1: gpasm's "default destination" messages off.
+# --fomit-frame-pointer: no frame pointer (FSR2) set-up per call; the optimisations SDCC builds its own runtime with;
+# -Wa,-w1: gpasm's "default destination" messages off.
 set(DR_SDCC_FLAGS -mpic16 --std-c99 --no-warn-non-free --fomit-frame-pointer --obanksel=9 --denable-peeps --optimize-cmp --optimize-df -Wa,-w1
     -I${DR_SDCC_PREFIX}/include/pic16)
 
