@@ -30,7 +30,7 @@ mul_r1  res 1
 mul_r2  res 1
 mul_r3  res 1
 
-        code
+S_dr_mul_pic18__code code
 _dr_mul_s16_s16:
         movlw   3
         bra     mul_entry

@@ -13,8 +13,10 @@
 //                                             map), the software stack (reserved; peak from the pipeline run's
 //                                             log), and the deepest call chains from main() and from the ISR (the
 //                                             CALLs in SDCC's .asm files) against the 31-level return stack
-//   pic18_pipeline_tool check GPSIM.LOG --bench   the same, then the cycles per stage (min/median/max per motion
-//                                             class) and the key=value lines of bench_pic18
+//   pic18_pipeline_tool check GPSIM.LOG --bench MAP
+//                                             the same, then the cycles per stage (min/median/max per motion class),
+//                                             the pipeline's flash (from the image's MAP) and the key=value lines of
+//                                             bench_pic18
 //
 // The samples are deterministic (fixed seeds, std::mt19937_64), so gen and check build the same ones. The log is
 // gpsim's "log w" record of the harness's writes to g_mark and g_out, each with the cycle counter.
@@ -304,7 +306,9 @@ struct Stats {
     }
 };
 
-int check(const std::string& log_path, bool bench) {
+std::uint32_t pipeline_flash_bytes(const std::string& map_path);
+
+int check(const std::string& log_path, bool bench, const std::string& map_path) {
     const Setup s = make_setup();
     const HostResult host = run_host(s);
     std::vector<Write> writes;
@@ -406,10 +410,12 @@ int check(const std::string& log_path, bool bench) {
                 (unsigned long long)step_all.median(), (unsigned long long)step_all.max());
     std::printf("pipeline worst case: %.1f us at 10 MIPS, %.1f %% of the 10 ms sample period\n",
                 static_cast<double>(pipe_all.max()) / 10.0, static_cast<double>(pipe_all.max()) / 1000.0);
+    const std::uint32_t flash = pipeline_flash_bytes(map_path);
+    std::printf("pipeline flash (the core: dead_reckoning, dr_calib, dr_fixed, dr_tables, dr_mul_pic18): %u B\n", flash);
     std::printf("pipeline_cycles_median=%llu\npipeline_cycles_max=%llu\nstep_cycles_median=%llu\nstep_cycles_max=%llu\n"
-                "stack_peak_bytes=%u\n",
+                "pipeline_flash_bytes=%u\nstack_peak_bytes=%u\n",
                 (unsigned long long)pipe_all.median(), (unsigned long long)pipe_all.max(),
-                (unsigned long long)step_all.median(), (unsigned long long)step_all.max(), fin[kFinalStackPeak]);
+                (unsigned long long)step_all.median(), (unsigned long long)step_all.max(), flash, fin[kFinalStackPeak]);
     return 0;
 }
 
@@ -501,6 +507,23 @@ std::string join_chain(const std::vector<std::string>& c) {
     std::string out;
     for (const auto& x : c) out += (out.empty() ? "" : " > ") + x;
     return out;
+}
+
+// The flash of the core's modules in an image's map (code and constants).
+std::uint32_t pipeline_flash_bytes(const std::string& map_path) {
+    std::ifstream m(map_path);
+    std::string line;
+    std::uint32_t total = 0;
+    while (std::getline(m, line)) {
+        std::istringstream ls(line);
+        std::string sec, type, addr, loc, size;
+        if (!(ls >> sec >> type >> addr >> loc >> size) || loc != "program" || size.rfind("0x", 0) != 0) continue;
+        const std::string mod = section_module(sec);
+        if (mod == "dead_reckoning" || mod == "dr_calib" || mod == "dr_fixed" || mod == "dr_tables" ||
+            mod == "dr_mul_pic18")
+            total += static_cast<std::uint32_t>(std::stoul(size, nullptr, 16));
+    }
+    return total;
 }
 
 int report(const std::string& map_path, const std::string& peak_log, const std::vector<std::string>& asm_files) {
@@ -609,9 +632,9 @@ int main(int argc, char** argv) {
     if (mode == "gen" && argc == 3) return gen(argv[2]);
     if (mode == "script" && argc == 6) return script(argv[2], argv[3], argv[4], argv[5]);
     if (mode == "report" && argc >= 5) return report(argv[2], argv[3], std::vector<std::string>(argv + 4, argv + argc));
-    if (mode == "check" && (argc == 3 || (argc == 4 && std::string(argv[3]) == "--bench")))
-        return check(argv[2], argc == 4);
-    std::cerr << "usage: pic18_pipeline_tool gen OUT.c | script MAP COD LOG OUT.stc | check GPSIM.LOG [--bench] |\n"
+    if (mode == "check" && argc == 3) return check(argv[2], false, "");
+    if (mode == "check" && argc == 5 && std::string(argv[3]) == "--bench") return check(argv[2], true, argv[4]);
+    std::cerr << "usage: pic18_pipeline_tool gen OUT.c | script MAP COD LOG OUT.stc | check GPSIM.LOG [--bench MAP] |\n"
                  "       report MAP STACK_PEAK_LOG ASM...\n";
     return 2;
 }
