@@ -112,52 +112,56 @@ void dr_u64_add(const dr_u64_t DR_RAM *a, const dr_u64_t DR_RAM *b, dr_u64_t DR_
     sum->lo = lo;
 }
 
-/* *q = floor(v / 2^shift) as a 64-bit value (logical shift of the words; sign handled by callers). */
+/* *q = floor(v / 2^shift) as a 64-bit value (logical shift of the words; sign handled by callers), 0 <= shift <= 63.
+ * Whole words and bytes first, then single bits: on an 8-bit MCU a shift by a variable count is a loop of one-bit
+ * steps, and a shift by 8 a few byte moves (the general path's shifts by 17 and 30: 3 and 6 steps, not 17 and 30). */
 static void dr_u64_shr(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q)
 {
     uint32_t hi = v->hi;
     uint32_t lo = v->lo;
-    if (shift == 0u) {
-        q->hi = hi;
-        q->lo = lo;
-    } else if (shift >= 32u) {
-        q->lo = hi >> (uint8_t)(shift - 32u);
-        q->hi = 0u;
-    } else {
-        q->lo = (lo >> shift) | (hi << (uint8_t)(32u - shift));
-        q->hi = hi >> shift;
+    if (shift >= 32u) {
+        lo = hi;
+        hi = 0u;
+        shift = (uint8_t)(shift - 32u);
     }
+    while (shift >= 8u) {
+        lo = (lo >> 8) | (hi << 24);
+        hi >>= 8;
+        shift = (uint8_t)(shift - 8u);
+    }
+    while (shift != 0u) {
+        lo = (lo >> 1) | (hi << 31);
+        hi >>= 1;
+        --shift;
+    }
+    q->hi = hi;
+    q->lo = lo;
 }
 
-/* Rounding increment for v / 2^shift with ties to even, given the truncated quotient's low bit. */
+/* Rounding increment for v / 2^shift with ties to even, given the truncated quotient's low bit. The discarded bits
+ * v mod 2^shift are above half = 2^(shift - 1) when the bit below the cut is set and any bit under it is too, half
+ * when only that bit is, and below half when it is clear. */
 static uint8_t dr_round_up(const dr_u64_t DR_RAM *v, uint8_t shift, uint32_t q_lo)
 {
-    /* The discarded bits are v mod 2^shift; compare them with half = 2^(shift-1). */
-    uint32_t below_hi;
-    uint32_t below_lo;
-    uint32_t half_hi;
-    uint32_t half_lo;
+    dr_u64_t t;
     if (shift == 0u) {
         return 0u;
     }
-    if (shift > 32u) {
-        below_lo = v->lo;
-        below_hi = v->hi & (((uint32_t)1u << (uint8_t)(shift - 32u)) - 1u);
-        half_lo = 0u;
-        half_hi = (uint32_t)1u << (uint8_t)(shift - 33u);
-    } else {
-        below_hi = 0u;
-        below_lo = (shift == 32u) ? v->lo : (v->lo & (((uint32_t)1u << shift) - 1u));
-        half_hi = 0u;
-        half_lo = (uint32_t)1u << (uint8_t)(shift - 1u);
+    dr_u64_shr(v, (uint8_t)(shift - 1u), &t);
+    if ((t.lo & 1u) == 0u) {
+        return 0u; /* below half */
     }
-    if (below_hi > half_hi || (below_hi == half_hi && below_lo > half_lo)) {
-        return 1u;
+    if (shift > 1u) {
+        /* the bits under the half: v & (2^(shift - 1) - 1), the mask being all ones moved down by 65 - shift */
+        dr_u64_t ones;
+        ones.hi = 0xFFFFFFFFu;
+        ones.lo = 0xFFFFFFFFu;
+        dr_u64_shr(&ones, (uint8_t)(65u - shift), &t);
+        if (((v->hi & t.hi) | (v->lo & t.lo)) != 0u) {
+            return 1u; /* above half */
+        }
     }
-    if (below_hi == half_hi && below_lo == half_lo) {
-        return (uint8_t)(q_lo & 1u); /* tie: round to even */
-    }
-    return 0u;
+    return (uint8_t)(q_lo & 1u); /* a tie: round to even */
 }
 
 uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow)
