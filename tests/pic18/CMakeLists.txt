@@ -107,10 +107,11 @@ function(dr_pic18_part part stack_start)
     DEPENDS gen_pic18_header ${DR_GPUTILS_DIR}/header/${part}.inc
     COMMENT "SFR definitions for SDCC from gputils' ${part}.inc" VERBATIM)
   # The free runtime: start-up (crt0i: clears RAM, copies initialised data), libsdcc's integer and generic-pointer
-  # helpers (the EEPROM branch is hal/pic18/hal_pic18_sdcc_rt.c), and its float library for the float benchmark.
+  # helpers (the EEPROM branch is hal/pic18/hal_pic18_sdcc_rt.c), and its float and maths libraries for the float
+  # benchmark (gplink takes from a library only what an image uses).
   set(rt ${DR_SDCC_PREFIX}/lib-src/pic16)
   file(GLOB rt_sources ${rt}/libsdcc/char/*.c ${rt}/libsdcc/int/*.c ${rt}/libsdcc/long/*.c ${rt}/libsdcc/gptr/gptr*.c
-       ${rt}/libsdcc/lregs/*.c ${rt}/libsdcc/float/*.c)
+       ${rt}/libsdcc/lregs/*.c ${rt}/libsdcc/float/*.c ${rt}/libm/*.c)
   set(rt_objs)
   foreach(src IN LISTS rt_sources)
     get_filename_component(n ${src} NAME_WE)
@@ -213,9 +214,25 @@ add_custom_target(pic18_image
 add_test(NAME pic18.image COMMAND ${_report_cmd})
 set_tests_properties(pic18.image PROPERTIES LABELS pic18 DEPENDS pic18.pipeline_bitexact)
 
+# ---- The literal float Equations 1-18 on the same samples, for bench_pic18's fixed/float comparison ----------------
+set(_fl ${_out}/float)
+dr_pic18_objects(_fl_objs PART 18f4620 DIR ${_fl}
+  INCLUDES ${_here} ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/tools/bench/avr
+  SOURCES ${_here}/pic18_float.c ${PROJECT_SOURCE_DIR}/tools/bench/avr/dr_float.c ${_pl}/pic18_pipeline_data.c)
+set(_fl_cod ${_fl}/pic18_float.cod)
+add_custom_command(OUTPUT ${_fl_cod} ${_fl}/pic18_float.map
+  COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f4620_LKR} -o ${_fl}/pic18_float.hex ${DR_PIC18_p18f4620_RUNTIME}
+          ${_fl_objs} ${_pl_rt}
+  DEPENDS ${_fl_objs} ${_pl_rt} ${DR_PIC18_p18f4620_RUNTIME} ${DR_PIC18_p18f4620_LKR}
+  COMMENT "gplink: the float image for gpsim (p18f4620)" VERBATIM)
+add_custom_target(pic18_float_image DEPENDS ${_fl_cod})
+
 # ---- bench_pic18: cycles per sample on the PIC18 instruction set (a benchmark: prints, never fails on figures) ---
 add_custom_target(bench_pic18
   COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
           -DCOD=${_pl_cod} -DMAP=${_pl}/pic18_pipeline.map -DLOG=${_pl}/bench.log -DBENCH=1 -P ${_here}/run_gpsim.cmake
-  DEPENDS pic18_pipeline_image pic18_pipeline_tool
+  COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
+          -DCOD=${_fl_cod} -DMAP=${_fl}/pic18_float.map -DLOG=${_fl}/bench.log -DFLOAT_OF=${_pl}/bench.log
+          -P ${_here}/run_gpsim.cmake
+  DEPENDS pic18_pipeline_image pic18_float_image pic18_pipeline_tool
   COMMENT "PIC18 cycles per sample (gpsim)" VERBATIM)

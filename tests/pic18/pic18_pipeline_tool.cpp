@@ -8,6 +8,9 @@
 //   pic18_pipeline_tool check GPSIM.LOG       compares the chip's per-sample CRCs and final pose with the host
 //                                             build's; exit 0 when bit-identical, 1 with the first sample that
 //                                             differs, 2 on a log it cannot read
+//   pic18_pipeline_tool float FLOAT.LOG FIXED.LOG
+//                                             the literal float Eqs 1-18 run (pic18_float.c): cycles per sample per
+//                                             motion class, beside dr_step's from the fixed-point run, and the ratio
 //   pic18_pipeline_tool report MAP STACK_PEAK_LOG ASM...
 //                                             the firmware image's memory report: flash and RAM per module (gplink's
 //                                             map), the software stack (reserved; peak from the pipeline run's
@@ -419,6 +422,66 @@ int check(const std::string& log_path, bool bench, const std::string& map_path) 
     return 0;
 }
 
+// Per sample, the cycles from the mark `from` to the mark `to` (marks of one sample lie between two input requests).
+bool mark_spans(const std::vector<Write>& writes, std::uint8_t from, std::uint8_t to, std::vector<std::uint64_t>& out) {
+    out.clear();
+    std::uint64_t start = 0;
+    bool open = false;
+    for (const auto& w : writes) {
+        if (!w.mark) continue;
+        if (w.value == kMarkInput) {
+            open = false;
+        } else if (w.value == from) {
+            start = w.cycle;
+            open = true;
+        } else if (w.value == to && open) {
+            out.push_back(w.cycle - start);
+            open = false;
+        }
+    }
+    return !out.empty();
+}
+
+int float_bench(const std::string& float_log, const std::string& fixed_log) {
+    const Setup s = make_setup();
+    std::vector<Write> fw, xw;
+    std::string err;
+    if (!read_log(float_log, fw, err) || !read_log(fixed_log, xw, err)) {
+        std::cerr << "pic18_pipeline_tool: " << err << "\n";
+        return 2;
+    }
+    std::vector<std::uint64_t> fl, step;
+    if (!mark_spans(fw, kMarkStart, kMarkStep, fl) || fl.size() != s.samples.size()) {
+        std::cerr << float_log << ": " << fl.size() << " float steps timed, expected " << s.samples.size() << "\n";
+        return 2;
+    }
+    if (!mark_spans(xw, 3, kMarkStep, step) || step.size() != s.samples.size()) {  // mark 3: the slip detector done
+        std::cerr << fixed_log << ": " << step.size() << " dr_step calls timed, expected " << s.samples.size() << "\n";
+        return 2;
+    }
+    std::map<Motion, Stats> per;
+    Stats all;
+    for (std::size_t i = 0; i < fl.size(); ++i) {
+        per[s.samples[i].motion].add(fl[i]);
+        all.add(fl[i]);
+    }
+    Stats st;
+    for (auto c : step) st.add(c);
+    std::printf("\nLiteral float Eqs 1-18 (tools/bench/avr/dr_float.c, SDCC's float library; gpsim p18f4620)\n");
+    std::printf("%-12s %8s | %28s\n", "class", "samples", "float min/median/max");
+    for (const auto& [m, v] : per)
+        std::printf("%-12s %8zu | %8llu %9llu %9llu\n", motion_name(m), v.v.size(), (unsigned long long)v.min(),
+                    (unsigned long long)v.median(), (unsigned long long)v.max());
+    std::printf("%-12s %8zu | %8llu %9llu %9llu\n", "all", all.v.size(), (unsigned long long)all.min(),
+                (unsigned long long)all.median(), (unsigned long long)all.max());
+    const double ratio = static_cast<double>(all.median()) / static_cast<double>(st.median());
+    std::printf("fixed point dr_step (the same equations) at the median: %llu cycles: %.1fx faster than float\n",
+                (unsigned long long)st.median(), ratio);
+    std::printf("float_cycles_median=%llu\nfloat_cycles_max=%llu\nfixed_float_ratio_median=%.1f\n",
+                (unsigned long long)all.median(), (unsigned long long)all.max(), ratio);
+    return 0;
+}
+
 // ---- The memory report ----------------------------------------------------------------------------------------
 
 constexpr std::uint32_t kFlashBytes = 131072;  // PIC18F87J11: 128 KB of program memory
@@ -631,10 +694,11 @@ int main(int argc, char** argv) {
     const std::string mode = argc > 1 ? argv[1] : "";
     if (mode == "gen" && argc == 3) return gen(argv[2]);
     if (mode == "script" && argc == 6) return script(argv[2], argv[3], argv[4], argv[5]);
+    if (mode == "float" && argc == 4) return float_bench(argv[2], argv[3]);
     if (mode == "report" && argc >= 5) return report(argv[2], argv[3], std::vector<std::string>(argv + 4, argv + argc));
     if (mode == "check" && argc == 3) return check(argv[2], false, "");
     if (mode == "check" && argc == 5 && std::string(argv[3]) == "--bench") return check(argv[2], true, argv[4]);
     std::cerr << "usage: pic18_pipeline_tool gen OUT.c | script MAP COD LOG OUT.stc | check GPSIM.LOG [--bench MAP] |\n"
-                 "       report MAP STACK_PEAK_LOG ASM...\n";
+                 "       float FLOAT.LOG FIXED.LOG | report MAP STACK_PEAK_LOG ASM...\n";
     return 2;
 }

@@ -2,7 +2,7 @@
 # Runs the pipeline image in gpsim with the script pic18_pipeline_tool writes (it feeds the samples and logs the
 # harness's writes to g_mark and g_out with the cycle counter), then hands the log to the checker.
 #   cmake -DGPSIM=... -DTOOL=pic18_pipeline_tool -DPART=p18f4620 -DCOD=x.cod -DMAP=x.map -DLOG=run.log
-#         [-DBENCH=1] -P run_gpsim.cmake
+#         [-DBENCH=1 | -DFLOAT_OF=<the fixed-point run's log>] -P run_gpsim.cmake
 set(script ${LOG}.stc)
 file(REMOVE ${LOG})
 execute_process(COMMAND ${TOOL} script ${MAP} ${COD} ${LOG} ${script} RESULT_VARIABLE rc)
@@ -20,7 +20,11 @@ set(bench)
 if(BENCH)
   set(bench --bench ${MAP})
 endif()
-execute_process(COMMAND ${TOOL} check ${LOG} ${bench} RESULT_VARIABLE rc)
+if(FLOAT_OF)  # the float image: its cycles beside the fixed-point run's log FLOAT_OF
+  execute_process(COMMAND ${TOOL} float ${LOG} ${FLOAT_OF} RESULT_VARIABLE rc)
+else()
+  execute_process(COMMAND ${TOOL} check ${LOG} ${bench} RESULT_VARIABLE rc)
+endif()
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "the check of ${LOG} failed (exit ${rc})")
 endif()

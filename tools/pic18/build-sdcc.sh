@@ -15,7 +15,7 @@
 # own, in a private state folder): the system's apt configuration is never edited.
 #
 # Output (under the prefix): bin/sdcc, bin/sdcpp, include/pic16 (SDCC's free PIC18 headers), lib-src/pic16
-# (the free runtime sources: startup, libsdcc), and .complete once everything is there.
+# (the free runtime sources: startup, libsdcc, libm), and .complete once everything is there.
 # Exit status: 0 built or cached; 3 the source package could not be fetched (no network, no deb-src); 1 a
 # build step failed. Progress goes to stderr, one line per step.
 set -euo pipefail
@@ -25,7 +25,7 @@ cache_root="${DR_PIC18_CACHE:-${XDG_CACHE_HOME:-$HOME/.cache}/mousebot-pic18}"
 prefix="$cache_root/sdcc-$SDCC_DEB_VERSION"
 say() { echo "build-sdcc: $*" >&2; }
 
-if [ -f "$prefix/.complete" ] && [ -f "$prefix/include/asm/pic16/features.h" ] &&
+if [ -f "$prefix/.complete" ] && [ -f "$prefix/include/asm/pic16/features.h" ] && [ -d "$prefix/lib-src/pic16/libm" ] &&
    "$prefix/bin/sdcc" -mpic16 --version >/dev/null 2>&1; then
   echo "$prefix"
   exit 0
@@ -90,7 +90,7 @@ cp -r "$src/device/include/pic16" "$prefix/include/pic16"
 mkdir -p "$prefix/include/asm"
 cp -r "$src/device/include/asm/pic16" "$prefix/include/asm/pic16"  # sdcc-lib.h includes ../asm/pic16/features.h
 mkdir -p "$prefix/lib-src/pic16"
-cp -r "$src/device/lib/pic16/startup" "$src/device/lib/pic16/libsdcc" "$prefix/lib-src/pic16/"
+cp -r "$src/device/lib/pic16/startup" "$src/device/lib/pic16/libsdcc" "$src/device/lib/pic16/libm" "$prefix/lib-src/pic16/"
 cp "$src/device/lib/pic16/COPYING" "$prefix/lib-src/pic16/" 2>/dev/null || true
 "$prefix/bin/sdcc" -mpic16 --version >/dev/null
 echo "$SDCC_DEB_VERSION" > "$prefix/.complete"
