@@ -6,11 +6,6 @@ set(DR_CORE_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/dr_tables.c
   ${CMAKE_CURRENT_SOURCE_DIR}/dr_calib.c
   CACHE INTERNAL "Sources of the dead-reckoning core")
-# AVR builds only: the fast step in assembly (avr/dr_step_avr.S is dr_step; the C dr_step becomes dr_step_c and takes
-# every step the assembly hands over). Add these sources and these definitions to an avr-gcc image (docs/avr.md).
-set(DR_CORE_AVR_ASM_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/avr/dr_step_avr.S
-  CACHE INTERNAL "AVR assembly fast step of the core")
-set(DR_CORE_AVR_ASM_DEFINES -DDR_STEP_ASM=1 CACHE INTERNAL "Definitions for an AVR image with the assembly step")
 add_library(dead_reckoning STATIC ${DR_CORE_SOURCES})
 target_include_directories(dead_reckoning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_options(dead_reckoning PRIVATE ${DR_C_WARNINGS} -Werror)

@@ -586,54 +586,8 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t DR_RAM *cf
                                                     const dr_mouse_counts_t DR_RAM *left, const dr_mouse_counts_t DR_RAM *right,
                                                     dr_step_report_t DR_RAM *report);
 
-#if defined(DR_STEP_ASM)
-/* AVR build with the assembly fast step (dead_reckoning/avr/dr_step_avr.S, docs/avr.md): that file is dr_step and
- * jumps here, with its arguments untouched, for every step it does not take. It codes the struct offsets and the
- * fast path's bounds as numbers; they must be these. */
-#include <stddef.h>
-
-#include "dr_step_avr.h"
-#define DR_STEP_C dr_step_c
-dr_step_status_t dr_step_c(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose, const dr_mouse_counts_t DR_RAM *left,
-                           const dr_mouse_counts_t DR_RAM *right, dr_step_report_t DR_RAM *report);
-#define DR_ASM_AGREES(name, cond) typedef char dr_step_avr_##name[(cond) ? 1 : -1]
-DR_ASM_AGREES(rot_mant, offsetof(dr_config_t, rot_mant) == DR_AVR_CFG_ROT_MANT);
-DR_ASM_AGREES(rot_shift, offsetof(dr_config_t, rot_shift) == DR_AVR_CFG_ROT_SHIFT);
-DR_ASM_AGREES(rot48, offsetof(dr_config_t, rot48) == DR_AVR_CFG_ROT48);
-DR_ASM_AGREES(x_counts, offsetof(dr_pose_t, x) + offsetof(dr_pos_t, counts) == DR_AVR_POSE_X_COUNTS);
-DR_ASM_AGREES(x_frac, offsetof(dr_pose_t, x) + offsetof(dr_pos_t, frac_q16) == DR_AVR_POSE_X_FRAC);
-DR_ASM_AGREES(y_counts, offsetof(dr_pose_t, y) + offsetof(dr_pos_t, counts) == DR_AVR_POSE_Y_COUNTS);
-DR_ASM_AGREES(y_frac, offsetof(dr_pose_t, y) + offsetof(dr_pos_t, frac_q16) == DR_AVR_POSE_Y_FRAC);
-DR_ASM_AGREES(heading, offsetof(dr_pose_t, heading_bam32) == DR_AVR_POSE_HEADING);
-DR_ASM_AGREES(heading_frac, offsetof(dr_pose_t, heading_frac_q16) == DR_AVR_POSE_HEADING_FRAC);
-DR_ASM_AGREES(mouse_dx, offsetof(dr_mouse_counts_t, dx_counts) == DR_AVR_MOUSE_DX);
-DR_ASM_AGREES(mouse_dy, offsetof(dr_mouse_counts_t, dy_counts) == DR_AVR_MOUSE_DY);
-DR_ASM_AGREES(dtheta, offsetof(dr_step_report_t, dtheta_bam32) == DR_AVR_REPORT_DTHETA);
-DR_ASM_AGREES(residual, offsetof(dr_step_report_t, residual_x_counts) == DR_AVR_REPORT_RESIDUAL);
-DR_ASM_AGREES(dx, offsetof(dr_step_report_t, dx_world_q14) == DR_AVR_REPORT_DX);
-DR_ASM_AGREES(dy, offsetof(dr_step_report_t, dy_world_q14) == DR_AVR_REPORT_DY);
-DR_ASM_AGREES(status, offsetof(dr_step_report_t, status) == DR_AVR_REPORT_STATUS);
-DR_ASM_AGREES(reading_max, DR_FAST_READING_MAX_COUNTS == DR_AVR_FAST_READING_MAX);
-DR_ASM_AGREES(sum_max, DR_FAST_SUM_MAX_COUNTS == DR_AVR_FAST_SUM_MAX);
-DR_ASM_AGREES(dtheta_max, DR_FAST_DTHETA_MAX_BAM32 == (uint32_t)DR_AVR_FAST_DTHETA_MAX);
-DR_ASM_AGREES(hyp_a_max, DR_HYP_A_MAX == DR_AVR_HYP_A_MAX);
-DR_ASM_AGREES(hyp_b_max, DR_HYP_B_MAX == DR_AVR_HYP_B_MAX);
-DR_ASM_AGREES(sin_last, DR_SIN_TABLE_SIZE - 2u == DR_AVR_SIN_LAST_INTERVAL);
-DR_ASM_AGREES(omk_c1, DR_OMK_C1 == DR_AVR_OMK_C1);
-DR_ASM_AGREES(omk_c2, DR_OMK_C2 == DR_AVR_OMK_C2);
-DR_ASM_AGREES(omk_c4_from, DR_OMK_C4_FROM == DR_AVR_OMK_C4_FROM);
-/* ... and the sizes it reads and writes: a one-byte status (r24, and one byte of the report), 4-byte table entries
- * (dr_sin_q24, dr_hyp_mant_q30) and one-byte exponents (dr_hyp_exp). */
-DR_ASM_AGREES(status_size, sizeof(dr_step_status_t) == 1u);
-DR_ASM_AGREES(sin_entry, sizeof(dr_sin_q24[0]) == 4u);
-DR_ASM_AGREES(hyp_mant_entry, sizeof(dr_hyp_mant_q30[0]) == 4u);
-DR_ASM_AGREES(hyp_exp_entry, sizeof(dr_hyp_exp[0]) == 1u);
-#else
-#define DR_STEP_C dr_step
-#endif
-
-dr_step_status_t DR_STEP_C(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose, const dr_mouse_counts_t DR_RAM *left,
-                           const dr_mouse_counts_t DR_RAM *right, dr_step_report_t DR_RAM *report)
+dr_step_status_t dr_step(const dr_config_t DR_RAM *cfg, dr_pose_t DR_RAM *pose, const dr_mouse_counts_t DR_RAM *left,
+                         const dr_mouse_counts_t DR_RAM *right, dr_step_report_t DR_RAM *report)
 {
     int16_t xl = left->dx_counts;
     int16_t yl = left->dy_counts;

@@ -116,16 +116,6 @@ class AvrCore {
         return st;
     }
 
-    // Steps that the assembly fast step handed to the C step since the last configure(); -1 when the image does
-    // not count them (every image but tests/avr's avr_harness_asm.elf).
-    std::int64_t hand_overs() {
-        sim_.put_u8(DR_AVR_CMD_HAND_OVERS);
-        sim_.run_until_output(5);
-        sim_.expect_ok("hand-overs");
-        const std::uint32_t n = sim_.get_u32();
-        return n == 0xFFFFFFFFu ? -1 : static_cast<std::int64_t>(n);
-    }
-
     // One dr_step() through tests/avr/avr_abi_probe.S (every callee-saved register loaded with a known value and
     // checked after the return, with SP and r1): returns the faults (0: none; 0xFF: the image has no probe), sets
     // status and pose.

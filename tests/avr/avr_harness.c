@@ -26,21 +26,6 @@ static dr_mouse_counts_t left;
 static dr_mouse_counts_t right;
 static dr_step_report_t report;
 
-#if defined(DR_AVR_COUNT_HAND_OVERS)
-/* Linked with -Wl,--wrap=dr_step_c: the assembly dr_step's jump to the C step lands here first. */
-static uint32_t hand_overs;
-dr_step_status_t __real_dr_step_c(const dr_config_t *c, dr_pose_t *p, const dr_mouse_counts_t *l,
-                                  const dr_mouse_counts_t *r, dr_step_report_t *rep);
-dr_step_status_t __wrap_dr_step_c(const dr_config_t *c, dr_pose_t *p, const dr_mouse_counts_t *l,
-                                  const dr_mouse_counts_t *r, dr_step_report_t *rep);
-dr_step_status_t __wrap_dr_step_c(const dr_config_t *c, dr_pose_t *p, const dr_mouse_counts_t *l,
-                                  const dr_mouse_counts_t *r, dr_step_report_t *rep)
-{
-    ++hand_overs;
-    return __real_dr_step_c(c, p, l, r, rep);
-}
-#endif
-
 #if defined(DR_AVR_ABI_PROBE)
 uint16_t dr_avr_abi_call(const dr_config_t *c, dr_pose_t *p, const dr_mouse_counts_t *l, const dr_mouse_counts_t *r,
                          dr_step_report_t *rep);
@@ -142,9 +127,6 @@ int main(void)
             cfg.rot48[0] = cfg.rot48[1] = cfg.rot48[2] = 0u;
             st = dr_config_init(&cfg, d);
             dr_pose_reset(&pose);
-#if defined(DR_AVR_COUNT_HAND_OVERS)
-            hand_overs = 0u;
-#endif
             out_u8(DR_AVR_REPLY_OK);
             out_u8((uint8_t)st);
             out_u16(cfg.baseline_counts);
@@ -188,14 +170,6 @@ int main(void)
             out_u8((uint8_t)sizeof(int));
             out_u8((uint8_t)sizeof(long));
             out_u8((uint8_t)sizeof(void *));
-            break;
-        case DR_AVR_CMD_HAND_OVERS:
-            out_u8(DR_AVR_REPLY_OK);
-#if defined(DR_AVR_COUNT_HAND_OVERS)
-            out_u32(hand_overs);
-#else
-            out_u32(0xFFFFFFFFu);
-#endif
             break;
         case DR_AVR_CMD_STEP_ABI: {
             uint8_t with_report;

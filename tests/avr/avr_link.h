@@ -39,9 +39,6 @@ enum {
     DR_AVR_CMD_EMPTY_MARKS = 'E',
     /* 'I' -> OK, u8 sizeof(int), u8 sizeof(long), u8 sizeof(void *): proves the image is an 8-bit build. */
     DR_AVR_CMD_INFO = 'I',
-    /* 'H' -> OK, u32 steps the assembly fast step handed to the C code since the last 'C' (0xFFFFFFFF: the image
-     * does not count them; only the image with DR_AVR_COUNT_HAND_OVERS does). */
-    DR_AVR_CMD_HAND_OVERS = 'H',
     /* 'A' the four readings (as 'S'), u8 with_report -> OK, u8 returned status, u8 ABI faults (tests/avr/avr_abi_probe.S;
      * 0xFF: the image has no probe), pose: dr_step() called with a known value in every callee-saved register. */
     DR_AVR_CMD_STEP_ABI = 'A',

@@ -18,41 +18,15 @@
 #include "dead_reckoning.h"
 #include "dr_values.hpp"
 #include "dr_avr_traces.hpp"
-#include "dr_tables.h"
 
 #ifndef DR_AVR_HARNESS_ELF
 #error "DR_AVR_HARNESS_ELF (path of the AVR harness image) must be defined by the build"
-#endif
-// DR_AVR_ASM_IMAGE=1: the image runs the assembly fast step (dead_reckoning/avr/dr_step_avr.S) and counts the steps
-// it hands to the C code; 0: the portable C core.
-#ifndef DR_AVR_ASM_IMAGE
-#error "DR_AVR_ASM_IMAGE (1 for the image with the assembly step, else 0) must be defined by the build"
 #endif
 
 namespace dr_avr {
 namespace {
 
 constexpr std::size_t kBatch = 2048;
-
-// Whether the assembly fast step (dead_reckoning/avr/dr_step_avr.S) takes this step itself from this pose: the C
-// fast step's bounds plus the assembly's own (x_r = x_l or the exact root table, a position whose top byte is not
-// 0x7F or 0x80). Everything else must reach dr_step_c.
-bool assembly_takes(const dr_config_t& cfg, const dr_pose_t& pose, const Sample& s) {
-    const int xl = s.left_dx, yl = s.left_dy, xr = s.right_dx, yr = s.right_dy;
-    for (int v : {xl, yl, xr, yr})
-        if (v < -255 || v > 256) return false;
-    if (std::abs(xl + xr) + std::abs(yl + yr) > 255) return false;
-    for (std::int32_t c : {pose.x.counts, pose.y.counts}) {
-        const unsigned top = static_cast<std::uint32_t>(c) >> 24;
-        if (top == 0x7Fu || top == 0x80u) return false;
-    }
-    const int dx = xr - xl, dy = yr - yl;
-    if (dy != 0 && dx != 0 && (std::abs(dx) > 7 || std::abs(dy) > 63)) return false;
-    std::uint8_t sat = 0;
-    const std::int32_t dtheta = dr_eq6_dtheta_bam32(&cfg, dx, dy, &sat);
-    const std::uint32_t mag = dtheta < 0 ? 0u - static_cast<std::uint32_t>(dtheta) : static_cast<std::uint32_t>(dtheta);
-    return sat == 0 && mag < 0x08000000u;
-}
 
 class AvrBitExact : public ::testing::Test {
   protected:
@@ -78,21 +52,15 @@ class AvrBitExact : public ::testing::Test {
     }
 
     // Runs the trace through both builds from the current pose; fails at the first step that differs.
-    // Returns the number of steps compared. With count_hand_overs, on the assembly image, it also checks batch by
-    // batch that the number of steps handed to the C step is the number assembly_takes() predicts (a step the
-    // assembly takes that the C fast step declines, or one it declines without reason, changes the count).
-    std::size_t compare(const std::string& name, const std::vector<Sample>& samples, bool count_hand_overs = false) {
-        const bool count = count_hand_overs && DR_AVR_ASM_IMAGE;
+    // Returns the number of steps compared.
+    std::size_t compare(const std::string& name, const std::vector<Sample>& samples) {
         std::size_t compared = 0;
         std::vector<StepState> avr_states;
         for (std::size_t begin = 0; begin < samples.size(); begin += kBatch) {
             const std::size_t end = std::min(samples.size(), begin + kBatch);
             avr_states.clear();
-            const std::int64_t before = count ? avr_->hand_overs() : 0;
             avr_->steps(samples, begin, end, avr_states);
-            std::int64_t predicted = 0;
             for (std::size_t i = begin; i < end; ++i) {
-                if (count && !assembly_takes(host_cfg_, host_pose_, samples[i])) ++predicted;
                 const StepState host = host_step(host_cfg_, host_pose_, samples[i]);
                 const StepState& avr = avr_states[i - begin];
                 if (!(avr == host)) {
@@ -103,14 +71,6 @@ class AvrBitExact : public ::testing::Test {
                 if (host.returned & DR_STEP_POSE_SATURATED) ++pose_saturated_steps_;
                 if (host.returned & DR_STEP_ROTATION_SATURATED) ++rotation_saturated_steps_;
                 ++compared;
-            }
-            if (count) {
-                const std::int64_t got = avr_->hand_overs() - before;
-                if (got != predicted) {
-                    ADD_FAILURE() << name << " (D=" << host_cfg_.baseline_counts << "), steps " << begin << ".." << end
-                                  << ": " << got << " handed over, " << predicted << " predicted";
-                    return compared;
-                }
             }
         }
         return compared;
@@ -146,15 +106,6 @@ class AvrBitExact : public ::testing::Test {
     std::size_t pose_saturated_steps_ = 0;      // steps compared that flagged DR_STEP_POSE_SATURATED
     std::size_t rotation_saturated_steps_ = 0;  // ... DR_STEP_ROTATION_SATURATED
 };
-
-TEST(AvrAssemblyAssumptions, TheSineTableHoldsWhatTheAssemblyReads) {
-    // dr_step_avr.S reads ps[0] = dr_sin_q24[i] (i <= 511) as three bytes and the interpolation step as 16 bits.
-    for (unsigned i = 0; i + 1 < DR_SIN_TABLE_SIZE; ++i) {
-        ASSERT_LT(dr_sin_q24[i], 1u << 24) << "entry " << i;
-        ASSERT_LT(dr_sin_q24[i + 1] - dr_sin_q24[i], 1u << 16) << "entry " << i;
-    }
-    EXPECT_EQ(dr_sin_q24[DR_SIN_TABLE_SIZE - 1], 1u << 24);
-}
 
 TEST_F(AvrBitExact, ImageIsAnEightBitBuildWithSixteenBitInt) {
     const AvrCore::Info i = avr_->info();
@@ -315,7 +266,6 @@ TEST_F(AvrBitExact, RandomStatesAtTheFastStepsBounds) {
     const std::uint16_t baselines[] = {16, 17, 100, 400, 1600, 2999, 40000, 65535};
     constexpr int kCases = 12000;
     int compared = 0;
-    std::int64_t handed_over = 0;
     for (const std::uint16_t d : baselines) {
         configure(d);
         for (int k = 0; k < kCases / 8; ++k) {
@@ -336,33 +286,8 @@ TEST_F(AvrBitExact, RandomStatesAtTheFastStepsBounds) {
             }
             ++compared;
         }
-        handed_over += avr_->hand_overs();
     }
     EXPECT_EQ(compared, kCases);
-    if (DR_AVR_ASM_IMAGE) {
-        // Both of the assembly's outcomes are exercised: taken, and handed to the C step.
-        EXPECT_GT(handed_over, kCases / 10);
-        EXPECT_LT(handed_over, kCases * 9 / 10);
-    }
-}
-
-TEST_F(AvrBitExact, TheImageCountsHandOversOnlyWithTheAssemblyStep) {
-    configure(1600);
-    const auto samples = curvy(0x5eed1600u, 5000, 1600);
-    EXPECT_EQ(compare("curvy", samples), samples.size());
-    const std::int64_t n = avr_->hand_overs();
-    if (!DR_AVR_ASM_IMAGE) {
-        EXPECT_EQ(n, -1) << "the C image has no assembly step to count";
-        return;
-    }
-    // The assembly takes the common steps itself: on a realistic drive only the few with |y_r - y_l| > 63 or
-    // |x_r - x_l| > 7 (outside its exact root table) go to the C step.
-    EXPECT_GE(n, 0);
-    EXPECT_LT(n, static_cast<std::int64_t>(samples.size() / 10)) << n << " of " << samples.size() << " steps handed over";
-    // A step outside the fast range always goes to the C step (readings of 300 counts).
-    const std::int64_t before = avr_->hand_overs();
-    EXPECT_EQ(compare("fast", std::vector<Sample>{Sample{0, 300, 0, 300}}), 1u);
-    EXPECT_EQ(avr_->hand_overs(), before + 1);
 }
 
 }  // namespace
@@ -371,7 +296,9 @@ TEST_F(AvrBitExact, TheImageCountsHandOversOnlyWithTheAssemblyStep) {
 namespace dr_avr {
 namespace {
 
-class AvrAsmSweep : public AvrBitExact {
+// Sweeps over the edges of the fast step's branches (dead_reckoning.c: the exact rotation for x_r = x_l, the exact
+// small-root table, the pi/16 bound, the sine intervals); DR_AVR_SWEEP_SCALE=N makes them larger.
+class AvrSweep : public AvrBitExact {
   protected:
     static int scale() {
         const char* s = std::getenv("DR_AVR_SWEEP_SCALE");
@@ -382,7 +309,7 @@ class AvrAsmSweep : public AvrBitExact {
 // Every reading difference of the exact root table and around it (|x_r - x_l| <= 8, |y_r - y_l| <= 64), several
 // reading sums (|S_x| + |S_y| at 0, small, 254..256), at headings across all four quadrants and the psi rounding's
 // edges, at baselines from the smallest to the largest.
-TEST_F(AvrAsmSweep, EveryDifferenceInTheRootTableBox) {
+TEST_F(AvrSweep, EveryDifferenceInTheRootTableBox) {
     const int sc = scale();
     // DR_AVR_SWEEP_SCALE=2 (or more): 11 baselines, 10 headings, 14 sums (1.9 million steps, 10 minutes or more:
     // at small D most steps take the C general path); default: 2 x 4 x 4 (70,000 steps).
@@ -424,7 +351,7 @@ TEST_F(AvrAsmSweep, EveryDifferenceInTheRootTableBox) {
             p.heading_frac_q16 = (h % 2) ? 0x8000u : 0x7FFFu;
             avr_->set_pose(p);
             host_pose_ = p;
-            ASSERT_EQ(compare("root table box", samples, true), samples.size()) << "heading " << headings[h];
+            ASSERT_EQ(compare("root table box", samples), samples.size()) << "heading " << headings[h];
             total += samples.size();
         }
     }
@@ -437,10 +364,10 @@ TEST_F(AvrAsmSweep, EveryDifferenceInTheRootTableBox) {
 namespace dr_avr {
 namespace {
 
-// The pi/16 bound right at its edge: every (D, x_r - x_l, y_r - y_l) the assembly computes itself (x_r = x_l, or
+// The pi/16 bound right at its edge: every (D, x_r - x_l, y_r - y_l) of the fast step's exact branches (x_r = x_l, or
 // the exact root table) whose |dtheta| before the rounding is within 2^16 binary-angle units of 2^27, both signs
-// of the turn. The assembly must take those that round below 2^27 and hand over the others.
-TEST_F(AvrAsmSweep, RotationsAtThePiOver16Edge) {
+// of the turn. The fast step takes those that round below 2^27 and passes the others to the general path.
+TEST_F(AvrSweep, RotationsAtThePiOver16Edge) {
     struct Edge {
         std::uint16_t d;
         int dx, dy;
@@ -460,7 +387,7 @@ TEST_F(AvrAsmSweep, RotationsAtThePiOver16Edge) {
         }
     }
     ASSERT_GT(edges.size(), 100u);
-    std::size_t taken = 0;
+    std::size_t below = 0, at_or_above = 0;  // steps whose rounded |dtheta| is below 2^27, and the others
     for (std::size_t k = 0; k < edges.size();) {
         const std::uint16_t d = edges[k].d;
         configure(d);
@@ -472,18 +399,23 @@ TEST_F(AvrAsmSweep, RotationsAtThePiOver16Edge) {
                 const int xl = (dx & 1) ? (1 - dx) / 2 : -dx / 2, yl = (dy & 1) ? (41 - dy) / 2 : (40 - dy) / 2;
                 const Sample s{static_cast<std::int16_t>(xl), static_cast<std::int16_t>(yl), static_cast<std::int16_t>(xl + dx),
                                static_cast<std::int16_t>(yl + dy)};
-                if (assembly_takes(host_cfg_, host_pose_, s)) ++taken;
+                std::uint8_t sat = 0;
+                const std::int32_t dtheta = dr_eq6_dtheta_bam32(&host_cfg_, dx, dy, &sat);
+                const std::uint32_t mag = dtheta < 0 ? 0u - static_cast<std::uint32_t>(dtheta) : static_cast<std::uint32_t>(dtheta);
+                ++(mag < 0x08000000u ? below : at_or_above);
                 samples.push_back(s);
             }
         }
-        ASSERT_EQ(compare("pi/16 edge", samples, true), samples.size());
+        ASSERT_EQ(compare("pi/16 edge", samples), samples.size());
     }
-    EXPECT_GT(taken, 0u);
+    // both sides of the bound are exercised
+    EXPECT_GT(below, 0u);
+    EXPECT_GT(at_or_above, 0u);
 }
 
 // Every interval of the sine table in every quadrant, at the interval's start and just before its end (psi + 16
 // rounds across it), with the heading fraction on both sides of 0x8000.
-TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
+TEST_F(AvrSweep, EverySineIntervalInEveryQuadrant) {
     configure(1600);
     std::mt19937_64 rng(0x51e0u);
     std::vector<Sample> one(1);
@@ -500,7 +432,7 @@ TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
                                 static_cast<std::int16_t>(yl + static_cast<int>(rng() % 3) - 1)};
                 avr_->set_pose(p);
                 host_pose_ = p;
-                ASSERT_EQ(compare("sine interval", one, true), 1u) << "heading " << p.heading_bam32;
+                ASSERT_EQ(compare("sine interval", one), 1u) << "heading " << p.heading_bam32;
             }
         }
     }
@@ -512,14 +444,13 @@ TEST_F(AvrAsmSweep, EverySineIntervalInEveryQuadrant) {
 namespace dr_avr {
 namespace {
 
-// Random steps over the whole region the assembly takes (x_r = x_l with |y_r - y_l| <= 511, or the exact root
+// Random steps on the fast step's exact rotation branches (x_r = x_l with |y_r - y_l| <= 511, or the exact root
 // table), any baseline and heading, positions anywhere but mostly near 0, every |S_x| + |S_y| up to 256.
 // DR_AVR_SWEEP_SCALE=N runs N x 20,000 steps.
-TEST_F(AvrAsmSweep, RandomStepsTheAssemblyTakes) {
+TEST_F(AvrSweep, RandomStepsOnTheExactRotationBranches) {
     std::mt19937_64 rng(0xa53a53u);
     const int n = 20000 * scale();
     auto uni = [&](int lo, int hi) { return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1)); };
-    std::size_t taken = 0;
     for (int done = 0; done < n;) {
         const auto d = static_cast<std::uint16_t>((rng() % 3 == 0) ? uni(16, 400) : uni(16, 65535));
         configure(d);
@@ -551,15 +482,9 @@ TEST_F(AvrAsmSweep, RandomStepsTheAssemblyTakes) {
                            static_cast<std::int16_t>(yl + dy)};
             samples.push_back(s);
         }
-        dr_pose_t probe = host_pose_;
-        for (const Sample& s : samples) {
-            if (assembly_takes(host_cfg_, probe, s)) ++taken;
-            host_step(host_cfg_, probe, s);
-        }
-        ASSERT_EQ(compare("random taken-region steps", samples, true), samples.size()) << "from " << describe_pose(p);
+        ASSERT_EQ(compare("random exact-branch steps", samples), samples.size()) << "from " << describe_pose(p);
         done += static_cast<int>(samples.size());
     }
-    EXPECT_GT(taken, static_cast<std::size_t>(n) / 4);
 }
 
 }  // namespace
@@ -569,8 +494,8 @@ namespace dr_avr {
 namespace {
 
 // dr_step keeps the avr-gcc ABI on every path: the harness's own calls keep nothing in the callee-saved registers,
-// so a step that changed r2-r17 or r28-r29, left SP off or r1 non-zero would pass every other test. Steps the
-// assembly takes, with and without a report, and steps it hands over at each of its decisions.
+// so a step that changed r2-r17 or r28-r29, left SP off or r1 non-zero would pass every other test. Steps on each
+// of the fast step's branches and steps that go to the general path, with and without a report.
 TEST_F(AvrBitExact, StepKeepsTheCalleeSavedRegistersSpAndR1) {
     const std::vector<Sample> samples = {
         {3, 40, 3, 44},       // x_r = x_l: the exact product
@@ -602,7 +527,7 @@ TEST_F(AvrBitExact, StepKeepsTheCalleeSavedRegistersSpAndR1) {
             }
         }
     }
-    // the position's top byte 0x7F: the assembly hands over there too
+    // the position's top byte 0x7F: the fast step's saturating position update
     dr_pose_t edge{};
     edge.x.counts = 0x7F000000;
     avr_->set_pose(edge);

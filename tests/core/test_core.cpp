@@ -12,6 +12,7 @@
 #include "dead_reckoning.h"
 #include "dr_values.hpp"
 #include "dr_fixed.h"
+#include "dr_tables.h"
 #include "dr_oracle.hpp"
 #include "trace_gen.hpp"
 #include "units.hpp"
@@ -293,6 +294,16 @@ TEST(Trig, SinCosWithinInterpolationBound) {
         EXPECT_EQ(s, ws[q]);
         EXPECT_EQ(c, wc[q]);
     }
+}
+
+TEST(Trig, SineTableStepsFitTheFastStepsSixteenBitProducts) {
+    // dead_reckoning.c interpolates dr_sin_q24 with the difference of two consecutive nodes as a uint16_t (one
+    // 16 x 16 product each): every difference must be in [0, 2^16). The last node is sin(pi/2) = 1.0 in Q24.
+    for (unsigned i = 0; i + 1 < DR_SIN_TABLE_SIZE; ++i) {
+        ASSERT_LE(dr_sin_q24[i], dr_sin_q24[i + 1]) << "entry " << i;
+        ASSERT_LT(dr_sin_q24[i + 1] - dr_sin_q24[i], 1u << 16) << "entry " << i;
+    }
+    EXPECT_EQ(dr_sin_q24[DR_SIN_TABLE_SIZE - 1], 1u << 24);
 }
 
 TEST(ChordGain, IsSinHalfOverHalfAndOneAtZero) {

@@ -38,18 +38,10 @@ if(NOT DR_AVR_AVAILABLE)
 endif()
 
 set(_fixed_elf ${CMAKE_CURRENT_BINARY_DIR}/bench_fixed.elf)
-set(_fixed_c_elf ${CMAKE_CURRENT_BINARY_DIR}/bench_fixed_c.elf)
 set(_float_elf ${CMAKE_CURRENT_BINARY_DIR}/bench_float.elf)
-# The fixed-point images are the bit-exact test's harness (same flags): the core as the AVR build runs it, with its
-# assembly fast step (but without the test image's count of hand-overs, which adds a call to each one), and the
-# portable C core.
+# The fixed-point image is the bit-exact test's harness with the portable C core (same flags, without the ABI probe).
 dr_add_avr_image(bench_fixed_image
   OUTPUT ${_fixed_elf}
-  SOURCES ${PROJECT_SOURCE_DIR}/tests/avr/avr_harness.c ${DR_CORE_SOURCES} ${DR_CORE_AVR_ASM_SOURCES}
-  INCLUDES ${PROJECT_SOURCE_DIR}/tests/avr ${PROJECT_SOURCE_DIR}/dead_reckoning
-  DEFINES ${DR_CORE_AVR_ASM_DEFINES})
-dr_add_avr_image(bench_fixed_c_image
-  OUTPUT ${_fixed_c_elf}
   SOURCES ${PROJECT_SOURCE_DIR}/tests/avr/avr_harness.c ${DR_CORE_SOURCES}
   INCLUDES ${PROJECT_SOURCE_DIR}/tests/avr ${PROJECT_SOURCE_DIR}/dead_reckoning)
 dr_add_avr_image(bench_float_image
@@ -64,12 +56,12 @@ add_custom_command(OUTPUT ${_fixed_elf}.nm
 add_custom_target(bench_fixed_symbols DEPENDS ${_fixed_elf}.nm)
 
 add_executable(bench_avr_cycles bench_avr_cycles.cpp)
-add_dependencies(bench_avr_cycles bench_fixed_image bench_fixed_c_image bench_float_image bench_fixed_symbols)
+add_dependencies(bench_avr_cycles bench_fixed_image bench_float_image bench_fixed_symbols)
 target_link_libraries(bench_avr_cycles PRIVATE dr_avr_sim dead_reckoning dr_oracle)
 target_compile_options(bench_avr_cycles PRIVATE ${DR_CXX_WARNINGS})
 target_include_directories(bench_avr_cycles PRIVATE ${PROJECT_SOURCE_DIR}/tests/common)
 add_custom_target(bench_avr
-  COMMAND bench_avr_cycles ${_fixed_elf} ${_float_elf} --samples 20000 --profile ${_fixed_elf}.nm --c-image ${_fixed_c_elf}
+  COMMAND bench_avr_cycles ${_fixed_elf} ${_float_elf} --samples 20000 --profile ${_fixed_elf}.nm
   COMMENT "AVR cycles per pose update (ATmega1284P, simavr, -Os): fixed point vs float"
   USES_TERMINAL VERBATIM)
 add_dependencies(bench_avr bench_avr_cycles)

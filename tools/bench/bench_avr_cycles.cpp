@@ -4,12 +4,11 @@
 // the same realistic curvy trace. Cycles are simavr's exact cycle counter read at two MARK writes around
 // the call (minus the cost of one MARK, measured with two MARKs back to back): docs/benchmarks.md. The trace runs
 // twice: with a report (the headline figure) and with report = NULL as the firmware calls the core. FIXED_ELF is
-// the core as the AVR build runs it (with its assembly fast step, dead_reckoning/avr/dr_step_avr.S); --c-image
-// measures the portable C core too (the code XC8 builds for the PIC18), printed as fixed_c_*.
+// the portable C core (the same sources the PIC18 build compiles). A report of a second compiler, with no target:
+// the PIC18's own figures come from bench_pic18 (docs/pic18.md).
 //
 //   bench_avr_cycles FIXED_ELF FLOAT_ELF [--samples N] [--baseline-counts D] [--seed S] [--profile NM_FILE]
 //                    [--profile-pcs OUT]   (OUT: "byte_address cycles_per_update" per instruction, for avr-objdump -d)
-//                    [--c-image C_ELF]
 #include <algorithm>
 #include <cinttypes>
 #include <cmath>
@@ -111,14 +110,14 @@ void print_profile(const std::vector<std::uint64_t>& prof, const std::string& nm
 int main(int argc, char** argv) {
     if (argc < 3) {
         std::fprintf(stderr, "usage: bench_avr_cycles FIXED_ELF FLOAT_ELF [--samples N] [--baseline-counts D] [--seed S] "
-                             "[--profile NM_FILE] [--profile-pcs OUT] [--c-image C_ELF]\n");
+                             "[--profile NM_FILE] [--profile-pcs OUT]\n");
         return 2;
     }
     const std::string fixed_elf = argv[1], float_elf = argv[2];
     std::size_t n = 20000;
     unsigned long baseline = 1600;
     std::uint64_t seed = 0xbe7c4u;
-    std::string nm_file, pcs_file, c_elf;
+    std::string nm_file, pcs_file;
     for (int i = 3; i < argc; ++i) {
         const std::string a = argv[i];
         if (i + 1 >= argc) {
@@ -130,7 +129,6 @@ int main(int argc, char** argv) {
         else if (a == "--seed") seed = std::strtoull(argv[++i], nullptr, 0);
         else if (a == "--profile") nm_file = argv[++i];
         else if (a == "--profile-pcs") pcs_file = argv[++i];
-        else if (a == "--c-image") c_elf = argv[++i];
         else {
             std::fprintf(stderr, "bench_avr_cycles: unknown option %s\n", a.c_str());
             return 2;
@@ -188,14 +186,6 @@ int main(int argc, char** argv) {
         const std::vector<std::uint64_t>& fixed_cycles = main_run.cycles;
         const std::vector<std::uint64_t>& no_report_cycles = main_run.no_report_cycles;
         const std::uint64_t overhead = main_run.overhead;
-        // The portable C core (no assembly step), when given: the same trace, the same pose at the end.
-        FixedRun c_run;
-        if (!c_elf.empty()) {
-            dr_avr::AvrCore c_core(c_elf);
-            c_run = run_fixed(false, c_core);
-            if (!dr_avr::same_pose(c_run.states.back().pose, states.back().pose))
-                throw dr_avr::SimError(c_elf + ": the C core ended at another pose than " + fixed_elf);
-        }
 
         // The general path, for the record: readings around 300 counts (outside the fast step's range).
         std::vector<std::uint64_t> general_cycles;
@@ -293,22 +283,10 @@ int main(int argc, char** argv) {
                     std::fprintf(out, "%zx %.2f\n", pc, static_cast<double>(prof[pc]) / static_cast<double>(n));
             std::fclose(out);
         }
-        const Figures ca = figures(c_run.cycles), c_nr = figures(c_run.no_report_cycles);
-        if (!c_elf.empty()) {
-            const Figures c_eq = figures(c_run.cycles, residual, false), c_ne = figures(c_run.cycles, residual, true);
-            std::printf("# portable C core (%s): min %" PRIu64 " max %" PRIu64 "; x_r == x_l: mean %.1f; x_r != x_l: mean %.1f\n",
-                        c_elf.c_str(), ca.min, ca.max, c_eq.mean, c_ne.mean);
-        }
         std::printf("fixed_cycles_per_update=%.0f\n", fa.mean);
         std::printf("fixed_no_report_cycles_per_update=%.0f\n", nr.mean);
-        if (!c_elf.empty()) {
-            std::printf("fixed_c_cycles_per_update=%.0f\n", ca.mean);
-            std::printf("fixed_c_no_report_cycles_per_update=%.0f\n", c_nr.mean);
-        }
         std::printf("float_cycles_per_update=%.0f\n", ga.mean);
         std::printf("speedup=%.2f\n", ga.mean / fa.mean);
-        std::printf("# targets: fixed <= 1000 cycles: %s; speedup >= 20: %s\n", fa.mean <= 1000.0 ? "met" : "MISSED",
-                    ga.mean / fa.mean >= 20.0 ? "met" : "MISSED");
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_avr_cycles: %s\n", e.what());
         return 1;
