@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: MIT
 # Fails if a file under DIR includes anything but the allowed standard headers and the core's own headers.
 set(allowed stdint.h stddef.h limits.h) # freestanding C99 headers only
-file(GLOB files ${DIR}/*.c ${DIR}/*.h ${DIR}/*/*.S) # and the assembly of a port (dead_reckoning/avr/)
+file(GLOB files ${DIR}/*.c ${DIR}/*.h ${DIR}/*/*.S) # and a port's .S assembly in a subdirectory, if any
 file(GLOB own RELATIVE ${DIR} ${DIR}/*.h)
 list(APPEND allowed ${own})
 set(bad "")
