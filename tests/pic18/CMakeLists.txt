@@ -182,7 +182,7 @@ add_custom_command(OUTPUT ${_pl}/pic18_pipeline_data.c
   DEPENDS pic18_pipeline_tool COMMENT "The pipeline's samples as C data" VERBATIM)
 dr_pic18_objects(_pl_objs PART 18f4620 DIR ${_pl}
   INCLUDES ${_here} ${PROJECT_SOURCE_DIR}/dead_reckoning ${DR_PIC18_p18f4620_SFR_DIR}
-  SOURCES ${_here}/pic18_pipeline.c ${_pl}/pic18_pipeline_data.c ${DR_CORE_SOURCES}
+  SOURCES ${_here}/pic18_pipeline.c ${_here}/pic18_link.c ${_pl}/pic18_pipeline_data.c ${DR_CORE_SOURCES}
   DEPENDS ${DR_PIC18_p18f4620_SFR_H} DEFINES ${DR_PIC18_CORE_DEFINES})
 dr_pic18_asm(_pl_asm_objs PART 18f4620 DIR ${_pl} SOURCES ${DR_PIC18_CORE_ASM})
 list(APPEND _pl_objs ${_pl_asm_objs})
@@ -218,7 +218,8 @@ set_tests_properties(pic18.image PROPERTIES LABELS pic18 DEPENDS pic18.pipeline_
 set(_fl ${_out}/float)
 dr_pic18_objects(_fl_objs PART 18f4620 DIR ${_fl}
   INCLUDES ${_here} ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/tools/bench/avr
-  SOURCES ${_here}/pic18_float.c ${PROJECT_SOURCE_DIR}/tools/bench/avr/dr_float.c ${_pl}/pic18_pipeline_data.c)
+  SOURCES ${_here}/pic18_float.c ${_here}/pic18_link.c ${PROJECT_SOURCE_DIR}/tools/bench/avr/dr_float.c
+          ${_pl}/pic18_pipeline_data.c)
 set(_fl_cod ${_fl}/pic18_float.cod)
 add_custom_command(OUTPUT ${_fl_cod} ${_fl}/pic18_float.map
   COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f4620_LKR} -o ${_fl}/pic18_float.hex ${DR_PIC18_p18f4620_RUNTIME}

@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
 /* pic18_float.c: the literal float Equations 1-18 (tools/bench/avr/dr_float.c) on the PIC18 instruction set, with
  * SDCC's float library, for the fixed/float comparison of bench_pic18 (docs/pic18.md). The same samples and the same
- * link as pic18_pipeline.c: gpsim writes each sample into g_in at pic18_need_input(); g_mark is written before and
+ * link (pic18_link.c) as pic18_pipeline.c: gpsim writes each sample into g_in at pic18_need_input(); g_mark is written before and
  * after each drf_step() (PIC18_MARK_START, PIC18_MARK_STEP_DONE), then PIC18_MARK_END. No result is checked here:
  * the host's float is another float. */
 #include <stdint.h>
@@ -13,22 +13,8 @@
 #pragma config WDT = OFF /* the PIC18F4620's watchdog is on by default: it would reset the run */
 #pragma stack 0xE00 0x100
 
-volatile uint8_t g_mark;
-volatile uint8_t g_out;
-volatile int16_t g_in[4]; /* left dx, left dy, right dx, right dy: set by gpsim */
-
 static drf_pose_t s_pose;
 static drf_step_detail_t s_detail;
-
-void pic18_need_input(void)
-{
-    g_mark = PIC18_MARK_INPUT;
-}
-
-void pic18_end(void)
-{
-    g_mark = PIC18_MARK_END;
-}
 
 void main(void)
 {

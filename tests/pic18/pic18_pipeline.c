@@ -23,9 +23,6 @@
 #pragma config WDT = OFF /* the PIC18F4620's watchdog is on by default: it would reset the run */
 #pragma stack 0xE00 0x100
 
-volatile uint8_t g_mark;
-volatile uint8_t g_out;
-volatile int16_t g_in[4]; /* left dx, left dy, right dx, right dy: set by gpsim */
 
 static dr_config_t s_cfg;
 static dr_pose_t s_pose;
@@ -86,18 +83,6 @@ static void stack_fill(void)
         *p = PIC18_STACK_FILL;
         ++p;
     }
-}
-
-/* gpsim stops here for each sample and writes it into g_in. */
-void pic18_need_input(void)
-{
-    g_mark = PIC18_MARK_INPUT;
-}
-
-/* gpsim stops here (a breakpoint on _pic18_end). */
-void pic18_end(void)
-{
-    g_mark = PIC18_MARK_END;
 }
 
 void main(void)

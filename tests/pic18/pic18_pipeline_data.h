@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* pic18_pipeline_data.h: what pic18_pipeline_tool writes into pic18_pipeline_data.c for the gpsim run of the
- * pipeline (pic18_pipeline.c), and the marks the harness writes to g_mark. */
+/* pic18_pipeline_data.h: what pic18_pipeline_tool writes into pic18_pipeline_data.c for the gpsim runs (the settings),
+ * the link the harnesses share with it (pic18_link.c), and the marks they write to g_mark. */
 #ifndef PIC18_PIPELINE_DATA_H
 #define PIC18_PIPELINE_DATA_H
 
@@ -16,6 +16,14 @@
 #define PIC18_MARK_STEP_DONE 4u
 #define PIC18_MARK_FINAL 0x10u
 #define PIC18_MARK_END 0x11u
+
+/* The link (pic18_link.c): gpsim logs the writes to g_mark and g_out, and sets g_in (left dx, left dy, right dx,
+ * right dy) at its breakpoint on pic18_need_input(); it stops at pic18_end(). */
+extern volatile uint8_t g_mark;
+extern volatile uint8_t g_out;
+extern volatile int16_t g_in[4];
+void pic18_need_input(void);
+void pic18_end(void);
 
 extern const uint16_t pic18_sample_count;
 extern const uint16_t pic18_baseline_counts;
