@@ -1,18 +1,10 @@
 /* SPDX-License-Identifier: MIT */
 /* avr_harness.c: runs the fixed-point core on the AVR (avr-gcc -Os, 16-bit int) under the host's
  * commands (tests/avr/avr_link.h) and sends back the complete state after every step. */
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
 #include <stdint.h>
 
-#include "avr_link.h"
+#include "avr_link_io.h"
 #include "dead_reckoning.h"
-
-/* The link registers, by the data-space addresses the host hooks (GPIOR0..2). */
-#define LINK_MARK _SFR_MEM8(DR_AVR_ADDR_MARK)
-#define LINK_IN _SFR_MEM8(DR_AVR_ADDR_IN)
-#define LINK_OUT _SFR_MEM8(DR_AVR_ADDR_OUT)
 
 /* The link sends every field: the AVR has no padding, so a field added to the core's structs changes
  * their size and stops the build here until the link sends it too. */
@@ -30,32 +22,6 @@ static dr_step_report_t report;
 uint16_t dr_avr_abi_call(const dr_config_t* c, dr_pose_t* p, const dr_mouse_counts_t* l, const dr_mouse_counts_t* r,
                          dr_step_report_t* rep);
 #endif
-
-static uint8_t in_u8(void) { return LINK_IN; }
-
-static uint16_t in_u16(void) {
-    uint16_t lo = in_u8();
-    uint16_t hi = in_u8();
-    return (uint16_t)(lo | (uint16_t)(hi << 8));
-}
-
-static uint32_t in_u32(void) {
-    uint32_t lo = in_u16();
-    uint32_t hi = in_u16();
-    return lo | (hi << 16);
-}
-
-static void out_u8(uint8_t v) { LINK_OUT = v; }
-
-static void out_u16(uint16_t v) {
-    out_u8((uint8_t)(v & 0xFFu));
-    out_u8((uint8_t)(v >> 8));
-}
-
-static void out_u32(uint32_t v) {
-    out_u16((uint16_t)(v & 0xFFFFu));
-    out_u16((uint16_t)(v >> 16));
-}
 
 static void out_pose(void) {
     out_u32((uint32_t)pose.x.counts);
@@ -80,9 +46,9 @@ static void cmd_step(void) {
     int32_t x_q8;
     int32_t y_q8;
     in_readings();
-    LINK_MARK = 0u; /* MARK: the update starts */
+    link_mark(0u); /* MARK: the update starts */
     st = dr_step(&cfg, &pose, &left, &right, &report);
-    LINK_MARK = 0u; /* MARK: the update is done */
+    link_mark(0u); /* MARK: the update is done */
     out_u8(DR_AVR_REPLY_OK);
     out_u8(st);
     out_pose();
@@ -136,25 +102,14 @@ int main(void) {
             case DR_AVR_CMD_STEP_NO_REPORT: {
                 dr_step_status_t st;
                 in_readings();
-                LINK_MARK = 0u; /* MARK: the update starts (as the firmware calls it: no report) */
+                link_mark(0u); /* MARK: the update starts (as the firmware calls it: no report) */
                 st = dr_step(&cfg, &pose, &left, &right, (dr_step_report_t*)0);
-                LINK_MARK = 0u; /* MARK: the update is done */
+                link_mark(0u); /* MARK: the update is done */
                 out_u8(DR_AVR_REPLY_OK);
                 out_u8(st);
                 out_pose();
                 break;
             }
-            case DR_AVR_CMD_EMPTY_MARKS:
-                LINK_MARK = 0u;
-                LINK_MARK = 0u;
-                out_u8(DR_AVR_REPLY_OK);
-                break;
-            case DR_AVR_CMD_INFO:
-                out_u8(DR_AVR_REPLY_OK);
-                out_u8((uint8_t)sizeof(int));
-                out_u8((uint8_t)sizeof(long));
-                out_u8((uint8_t)sizeof(void*));
-                break;
             case DR_AVR_CMD_STEP_ABI: {
                 uint8_t with_report;
                 in_readings();
@@ -176,12 +131,9 @@ int main(void) {
                 out_pose();
                 break;
             }
-            case DR_AVR_CMD_QUIT:
-                out_u8(DR_AVR_REPLY_OK);
-                cli();
-                sleep_cpu(); /* interrupts off: simavr ends the run (cpu_Done) */
+            default:
+                if (!link_common_command(cmd)) out_u8(DR_AVR_REPLY_BAD_COMMAND);
                 break;
-            default: out_u8(DR_AVR_REPLY_BAD_COMMAND); break;
         }
     }
 }

@@ -4,14 +4,11 @@
  * tests/avr/avr_link.h (IN/OUT/MARK registers). The host compares their output with the host
  * build and reads the cycle counter at the MARK writes (tests/firmware_parts/test_avr_fw.cpp).
  * The HAL here is a stub: SPI/UART/PWM writes go to one volatile byte, the UART is always ready. */
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
 #include <stdint.h>
 #include <string.h>
 
 #include "avr_fw_link.h"
-#include "avr_link.h"
+#include "avr_link_io.h"
 #include "dead_reckoning.h"
 #include "fw_lcd.h"
 #include "fw_lcd_pose.h"
@@ -20,10 +17,6 @@
 #include "hal_pwm.h"
 #include "hal_spi.h"
 #include "hal_uart.h"
-
-#define LINK_MARK _SFR_MEM8(DR_AVR_ADDR_MARK)
-#define LINK_IN _SFR_MEM8(DR_AVR_ADDR_IN)
-#define LINK_OUT _SFR_MEM8(DR_AVR_ADDR_OUT)
 
 /* ---- HAL stub ---- */
 static volatile uint8_t g_sink;
@@ -45,23 +38,7 @@ void hal_pwm_set_duty_permille(hal_pwm_channel_t channel, uint16_t duty_permille
 }
 
 /* ---- link ---- */
-static uint8_t in_u8(void) { return LINK_IN; }
-static uint16_t in_u16(void) {
-    uint16_t lo = in_u8();
-    uint16_t hi = in_u8();
-    return (uint16_t)(lo | (uint16_t)(hi << 8));
-}
-static uint32_t in_u32(void) {
-    uint32_t lo = in_u16();
-    uint32_t hi = in_u16();
-    return lo | (hi << 16);
-}
-static void out_u8(uint8_t v) { LINK_OUT = v; }
-static void out_u16(uint16_t v) {
-    out_u8((uint8_t)(v & 0xFFu));
-    out_u8((uint8_t)(v >> 8));
-}
-static void mark(void) { LINK_MARK = 0u; }
+static void mark(void) { link_mark(0u); }
 
 static fw_log_t g_log;
 static fw_lcd_t g_lcd;
@@ -171,24 +148,9 @@ int main(void) {
             case DR_AVR_FW_CMD_LOG: cmd_log(); break;
             case DR_AVR_FW_CMD_LCD: cmd_lcd(); break;
             case DR_AVR_FW_CMD_PATH: cmd_path(); break;
-            case DR_AVR_CMD_EMPTY_MARKS:
-                mark();
-                mark();
-                out_u8(DR_AVR_REPLY_OK);
+            default:
+                if (!link_common_command(cmd)) out_u8(DR_AVR_REPLY_BAD_COMMAND);
                 break;
-            case DR_AVR_CMD_INFO:
-                out_u8(DR_AVR_REPLY_OK);
-                out_u8((uint8_t)sizeof(int));
-                out_u8((uint8_t)sizeof(long));
-                out_u8((uint8_t)sizeof(void*));
-                break;
-            case DR_AVR_CMD_QUIT:
-                out_u8(DR_AVR_REPLY_OK);
-                cli();
-                sleep_enable();
-                sleep_cpu();
-                break;
-            default: out_u8(DR_AVR_REPLY_BAD_COMMAND); break;
         }
     }
 }

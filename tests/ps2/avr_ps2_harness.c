@@ -7,35 +7,15 @@
  *   'T' u8 byte, u32 release_us  ps2_tx_begin
  *   't' u8 data, u32 now_us      ps2_tx_falling_edge(now_us mod 2^16) -> u8 result, u8 level (MARK around)
  *   'D' u8 b0, b1, b2            ps2_packet_decode  -> u8 sync, i16 dx, i16 dy, u8 flags, u8 buttons
- *   'Q'                          stop */
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
+ *   'E', 'I', 'Q'                 the link's common commands (avr_link_io.h) */
 #include <stdint.h>
 
-#include "avr_link.h"
+#include "avr_link_io.h"
 #include "ps2_frame.h"
 #include "ps2_packet.h"
 
-#define LINK_MARK _SFR_MEM8(DR_AVR_ADDR_MARK)
-#define LINK_IN _SFR_MEM8(DR_AVR_ADDR_IN)
-#define LINK_OUT _SFR_MEM8(DR_AVR_ADDR_OUT)
-
 static ps2_rx_t rx;
 static ps2_tx_t tx;
-
-static uint8_t in_u8(void) { return LINK_IN; }
-
-static uint32_t in_u32(void) {
-    uint32_t v = 0u;
-    uint8_t i;
-    for (i = 0u; i < 4u; i++) {
-        v |= (uint32_t)in_u8() << (8u * i);
-    }
-    return v;
-}
-
-static void out_u8(uint8_t v) { LINK_OUT = v; }
 
 static void out_i16(int16_t v) {
     uint16_t u = (uint16_t)v;
@@ -56,9 +36,9 @@ int main(void) {
             uint32_t now = in_u32();
             uint8_t byte = 0u;
             ps2_rx_result_t r;
-            LINK_MARK = 1u;
+            link_mark(1u);
             r = ps2_rx_falling_edge(&rx, data, (uint16_t)now, &byte);
-            LINK_MARK = 2u;
+            link_mark(2u);
             out_u8(DR_AVR_REPLY_OK);
             out_u8((uint8_t)r);
             out_u8(byte);
@@ -72,9 +52,9 @@ int main(void) {
             uint32_t now = in_u32();
             uint8_t level = 0u;
             ps2_tx_result_t r;
-            LINK_MARK = 1u;
+            link_mark(1u);
             r = ps2_tx_falling_edge(&tx, data, (uint16_t)now, &level);
-            LINK_MARK = 2u;
+            link_mark(2u);
             out_u8(DR_AVR_REPLY_OK);
             out_u8((uint8_t)r);
             out_u8(level);
@@ -92,11 +72,7 @@ int main(void) {
             out_i16(p.dy_counts);
             out_u8(p.flags);
             out_u8(p.buttons);
-        } else if (cmd == (uint8_t)'Q') {
-            out_u8(DR_AVR_REPLY_OK);
-            cli();
-            sleep_cpu();
-        } else {
+        } else if (!link_common_command(cmd)) {
             out_u8(DR_AVR_REPLY_BAD_COMMAND);
         }
     }
