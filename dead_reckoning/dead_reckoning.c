@@ -6,78 +6,12 @@
 #include <stddef.h>
 
 #include "dr_fixed.h"
+#include "dr_core_internal.h"
 #include "dr_fixed_inline.h"
 #include "dr_tables.h"
 
 #define DR_BAM32_QUARTER_TURN 0x40000000u
 #define DR_Q30_ONE 0x40000000u
-
-/* The fast step's roundings to nearest, ties to even, are written without data-dependent branches where int is
- * wider than 16 bits (host CPUs, whose branch predictors miss such a branch about half the time: 64 -> 34 ns per
- * step), and as compare-and-branch on 8- and 16-bit MCUs (a branch costs a cycle or two there, the branch-free
- * form three more 32-bit additions: 1697 vs 1794 AVR cycles per step). Both give the same bits: the 8-bit test
- * compares the AVR build with the host build, and the core's tests also run on a host build with
- * DR_ROUND_BRANCHLESS=0. */
-#ifndef DR_ROUND_BRANCHLESS
-#if UINT_MAX > 0xFFFFu
-#define DR_ROUND_BRANCHLESS 1
-#else
-#define DR_ROUND_BRANCHLESS 0
-#endif
-#endif
-
-/* round(2^62 / (2 pi)) = 733972625820500307, as 16-bit digits, most significant first. */
-static const uint16_t dr_inv_two_pi_q62[4] = {0x0A2Fu, 0x9836u, 0xE4E4u, 0x4153u};
-
-dr_config_status_t dr_config_init(dr_config_t DR_RAM *cfg, uint16_t baseline_counts)
-{
-    uint32_t rem = 0u;
-    uint16_t q[4];
-    uint8_t i;
-    dr_u64_t quot;
-    uint8_t r = 0u;
-    uint8_t ovf; /* set before each use, in the loop */
-    uint32_t mant;
-
-    if (baseline_counts < DR_BASELINE_MIN_COUNTS) {
-        return DR_CONFIG_E_BASELINE_RANGE;
-    }
-    /* Long division, 16 bits at a time: 2^62 / (2 pi D). rem < D < 2^16, so each step fits 32 bits.
-     * This is the only division of the core. */
-    for (i = 0u; i < 4u; ++i) {
-        uint32_t cur = (rem << 16) | dr_inv_two_pi_q62[i];
-        q[i] = (uint16_t)(cur / baseline_counts);
-        rem = cur % baseline_counts;
-    }
-    quot.hi = ((uint32_t)q[0] << 16) | q[1];
-    quot.lo = ((uint32_t)q[2] << 16) | q[3];
-    if (2u * rem >= baseline_counts) { /* round to nearest */
-        quot.lo += 1u;
-        quot.hi += (quot.lo == 0u) ? 1u : 0u;
-    }
-    /* Normalise: quot = mant * 2^r with mant in [2^31, 2^32). quot >= 2^43 for D <= 65535. */
-    for (;;) {
-        ovf = 0u;
-        mant = dr_u64_shr_round(&quot, r, &ovf);
-        if (ovf == 0u && mant >= 0x80000000u) {
-            break;
-        }
-        ++r;
-    }
-    cfg->baseline_counts = baseline_counts;
-    {
-        /* 2^48 / (2 pi D) = quot / 2^14, < 2^42 for D >= 16. */
-        dr_u64_t k48;
-        dr_u64_shr_round64(&quot, 14u, &k48);
-        cfg->rot48[0] = (uint16_t)(k48.lo & 0xFFFFu);
-        cfg->rot48[1] = (uint16_t)(k48.lo >> 16);
-        cfg->rot48[2] = (uint16_t)(k48.hi & 0xFFFFu);
-    }
-    cfg->rot_mant = mant;
-    /* 2^32 / (2 pi D) = quot / 2^30 = mant * 2^(r - 30). */
-    cfg->rot_shift = (uint8_t)(30u - r);
-    return DR_CONFIG_OK;
-}
 
 void dr_pose_reset(dr_pose_t DR_RAM *pose)
 {
@@ -116,11 +50,9 @@ static DR_INLINE uint32_t dr_mul_u32_s16_wrap(uint32_t a, int16_t b)
 #endif
 }
 
-/* Eqs. 5-6: |dtheta| for a = |y_r - y_l| >= 1 and b = |x_r - x_l| (counts, <= 65535) in units of 2^-48 turn, as
- * (returned value) * 2^16 + *lo16. When it is half a turn or more (>= 2^47) sets *saturated = 1 and gives just under
- * half a turn, 2^47 - 2^16. */
-static uint32_t dr_eq6_mag(const dr_config_t DR_RAM *cfg, uint16_t a, uint16_t b, uint16_t DR_RAM *lo16,
-                           uint8_t DR_RAM *saturated)
+/* Eqs. 5-6's magnitude (dr_core_internal.h). */
+uint32_t dr_eq6_mag(const dr_config_t DR_RAM *cfg, uint16_t a, uint16_t b, uint16_t DR_RAM *lo16,
+                    uint8_t DR_RAM *saturated)
 {
     uint32_t hi;
     if (b == 0u) {
@@ -239,52 +171,6 @@ static uint32_t dr_eq6_mag(const dr_config_t DR_RAM *cfg, uint16_t a, uint16_t b
     return 0x7FFFFFFFu;
 }
 
-void dr_eq6_dtheta_bam48(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts,
-                         dr_u64_t DR_RAM *dtheta_bam48, uint8_t DR_RAM *saturated)
-{
-    uint16_t lo16 = 0u;
-    uint32_t hi32 = 0u;
-    /* Eq. 6's sign comes from y_r - y_l; with y_r = y_l it is undefined and the rotation is 0. */
-    if (dy_counts != 0) {
-        hi32 =
-            dr_eq6_mag(cfg, (uint16_t)dr_u32_abs_inl(dy_counts), (uint16_t)dr_u32_abs_inl(dx_counts), &lo16, saturated);
-    }
-    dtheta_bam48->hi = hi32 >> 16;
-    dtheta_bam48->lo = (hi32 << 16) | lo16;
-    if (dy_counts < 0) {
-        dr_u64_neg(dtheta_bam48, dtheta_bam48);
-    }
-}
-
-/* q + f / 2^16 rounded to a whole number (modulo 2^32), ties to even: branch-free or compare-and-branch as
- * DR_ROUND_BRANCHLESS says (0x7FFF + (bit 0 of q) carries out of the fraction exactly for the values to round up). */
-static DR_INLINE uint32_t dr_round_frac16(uint32_t q, uint16_t f)
-{
-#if DR_ROUND_BRANCHLESS
-    return q + (((uint32_t)f + 0x7FFFu + (q & 1u)) >> 16);
-#else
-    if (f > 0x8000u || (f == 0x8000u && (q & 1u) != 0u)) {
-        ++q;
-    }
-    return q;
-#endif
-}
-
-int32_t dr_eq6_dtheta_bam32(const dr_config_t DR_RAM *cfg, int32_t dx_counts, int32_t dy_counts,
-                            uint8_t DR_RAM *saturated)
-{
-    uint16_t lo16 = 0u;
-    uint32_t hi32 = 0u;
-    uint32_t dabs;
-    if (dy_counts != 0) {
-        hi32 =
-            dr_eq6_mag(cfg, (uint16_t)dr_u32_abs_inl(dy_counts), (uint16_t)dr_u32_abs_inl(dx_counts), &lo16, saturated);
-    }
-    /* rounding ties to even is symmetric under negation: the magnitude's */
-    dabs = dr_round_frac16(hi32, lo16);
-    return (dy_counts < 0) ? (int32_t)(0u - dabs) : (int32_t)dabs;
-}
-
 /* sin of a quadrant-local angle w (binary-angle units, w < 2^30), Q30: 512 intervals per quadrant, index = top
  * 9 bits of the 30, fraction = the next 21, of which the product keeps 16 and the Q24 nodes 6 more bits:
  * value = node * 2^6 + delta * f / 2^10. */
@@ -339,8 +225,8 @@ void dr_sin_cos_q30(uint32_t angle_bam32, int32_t DR_RAM *sin_q30, int32_t DR_RA
     dr_quadrant_turn(quadrant, s, c, sin_q30, cos_q30);
 }
 
-/* dr_chord_gain_q30 for p = |dtheta_bam32| < 2^31. */
-static uint32_t dr_chord_gain_abs_q30(uint32_t p)
+/* dr_chord_gain_q30's magnitude (dr_core_internal.h). */
+uint32_t dr_chord_gain_abs_q30(uint32_t p)
 {
     /* k = sin(phi/2)/(phi/2) = 1 - omk(phi^2); the table is indexed by phi^2 because omk is nearly
      * linear in it (omk = phi^2/24 - phi^4/1920 + ...), so linear interpolation is accurate to ~2e-7.
@@ -353,12 +239,6 @@ static uint32_t dr_chord_gain_abs_q30(uint32_t p)
     uint32_t omk_q32 = t0 + dr_mul_u16_u16((uint16_t)(d >> 16), f) + (dr_mul_u16_u16((uint16_t)(d & 0xFFFFu), f) >> 16);
     /* Q32 -> Q30, rounded to nearest. */
     return DR_Q30_ONE - ((omk_q32 + 2u) >> 2);
-}
-
-uint32_t dr_chord_gain_q30(int32_t dtheta_bam32)
-{
-    uint32_t p = dr_u32_abs_inl(dtheta_bam32);
-    return dr_chord_gain_abs_q30((p > 0x7FFFFFFFu) ? 0x7FFFFFFFu : p);
 }
 
 /* Eq. 18: theta += dtheta in 48 bits (wraps by itself), |dtheta| = mag_hi32 + mag_lo16 / 2^16 binary-angle units,
@@ -742,36 +622,4 @@ static DR_NOINLINE dr_step_status_t dr_step_general(const dr_config_t DR_RAM *cf
         report->status = status;
     }
     return status;
-}
-
-int32_t dr_pos_to_q8(const dr_pos_t *pos, uint8_t *overflow)
-{
-    uint32_t low = (uint32_t)pos->frac_q16 & 0xFFu;
-    int32_t q;
-    if (pos->counts >= (int32_t)0x800000L || pos->counts < -(int32_t)0x800000L) {
-        *overflow = 1u;
-        return 0;
-    }
-    q = (int32_t)((uint32_t)pos->counts << 8) + (int32_t)(pos->frac_q16 >> 8);
-    if (low > 0x80u || (low == 0x80u && (((uint32_t)q & 1u) != 0u))) {
-        if (q == INT32_MAX) {
-            *overflow = 1u;
-            return 0;
-        }
-        q += 1;
-    }
-    return q;
-}
-
-int32_t dr_pos_to_counts(const dr_pos_t *pos)
-{
-    if (pos->frac_q16 > 0x8000u || (pos->frac_q16 == 0x8000u && (((uint32_t)pos->counts & 1u) != 0u))) {
-        return (pos->counts == INT32_MAX) ? INT32_MAX : pos->counts + 1;
-    }
-    return pos->counts;
-}
-
-void dr_mouse_counts_copy(dr_mouse_counts_t DR_RAM *dst, const dr_mouse_counts_t DR_RAM *src)
-{
-    dr_mouse_counts_copy_inl(dst, src);
 }

@@ -7,8 +7,6 @@
 #include "dead_reckoning.h"
 #include "dr_fixed.h"
 
-/* |v| of an int32, as uint32 (defined for INT32_MIN: the negation is unsigned). */
-#define DR_CALIB_ABS32(v) (((v) < 0) ? (uint32_t)(0u - (uint32_t)(v)) : (uint32_t)(v))
 /* Statement forms, which SDCC's PIC18 port compiles to an in-place negation (it copies the value first in the
  * expression form): u = |x| (int16 x, uint16 u: 32768 for INT16_MIN); a = |a| (int32 a, |a| < 2^31). */
 #define DR_CALIB_ABS16_TO(u, x) \
@@ -322,37 +320,6 @@ void dr_slip_config_default(dr_slip_config_t DR_RAM *cfg)
     cfg->clear_samples = 8u;
     cfg->lateral_gain_q16 = 0;
     cfg->rigid_projection = 1u;
-}
-
-dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t DR_RAM *cfg)
-{
-    if (cfg->window_log2 > DR_SLIP_WINDOW_LOG2_MAX) {
-        return DR_SLIP_CONFIG_E_WINDOW;
-    }
-    if (cfg->residual_rel_shift > 15u || cfg->still_ratio_shift > 15u) {
-        return DR_SLIP_CONFIG_E_SHIFT;
-    }
-    return DR_SLIP_CONFIG_OK;
-}
-
-int32_t dr_slip_lateral_gain_q16(uint16_t baseline_counts, int32_t offset_y_counts)
-{
-    uint32_t a = DR_CALIB_ABS32(offset_y_counts);
-    uint32_t num = (uint32_t)baseline_counts << 16;
-    uint32_t q;
-    uint32_t r;
-    if (a == 0u || a < (((uint32_t)baseline_counts + 3u) >> 2)) { /* 4 |o_y| < D: |o_y| < ceil(D / 4) */
-        return 0;
-    }
-    q = num / a;
-    r = num % a;
-    if (r >= a - r) {
-        ++q;
-    }
-    if (q > 0x7FFFFFFFu) {
-        return 0;
-    }
-    return (offset_y_counts < 0) ? -(int32_t)q : (int32_t)q;
 }
 
 void dr_slip_state_reset(dr_slip_state_t DR_RAM *st)

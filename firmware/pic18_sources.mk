@@ -4,9 +4,16 @@
 # (dead_reckoning/, hal/pic18/, firmware/) hold these; host-only code lives elsewhere (the host HAL in hal/host, the
 # PS/2 sniffer in tools/sim/ps2) and never reaches the chip (the CTest xc8_makefile_dry_run checks both).
 PIC18_SOURCES += dead_reckoning/dead_reckoning.c
+PIC18_SOURCES += dead_reckoning/dr_config.c
+PIC18_SOURCES += dead_reckoning/dr_eq6.c
+PIC18_SOURCES += dead_reckoning/dr_pos.c
 PIC18_SOURCES += dead_reckoning/dr_fixed.c
+PIC18_SOURCES += dead_reckoning/dr_fixed64.c
+PIC18_SOURCES += dead_reckoning/dr_fixed64_ops.c
+PIC18_SOURCES += dead_reckoning/dr_fixed_mul32.c
 PIC18_SOURCES += dead_reckoning/dr_tables.c
 PIC18_SOURCES += dead_reckoning/dr_calib.c
+PIC18_SOURCES += dead_reckoning/dr_slip_config.c
 PIC18_SOURCES += hal/pic18/hal_pic18_board.c
 PIC18_SOURCES += hal/pic18/hal_pic18_io.c
 PIC18_SOURCES += hal/pic18/hal_pic18_isr.c

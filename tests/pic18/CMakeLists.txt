@@ -147,11 +147,50 @@ endfunction()
 dr_pic18_part(p18f87j11 0xE00)
 dr_pic18_part(p18f4620 0xE00)
 
+# dr_pic18_core_lib(<part>): the core (DR_CORE_SOURCES and its assembly primitives) as a gplib archive in
+# ${_out}/<part>/core/, DR_PIC18_<part>_CORE_LIB, with the SDCC listings for the call-graph report in
+# DR_PIC18_<part>_CORE_ASM. gplink has no section garbage collection, but takes an object from an archive only when
+# something references it: an image links only the core files it calls (docs/pic18.md).
+function(dr_pic18_core_lib part)
+  string(REGEX REPLACE "^p" "" chip ${part})
+  set(d ${_out}/${part}/core)
+  dr_pic18_objects(objs PART ${chip} DIR ${d} INCLUDES ${PROJECT_SOURCE_DIR}/dead_reckoning SOURCES ${DR_CORE_SOURCES}
+    DEFINES ${DR_PIC18_CORE_DEFINES})
+  dr_pic18_asm(asm_objs PART ${chip} DIR ${d} SOURCES ${DR_PIC18_CORE_ASM})
+  set(lib ${d}/libdr_core.lib)
+  add_custom_command(OUTPUT ${lib}
+    COMMAND ${CMAKE_COMMAND} -E rm -f ${lib}
+    COMMAND ${DR_GPLIB} -c ${lib} ${objs} ${asm_objs}
+    DEPENDS ${objs} ${asm_objs} COMMENT "The core for ${part} (gplib)" VERBATIM)
+  string(REGEX REPLACE "\\.o(;|$)" ".asm\\1" core_asm "${objs}")
+  set(lst)
+  foreach(a IN LISTS DR_PIC18_CORE_ASM)
+    get_filename_component(n ${a} NAME_WE)
+    list(APPEND lst ${d}/${n}.lst)
+  endforeach()
+  set(DR_PIC18_${part}_CORE_LIB ${lib} PARENT_SCOPE)
+  set(DR_PIC18_${part}_CORE_ASM ${core_asm} ${DR_PIC18_CORE_ASM} PARENT_SCOPE)
+  set(DR_PIC18_${part}_CORE_LST ${lst} PARENT_SCOPE)
+endfunction()
+dr_pic18_core_lib(p18f87j11)
+dr_pic18_core_lib(p18f4620)
+
 # ---- The firmware image for the PIC18F87J11 ------------------------------------------------------------------
+# firmware/pic18_sources.mk, the list Makefile.xc8 includes: its core files (dead_reckoning/) are DR_CORE_SOURCES, which
+# the image takes from the core's archive; the rest are compiled here.
 set(_fw_sources)
-foreach(f IN LISTS DR_PIC18_FIRMWARE_SOURCES_REL)  # firmware/pic18_sources.mk: the list Makefile.xc8 includes
-  list(APPEND _fw_sources ${PROJECT_SOURCE_DIR}/${f})
+set(_fw_core)
+foreach(f IN LISTS DR_PIC18_FIRMWARE_SOURCES_REL)
+  if(f MATCHES "^dead_reckoning/")
+    list(APPEND _fw_core ${PROJECT_SOURCE_DIR}/${f})
+  else()
+    list(APPEND _fw_sources ${PROJECT_SOURCE_DIR}/${f})
+  endif()
 endforeach()
+if(NOT _fw_core STREQUAL DR_CORE_SOURCES)
+  message(FATAL_ERROR "firmware/pic18_sources.mk's dead_reckoning/ files (${_fw_core}) are not DR_CORE_SOURCES "
+                      "(dead_reckoning/CMakeLists.txt: ${DR_CORE_SOURCES}): the XC8 and SDCC images would differ")
+endif()
 set(_fw_incs ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/hal/include ${PROJECT_SOURCE_DIR}/hal/pic18
     ${PROJECT_SOURCE_DIR}/firmware/app ${PROJECT_SOURCE_DIR}/hal/board ${PROJECT_SOURCE_DIR}/firmware/lcd
     ${PROJECT_SOURCE_DIR}/firmware/log ${PROJECT_SOURCE_DIR}/firmware/motor ${PROJECT_SOURCE_DIR}/firmware/ps2
@@ -159,12 +198,13 @@ set(_fw_incs ${PROJECT_SOURCE_DIR}/dead_reckoning ${PROJECT_SOURCE_DIR}/hal/incl
 dr_pic18_objects(_fw_objs PART 18f87j11 DIR ${_out}/firmware INCLUDES ${_fw_incs}
   SOURCES ${_fw_sources} ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c
   DEPENDS ${DR_PIC18_p18f87j11_SFR_H} DEFINES ${DR_PIC18_CORE_DEFINES} ${DR_PIC18_ISR_DEFINES})
-dr_pic18_asm(_fw_asm_objs PART 18f87j11 DIR ${_out}/firmware SOURCES ${DR_PIC18_CORE_ASM} ${DR_PIC18_ISR_ASM})
+dr_pic18_asm(_fw_asm_objs PART 18f87j11 DIR ${_out}/firmware SOURCES ${DR_PIC18_ISR_ASM})
 set(DR_PIC18_FIRMWARE_HEX ${_out}/firmware/mousebot.hex)
 add_custom_command(OUTPUT ${DR_PIC18_FIRMWARE_HEX} ${_out}/firmware/mousebot.map
   COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f87j11_LKR} -o ${DR_PIC18_FIRMWARE_HEX} ${DR_PIC18_p18f87j11_RUNTIME}
-          ${_fw_objs} ${_fw_asm_objs}
-  DEPENDS ${_fw_objs} ${_fw_asm_objs} ${DR_PIC18_p18f87j11_RUNTIME} ${DR_PIC18_p18f87j11_LKR}
+          ${_fw_objs} ${_fw_asm_objs} ${DR_PIC18_p18f87j11_CORE_LIB}
+  DEPENDS ${_fw_objs} ${_fw_asm_objs} ${DR_PIC18_p18f87j11_CORE_LIB} ${DR_PIC18_p18f87j11_RUNTIME}
+          ${DR_PIC18_p18f87j11_LKR}
   COMMENT "gplink: the PIC18F87J11 firmware image" VERBATIM)
 add_custom_target(pic18_firmware_image ALL DEPENDS ${DR_PIC18_FIRMWARE_HEX})
 
@@ -180,10 +220,9 @@ add_custom_command(OUTPUT ${_pl}/pic18_pipeline_data.c
   DEPENDS pic18_pipeline_tool COMMENT "The pipeline's samples as C data" VERBATIM)
 dr_pic18_objects(_pl_objs PART 18f4620 DIR ${_pl}
   INCLUDES ${_here} ${PROJECT_SOURCE_DIR}/dead_reckoning ${DR_PIC18_p18f4620_SFR_DIR}
-  SOURCES ${_here}/pic18_pipeline.c ${_here}/pic18_link.c ${_pl}/pic18_pipeline_data.c ${DR_CORE_SOURCES}
+  SOURCES ${_here}/pic18_pipeline.c ${_here}/pic18_link.c ${_pl}/pic18_pipeline_data.c
   DEPENDS ${DR_PIC18_p18f4620_SFR_H} DEFINES ${DR_PIC18_CORE_DEFINES})
-dr_pic18_asm(_pl_asm_objs PART 18f4620 DIR ${_pl} SOURCES ${DR_PIC18_CORE_ASM})
-list(APPEND _pl_objs ${_pl_asm_objs})
+list(APPEND _pl_objs ${DR_PIC18_p18f4620_CORE_LIB})
 # The firmware's runtime support without its stack (the harness sets its own).
 dr_pic18_objects(_pl_rt PART 18f4620 DIR ${_pl}/rt INCLUDES ${DR_PIC18_p18f4620_SFR_DIR}
   SOURCES ${PROJECT_SOURCE_DIR}/hal/pic18/hal_pic18_sdcc_rt.c DEFINES -DHAL_PIC18_SDCC_OWN_STACK=1)
@@ -201,7 +240,7 @@ set_tests_properties(pic18.pipeline_bitexact PROPERTIES LABELS pic18 TIMEOUT 900
 
 # ---- The memory report: target pic18_image prints it; pic18.image fails when the image does not fit ----------
 string(REGEX REPLACE "\\.o(;|$)" ".asm\\1" _fw_asm "${_fw_objs}")
-list(APPEND _fw_asm ${DR_PIC18_p18f87j11_RUNTIME_ASM} ${DR_PIC18_CORE_ASM} ${DR_PIC18_ISR_ASM})
+list(APPEND _fw_asm ${DR_PIC18_p18f87j11_RUNTIME_ASM} ${DR_PIC18_p18f87j11_CORE_ASM} ${DR_PIC18_ISR_ASM})
 set(_report_cmd $<TARGET_FILE:pic18_pipeline_tool> report ${_out}/firmware/mousebot.map ${_pl}/ctest.log ${_fw_asm})
 add_custom_target(pic18_image
   COMMAND ${CMAKE_COMMAND} -DGPSIM=${DR_GPSIM} -DTOOL=$<TARGET_FILE:pic18_pipeline_tool> -DPART=p18f4620
@@ -213,8 +252,8 @@ add_test(NAME pic18.image COMMAND ${_report_cmd})
 set_tests_properties(pic18.image PROPERTIES LABELS pic18 DEPENDS pic18.pipeline_bitexact)
 # The hand-written assembly's relative branches within reach, in the firmware image's listings (gplink cuts an
 # out-of-reach offset without a word).
-set(_asm_lst)
-foreach(a IN LISTS DR_PIC18_CORE_ASM DR_PIC18_ISR_ASM)
+set(_asm_lst ${DR_PIC18_p18f87j11_CORE_LST})
+foreach(a IN LISTS DR_PIC18_ISR_ASM)
   get_filename_component(n ${a} NAME_WE)
   list(APPEND _asm_lst ${_out}/firmware/${n}.lst)
 endforeach()
@@ -297,10 +336,9 @@ dr_pic18_objects(_fwp_objs PART 18f4620 DIR ${_fwp}
   SOURCES ${_here}/pic18_fwparts.c ${_here}/pic18_link.c ${_fwp}/pic18_fwparts_data.c
           ${PROJECT_SOURCE_DIR}/firmware/log/fw_log.c ${PROJECT_SOURCE_DIR}/firmware/log/fw_decimal.c
           ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd.c
-          ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd_pose.c ${PROJECT_SOURCE_DIR}/dead_reckoning/dead_reckoning.c
-          ${PROJECT_SOURCE_DIR}/dead_reckoning/dr_fixed.c ${PROJECT_SOURCE_DIR}/dead_reckoning/dr_tables.c
+          ${PROJECT_SOURCE_DIR}/firmware/lcd/fw_lcd_pose.c
   DEPENDS ${DR_PIC18_p18f4620_SFR_H} DEFINES ${DR_PIC18_CORE_DEFINES})
-dr_pic18_asm(_fwp_asm_objs PART 18f4620 DIR ${_fwp} SOURCES ${DR_PIC18_CORE_ASM})
+set(_fwp_asm_objs ${DR_PIC18_p18f4620_CORE_LIB})
 set(_fwp_cod ${_fwp}/pic18_fwparts.cod)
 add_custom_command(OUTPUT ${_fwp_cod}
   COMMAND ${DR_GPLINK} -q -m -c -s ${DR_PIC18_p18f4620_LKR} -o ${_fwp}/pic18_fwparts.hex ${DR_PIC18_p18f4620_RUNTIME}

@@ -341,7 +341,8 @@ bool read_final_block(const std::vector<Write>& writes, std::size_t& k, std::uin
 
 using Stats = pic18tool::Stat;
 
-std::uint32_t pipeline_flash_bytes(const std::string& map_path);
+using ModuleBytes = std::map<std::string, std::uint32_t>;
+std::uint32_t pipeline_flash_bytes(const std::string& map_path, ModuleBytes* per_module);
 
 int check(const std::string& log_path, bool bench, const std::string& map_path) {
     const Setup s = make_setup();
@@ -475,10 +476,10 @@ int check(const std::string& log_path, bool bench, const std::string& map_path) 
                 (unsigned long long)step_all.median(), (unsigned long long)step_all.max());
     std::printf("pipeline worst case: %.1f us at 10 MIPS, %.1f %% of the 10 ms sample period\n",
                 static_cast<double>(pipe_all.max()) / 10.0, static_cast<double>(pipe_all.max()) / 1000.0);
-    const std::uint32_t flash = pipeline_flash_bytes(map_path);
-    std::printf(
-        "pipeline flash (the core: dead_reckoning, dr_calib, dr_fixed, dr_tables, dr_mul_pic18, dr_cal_pic18): %u B\n",
-        flash);
+    ModuleBytes flash_of;
+    const std::uint32_t flash = pipeline_flash_bytes(map_path, &flash_of);
+    std::printf("pipeline flash (the core's files that the image links: code, tables and constants): %u B\n", flash);
+    for (const auto& [mod, bytes] : flash_of) std::printf("  %-18s %6u B\n", mod.c_str(), bytes);
     std::printf(
         "pipeline_cycles_median=%llu\npipeline_cycles_max=%llu\nstep_cycles_median=%llu\nstep_cycles_max=%llu\n"
         "pipeline_flash_bytes=%u\nstack_peak_bytes=%u\n",
@@ -655,19 +656,57 @@ std::string join_chain(const std::vector<std::string>& c) {
     return out;
 }
 
-// The flash of the core's modules in an image's map (code and constants).
-std::uint32_t pipeline_flash_bytes(const std::string& map_path) {
+// A core module: dead_reckoning/'s files (dead_reckoning, dr_*) and its assembly (dr_mul_pic18, dr_cal_pic18).
+bool core_module(const std::string& mod) { return mod == "dead_reckoning" || mod.rfind("dr_", 0) == 0; }
+
+// The flash of the core's modules in an image's map: their code sections (S_<module>__<function>) and named constants
+// (D_<module>__...), and their share of the sections that no module names: SDCC puts const tables in one anonymous
+// `code` section per file, which gplink merges into `.code`. A symbol's share runs from its address to the next
+// symbol's (or the section's end), and goes to the file that defines it (the map's symbol table).
+std::uint32_t pipeline_flash_bytes(const std::string& map_path, ModuleBytes* per_module) {
     std::ifstream m(map_path);
     std::string line;
     std::uint32_t total = 0;
+    struct Span {
+        unsigned long addr, size;
+    };
+    std::vector<Span> anonymous;
+    std::map<unsigned long, std::string> symbol_file;  // program address -> the module of the symbol there
+    bool in_symbols = false;
     while (std::getline(m, line)) {
+        if (line.find("Symbols - Sorted by") != std::string::npos) in_symbols = true;
         std::istringstream ls(line);
+        if (in_symbols) {
+            std::string name, addr, loc, storage, file;
+            if (!(ls >> name >> addr >> loc >> storage >> file) || loc != "program" || addr.rfind("0x", 0) != 0)
+                continue;
+            const auto slash = file.find_last_of('/');
+            std::string stem = file.substr(slash == std::string::npos ? 0 : slash + 1);
+            stem = stem.substr(0, stem.find('.'));
+            symbol_file.emplace(std::stoul(addr, nullptr, 16), stem);
+            continue;
+        }
         std::string sec, type, addr, loc, size;
         if (!(ls >> sec >> type >> addr >> loc >> size) || loc != "program" || size.rfind("0x", 0) != 0) continue;
+        const auto bytes = static_cast<std::uint32_t>(std::stoul(size, nullptr, 16));
         const std::string mod = section_module(sec);
-        if (mod == "dead_reckoning" || mod == "dr_calib" || mod == "dr_fixed" || mod == "dr_tables" ||
-            mod == "dr_mul_pic18" || mod == "dr_cal_pic18")
-            total += static_cast<std::uint32_t>(std::stoul(size, nullptr, 16));
+        if (core_module(mod)) {
+            total += bytes;
+            if (per_module) (*per_module)[mod] += bytes;
+        } else if (mod == "(runtime, linker)") {
+            anonymous.push_back({std::stoul(addr, nullptr, 16), bytes});
+        }
+    }
+    for (const Span& sp : anonymous) {
+        const unsigned long end = sp.addr + sp.size;
+        for (auto it = symbol_file.lower_bound(sp.addr); it != symbol_file.end() && it->first < end; ++it) {
+            const auto next = std::next(it);
+            const unsigned long to = (next == symbol_file.end() || next->first > end) ? end : next->first;
+            if (!core_module(it->second)) continue;
+            const auto bytes = static_cast<std::uint32_t>(to - it->first);
+            total += bytes;
+            if (per_module) (*per_module)[it->second] += bytes;
+        }
     }
     return total;
 }
