@@ -44,6 +44,14 @@ set(_out ${CMAKE_CURRENT_BINARY_DIR})
 set(DR_SDCC_FLAGS -mpic16 --std-c99 --no-warn-non-free --fomit-frame-pointer --obanksel=9 --denable-peeps --optimize-cmp --optimize-df -Wa,-w1
     -I${DR_SDCC_PREFIX}/include/pic16)
 
+# pic18_asm_prune: every SDCC object below is assembled without the static functions nothing calls (SDCC 4.2 emits a copy
+# of each static inline function in each file; sdcc_compile.cmake).
+add_executable(pic18_asm_prune pic18_asm_prune.cpp)
+target_compile_options(pic18_asm_prune PRIVATE ${DR_CXX_WARNINGS})
+add_test(NAME pic18.asm_prune COMMAND ${CMAKE_COMMAND} -DPRUNE=$<TARGET_FILE:pic18_asm_prune>
+  -DIN=${_here}/prune/input.asm -DOUT=${_out}/prune_test.asm -P ${_here}/prune/check_prune.cmake)
+set_tests_properties(pic18.asm_prune PROPERTIES LABELS pic18)
+
 # dr_pic18_objects(<var> PART <p18fxxxx> DIR <dir> INCLUDES ... SOURCES ... [DEPENDS ...]): one object per source.
 function(dr_pic18_objects var)
   cmake_parse_arguments(A "" "PART;DIR" "INCLUDES;SOURCES;DEPENDS;DEFINES" ${ARGN})
@@ -60,8 +68,9 @@ function(dr_pic18_objects var)
     string(REPLACE ";" "|" f "${flags}")  # a list through the command line: sdcc_compile.cmake splits it
     add_custom_command(OUTPUT ${o}
       COMMAND ${CMAKE_COMMAND} -E make_directory ${A_DIR}
-      COMMAND ${CMAKE_COMMAND} -DSDCC=${DR_SDCC} -DSRC=${src} -DOUT=${o} "-DFLAGS=${f}" -P ${_here}/sdcc_compile.cmake
-      DEPENDS ${src} ${hdrs} ${A_DEPENDS} ${_here}/sdcc_compile.cmake
+      COMMAND ${CMAKE_COMMAND} -DSDCC=${DR_SDCC} -DSRC=${src} -DOUT=${o} "-DFLAGS=${f}"
+              -DPRUNE=$<TARGET_FILE:pic18_asm_prune> -DGPASM=${DR_GPASM} -P ${_here}/sdcc_compile.cmake
+      DEPENDS ${src} ${hdrs} ${A_DEPENDS} ${_here}/sdcc_compile.cmake pic18_asm_prune
       COMMENT "SDCC (${A_PART}) ${n}.c" VERBATIM)
     list(APPEND objs ${o})
   endforeach()

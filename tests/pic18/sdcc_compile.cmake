@@ -1,6 +1,9 @@
 # SPDX-License-Identifier: MIT
 # One SDCC compile that must print nothing: any warning (SDCC's or gpasm's) fails the build.
-#   cmake -DSDCC=... -DSRC=f.c -DOUT=f.o "-DFLAGS=a|b|c" -P sdcc_compile.cmake
+#   cmake -DSDCC=... -DSRC=f.c -DOUT=f.o "-DFLAGS=a|b|c" [-DPRUNE=pic18_asm_prune -DGPASM=gpasm] -P sdcc_compile.cmake
+# With PRUNE: the static functions nothing references are dropped from SDCC's assembly (pic18_asm_prune.cpp: SDCC 4.2
+# emits a copy of every static inline function, called or not), and the object is assembled again from what is left,
+# with the gpasm command SDCC runs (`sdcc -V`: gpasm <-Wa options> -D__STACK_MODEL_SMALL -o f.o -c f.asm).
 string(REPLACE "|" ";" FLAGS "${FLAGS}")
 execute_process(COMMAND ${SDCC} ${FLAGS} -c ${SRC} -o ${OUT} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
 if(NOT rc EQUAL 0)
@@ -10,4 +13,35 @@ string(STRIP "${out}" out)
 if(NOT out STREQUAL "")
   file(REMOVE ${OUT})
   message(FATAL_ERROR "sdcc printed warnings for ${SRC} (the on-chip code must compile cleanly):\n${out}")
+endif()
+if(NOT PRUNE)
+  return()
+endif()
+if(FLAGS MATCHES "--pstack-model|--stack-auto")
+  message(FATAL_ERROR "sdcc_compile.cmake: the pruned object is assembled for SDCC's small stack model only")
+endif()
+string(REGEX REPLACE "\\.o$" ".asm" asm ${OUT})
+execute_process(COMMAND ${PRUNE} ${asm} ${asm}.pruned RESULT_VARIABLE rc OUTPUT_VARIABLE pruned ERROR_VARIABLE err)
+if(NOT rc EQUAL 0)
+  file(REMOVE ${OUT})
+  message(FATAL_ERROR "pic18_asm_prune failed on ${asm}:\n${err}")
+endif()
+if(pruned STREQUAL "")
+  file(REMOVE ${asm}.pruned)
+  return()
+endif()
+file(RENAME ${asm}.pruned ${asm})
+set(gpasm_flags)
+foreach(f IN LISTS FLAGS)
+  if(f MATCHES "^-Wa,(.*)$")
+    string(REPLACE "," ";" wa "${CMAKE_MATCH_1}")
+    list(APPEND gpasm_flags ${wa})
+  endif()
+endforeach()
+execute_process(COMMAND ${GPASM} ${gpasm_flags} -D__STACK_MODEL_SMALL -o ${OUT} -c ${asm}
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE out)
+string(STRIP "${out}" out)
+if(NOT rc EQUAL 0 OR NOT out STREQUAL "")
+  file(REMOVE ${OUT})
+  message(FATAL_ERROR "gpasm on the pruned ${asm} (exit ${rc}):\n${out}")
 endif()
