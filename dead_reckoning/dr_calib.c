@@ -6,6 +6,7 @@
 
 #include "dead_reckoning.h"
 #include "dr_fixed.h"
+#include "dr_fixed_inline.h"
 
 /* Statement forms, which SDCC's PIC18 port compiles to an in-place negation (it copies the value first in the
  * expression form): u = |x| (int16 x, uint16 u: 32768 for INT16_MIN); a = |a| (int32 a, |a| < 2^31). */
@@ -92,11 +93,14 @@ static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t DR_R
     return 1u;
 }
 
-/* (a_q30 * b_q24) / 2^30, rounded: a Q30 sine or cosine times a Q24 scale, in Q24. */
+/* (a_q30 * b_q24) / 2^30, rounded to nearest with ties to even (the magnitude's, as dr_mul_s32_s32_shr_round gives it):
+ * a Q30 sine or cosine times a Q24 scale, in Q24. |a| <= 2^30 and |b| <= DR_CAL_COEF_MAX_Q24 < 2^31: the magnitudes are
+ * within dr_mul_u31_u31_shr30_round's range and the result below 2^31. That product is the chord gain's too, so an
+ * on-chip image links no 32 x 32 product of its own for this (the assembly primitive where DR_MUL_U16_ASM = 1). */
 static int32_t dr_cal_mul_q30(int32_t a_q30, int32_t b_q24)
 {
-    uint8_t ovf = 0u; /* |a| <= 2^30, |b| < 2^31: the result is below 2^31 */
-    return dr_mul_s32_s32_shr_round(a_q30, b_q24, 30u, &ovf);
+    uint32_t m = dr_mul_u31_u31_shr30_round(dr_u32_abs_inl(a_q30), dr_u32_abs_inl(b_q24));
+    return ((a_q30 < 0) != (b_q24 < 0)) ? -(int32_t)m : (int32_t)m;
 }
 
 dr_cal_status_t dr_cal_init(dr_cal_t DR_RAM *cal, const dr_cal_params_t *p)
