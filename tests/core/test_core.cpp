@@ -236,6 +236,39 @@ TEST(Config, RotationConstantIsTwoToThe32OverTwoPiD) {
     EXPECT_EQ(dr_config_init(&c, 0), DR_CONFIG_E_BASELINE_RANGE);
 }
 
+// x / 2^shift rounded to nearest, ties to even (exact, 64-bit unsigned x).
+std::uint64_t shr_round_even(std::uint64_t x, unsigned shift) {
+    if (shift == 0) return x;
+    const std::uint64_t q = x >> shift;
+    const std::uint64_t rem = x & ((std::uint64_t{1} << shift) - 1);
+    const std::uint64_t half = std::uint64_t{1} << (shift - 1);
+    return (rem > half || (rem == half && (q & 1) != 0)) ? q + 1 : q;
+}
+
+// Every baseline's constants are the exact roundings of their definition (dr_config_init computes them digit by digit,
+// dr_config.c): quot = round(C / D) with C = round(2^62 / (2 pi)), then its first rounding that fits 32 bits, and its
+// rounding to Q48.
+TEST(Config, ConstantsAreTheExactRoundingsForEveryBaseline) {
+    const std::uint64_t c62 = 733972625820500307ull;  // round(2^62 / (2 pi))
+    unsigned wrong = 0;
+    for (unsigned d = DR_BASELINE_MIN_COUNTS; d <= 0xFFFFu; ++d) {
+        dr_config_t c;
+        ASSERT_EQ(dr_config_init(&c, static_cast<std::uint16_t>(d)), DR_CONFIG_OK);
+        std::uint64_t quot = c62 / d;
+        if (2 * (c62 % d) >= d) ++quot;  // the division's rounding: to nearest, a half up
+        unsigned r = 0;
+        while (shr_round_even(quot, r) > 0xFFFFFFFFull) ++r;
+        const std::uint64_t mant = shr_round_even(quot, r);
+        const std::uint64_t k48 = shr_round_even(quot, 14);
+        const bool same = c.rot_mant == mant && c.rot_shift == 30 - r && c.rot48[0] == (k48 & 0xFFFFu) &&
+                          c.rot48[1] == ((k48 >> 16) & 0xFFFFu) && c.rot48[2] == ((k48 >> 32) & 0xFFFFu) &&
+                          (k48 >> 48) == 0 && c.baseline_counts == d;
+        if (!same && ++wrong <= 5)
+            ADD_FAILURE() << "D=" << d << ": rot_mant " << c.rot_mant << " (want " << mant << ")";
+    }
+    EXPECT_EQ(wrong, 0u);
+}
+
 // ---------------------------------------------------------------- Eqs. 3-6 (rotation)
 
 TEST(Eq3to6, RotationMatchesLawOfCosinesOfTheOracle) {
