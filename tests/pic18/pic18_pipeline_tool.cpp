@@ -656,17 +656,15 @@ std::string join_chain(const std::vector<std::string>& c) {
     return out;
 }
 
-// A core module: dead_reckoning/'s files (dead_reckoning, dr_*) and its assembly (dr_mul_pic18, dr_cal_pic18).
-bool core_module(const std::string& mod) { return mod == "dead_reckoning" || mod.rfind("dr_", 0) == 0; }
-
-// The flash of the core's modules in an image's map: their code sections (S_<module>__<function>) and named constants
-// (D_<module>__...), and their share of the sections that no module names: SDCC puts const tables in one anonymous
-// `code` section per file, which gplink merges into `.code`. A symbol's share runs from its address to the next
-// symbol's (or the section's end), and goes to the file that defines it (the map's symbol table).
-std::uint32_t pipeline_flash_bytes(const std::string& map_path, ModuleBytes* per_module) {
+// The flash of each module in an image's map: its code sections (S_<module>__<function>) and named constants
+// (D_<module>__...), and its share of the sections that no module names: SDCC puts a file's const tables in an
+// anonymous `code` section, which gplink merges into `.code`. A symbol's share runs from its address to the next
+// symbol's (or the section's end) and goes to the file that defines it (the map's symbol table); what precedes a
+// section's first symbol stays with "(runtime, linker)". Configuration words and the device ID are not flash.
+ModuleBytes flash_per_module(const std::string& map_path) {
     std::ifstream m(map_path);
     std::string line;
-    std::uint32_t total = 0;
+    ModuleBytes per_module;
     struct Span {
         unsigned long addr, size;
     };
@@ -688,25 +686,40 @@ std::uint32_t pipeline_flash_bytes(const std::string& map_path, ModuleBytes* per
         }
         std::string sec, type, addr, loc, size;
         if (!(ls >> sec >> type >> addr >> loc >> size) || loc != "program" || size.rfind("0x", 0) != 0) continue;
+        const auto address = std::stoul(addr, nullptr, 16);
+        if (address >= kFlashBytes) continue;
         const auto bytes = static_cast<std::uint32_t>(std::stoul(size, nullptr, 16));
         const std::string mod = section_module(sec);
-        if (core_module(mod)) {
-            total += bytes;
-            if (per_module) (*per_module)[mod] += bytes;
-        } else if (mod == "(runtime, linker)") {
-            anonymous.push_back({std::stoul(addr, nullptr, 16), bytes});
-        }
+        if (mod == "(runtime, linker)")
+            anonymous.push_back({address, bytes});
+        else
+            per_module[mod] += bytes;
     }
     for (const Span& sp : anonymous) {
         const unsigned long end = sp.addr + sp.size;
+        unsigned long from = sp.addr;
         for (auto it = symbol_file.lower_bound(sp.addr); it != symbol_file.end() && it->first < end; ++it) {
+            per_module["(runtime, linker)"] += static_cast<std::uint32_t>(it->first - from);
             const auto next = std::next(it);
             const unsigned long to = (next == symbol_file.end() || next->first > end) ? end : next->first;
-            if (!core_module(it->second)) continue;
-            const auto bytes = static_cast<std::uint32_t>(to - it->first);
-            total += bytes;
-            if (per_module) (*per_module)[it->second] += bytes;
+            per_module[it->second] += static_cast<std::uint32_t>(to - it->first);
+            from = to;
         }
+        per_module["(runtime, linker)"] += static_cast<std::uint32_t>(end - from);
+    }
+    return per_module;
+}
+
+// A core module: dead_reckoning/'s files (dead_reckoning, dr_*) and its assembly (dr_mul_pic18, dr_cal_pic18).
+bool core_module(const std::string& mod) { return mod == "dead_reckoning" || mod.rfind("dr_", 0) == 0; }
+
+// The flash of the core's modules that the image links (code, tables and constants), per module into *per_module.
+std::uint32_t pipeline_flash_bytes(const std::string& map_path, ModuleBytes* per_module) {
+    std::uint32_t total = 0;
+    for (const auto& [mod, bytes] : flash_per_module(map_path)) {
+        if (!core_module(mod) || bytes == 0) continue;
+        total += bytes;
+        if (per_module) (*per_module)[mod] = bytes;
     }
     return total;
 }
@@ -736,7 +749,6 @@ int report(const std::string& map_path, const std::string& peak_log, const std::
         if (loc == "program") {
             if (address >= kFlashBytes) continue;  // configuration words, device ID
             flash += bytes;
-            per_module[section_module(sec)].first += bytes;
         } else if (loc == "data") {
             if (address >= kRamBytes) continue;  // the SFR definitions (0xF5A up): registers, not RAM
             ram += bytes;
@@ -748,6 +760,7 @@ int report(const std::string& map_path, const std::string& peak_log, const std::
         std::cerr << map_path << ": no section table: not a gplink map?\n";
         return 2;
     }
+    for (const auto& [mod, bytes] : flash_per_module(map_path)) per_module[mod].first = bytes;
     // The software stack's peak, from the pipeline run (the deepest stack use measured on the chip's instruction
     // set: the main loop's other work is shallower, see docs/pic18.md).
     std::uint32_t peak = 0;
