@@ -6,9 +6,8 @@
 
 #include "dead_reckoning.h"
 #include "dr_fixed.h"
+#include "dr_fixed_inline.h"
 
-/* |v| of an int32, as uint32 (defined for INT32_MIN: the negation is unsigned). */
-#define DR_CALIB_ABS32(v) (((v) < 0) ? (uint32_t)(0u - (uint32_t)(v)) : (uint32_t)(v))
 /* Statement forms, which SDCC's PIC18 port compiles to an in-place negation (it copies the value first in the
  * expression form): u = |x| (int16 x, uint16 u: 32768 for INT16_MIN); a = |a| (int32 a, |a| < 2^31). */
 #define DR_CALIB_ABS16_TO(u, x) \
@@ -94,11 +93,14 @@ static uint8_t dr_cal_scale_q24(uint16_t unit_cpi, uint32_t cpi_q8, int32_t DR_R
     return 1u;
 }
 
-/* (a_q30 * b_q24) / 2^30, rounded: a Q30 sine or cosine times a Q24 scale, in Q24. */
+/* (a_q30 * b_q24) / 2^30, rounded to nearest with ties to even (the magnitude's, as dr_mul_s32_s32_shr_round gives it):
+ * a Q30 sine or cosine times a Q24 scale, in Q24. |a| <= 2^30 and |b| <= DR_CAL_COEF_MAX_Q24 < 2^31: the magnitudes are
+ * within dr_mul_u31_u31_shr30_round's range and the result below 2^31. That product is the chord gain's too, so an
+ * on-chip image links no 32 x 32 product of its own for this (the assembly primitive where DR_MUL_U16_ASM = 1). */
 static int32_t dr_cal_mul_q30(int32_t a_q30, int32_t b_q24)
 {
-    uint8_t ovf = 0u; /* |a| <= 2^30, |b| < 2^31: the result is below 2^31 */
-    return dr_mul_s32_s32_shr_round(a_q30, b_q24, 30u, &ovf);
+    uint32_t m = dr_mul_u31_u31_shr30_round(dr_u32_abs_inl(a_q30), dr_u32_abs_inl(b_q24));
+    return ((a_q30 < 0) != (b_q24 < 0)) ? -(int32_t)m : (int32_t)m;
 }
 
 dr_cal_status_t dr_cal_init(dr_cal_t DR_RAM *cal, const dr_cal_params_t *p)
@@ -322,37 +324,6 @@ void dr_slip_config_default(dr_slip_config_t DR_RAM *cfg)
     cfg->clear_samples = 8u;
     cfg->lateral_gain_q16 = 0;
     cfg->rigid_projection = 1u;
-}
-
-dr_slip_config_status_t dr_slip_config_check(const dr_slip_config_t DR_RAM *cfg)
-{
-    if (cfg->window_log2 > DR_SLIP_WINDOW_LOG2_MAX) {
-        return DR_SLIP_CONFIG_E_WINDOW;
-    }
-    if (cfg->residual_rel_shift > 15u || cfg->still_ratio_shift > 15u) {
-        return DR_SLIP_CONFIG_E_SHIFT;
-    }
-    return DR_SLIP_CONFIG_OK;
-}
-
-int32_t dr_slip_lateral_gain_q16(uint16_t baseline_counts, int32_t offset_y_counts)
-{
-    uint32_t a = DR_CALIB_ABS32(offset_y_counts);
-    uint32_t num = (uint32_t)baseline_counts << 16;
-    uint32_t q;
-    uint32_t r;
-    if (a == 0u || a < (((uint32_t)baseline_counts + 3u) >> 2)) { /* 4 |o_y| < D: |o_y| < ceil(D / 4) */
-        return 0;
-    }
-    q = num / a;
-    r = num % a;
-    if (r >= a - r) {
-        ++q;
-    }
-    if (q > 0x7FFFFFFFu) {
-        return 0;
-    }
-    return (offset_y_counts < 0) ? -(int32_t)q : (int32_t)q;
 }
 
 void dr_slip_state_reset(dr_slip_state_t DR_RAM *st)
