@@ -11,8 +11,8 @@ extern "C" {
 #endif
 
 /* Everything, in order: clock (PLLEN), ANCON, LEDs, buttons, time base, PWM, SPI, UART, then the
- * interrupt priorities (IPEN = 1; PS/2 edges INT1/INT2 and Timer2 high, nothing low) and GIEH on
- * (GIEL off).
+ * interrupt priorities (IPEN = 1; PS/2 edges INT1/INT2 high, alone; Timer2 and the UART low) and
+ * GIEH and GIEL on.
  * The PS/2 driver configures and enables its own INT1/INT2 afterwards. */
 void hal_board_init(void);
 

@@ -22,7 +22,7 @@ uint8_t hal_uart_tx_ready(void);
  * never blocks. */
 void hal_uart_write(uint8_t byte);
 
-/* The transmit interrupt (PIE1.TX1IE, high priority). While it is enabled, the interrupt vector calls
+/* The transmit interrupt (PIE1.TX1IE, low priority). While it is enabled, the interrupt vector calls
  * hal_uart_tx_isr(), which the application defines, each time the transmit register can take a byte; the hook
  * writes one byte with hal_uart_write() or, with nothing to send, disables the interrupt. So bytes keep going out
  * at the line's rate while the main loop computes (a polled UART idles through a long pass). */
@@ -46,7 +46,7 @@ typedef enum {
     HAL_UART_RX_LOST = 2  /* bytes were lost here (the receiver overran, OERR, or the ring was full): *byte unset */
 } hal_uart_rx_status_t;
 
-/* The receiver on (RCSTA1.CREN) and its interrupt (PIE1.RC1IE, high priority). */
+/* The receiver on (RCSTA1.CREN) and its interrupt (PIE1.RC1IE, low priority). */
 void hal_uart_rx_enable(void);
 /* The next received byte, in order (main loop only). A loss is reported once, after the bytes received before it,
  * as the next read. */

@@ -62,14 +62,15 @@ void hal_board_init(void)
     hal_uart_init();
 
     /* Priorities (hardware.md §2): IPEN = 1; the PS/2 clock edges INT1/INT2 high (set again by the PS/2
-     * driver, which enables them) and Timer2 (time base) high too, served inside the PS/2 vector's loop so
-     * that a run of edges cannot starve it (hal_pic18_isr.c). No source is low priority: GIEL = 0. The UART
-     * and SPI are polled. */
+     * driver, which enables them), alone, so that nothing lengthens an edge's entry; Timer2 (the time base's
+     * tick) low, with the UART's (hal_pic18_uart.c): the tick catches up on whatever ticks the edges held off
+     * (hal_pic18_isr.c). GIEH and GIEL on. The SPI is polled. */
     RCONbits.IPEN = 1;
-    IPR1bits.TMR2IP = 1;
+    IPR1bits.TMR2IP = 0;
     INTCON3bits.INT1IP = 1;
     INTCON3bits.INT2IP = 1;
     INTCONbits.GIEH = 1;
+    INTCONbits.GIEL = 1;
 }
 
 void hal_board_watchdog_kick(void)

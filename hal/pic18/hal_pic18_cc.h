@@ -5,6 +5,7 @@
  * nothing outside this header is compiler-specific.
  *
  *   HAL_PIC18_ISR_HIGH(name)  defines the high-priority interrupt handler (vector 0x0008)
+ *   HAL_PIC18_ISR_LOW(name)   defines the low-priority interrupt handler (vector 0x0018)
  *   HAL_PIC18_CLRWDT()        clears the watchdog (the CLRWDT instruction)
  *   HAL_PIC18_DELAY_MS(ms)    busy-waits ms milliseconds at FW_FOSC_HZ (a constant 1..255)
  *   HAL_PIC18_MUL_U8(a, b)    the uint16_t product of two uint8_t values, on the 8 x 8 hardware multiplier
@@ -24,9 +25,10 @@
 #include "pic18_sfr_sdcc.h"
 
 /* The high-priority vector keeps WREG, STATUS and BSR in the shadow registers and returns with RETFIE FAST (as
- * XC8 does): nothing else uses them, since no interrupt is low priority (GIEL = 0, hal_pic18_board.c) and no code
- * calls with CALL FAST. */
+ * XC8 does): nothing else uses them, since the low-priority vector saves its own (an interrupt of either priority
+ * fills the shadow registers, so only the high one may return with them) and no code calls with CALL FAST. */
 #define HAL_PIC18_ISR_HIGH(name) void name(void) __shadowregs __interrupt(1)
+#define HAL_PIC18_ISR_LOW(name) void name(void) __interrupt(2)
 #define HAL_PIC18_CLRWDT() __asm clrwdt __endasm
 
 /* Busy-waits ms milliseconds: 10,000 instruction cycles per ms at 40 MHz (hal_pic18_board.c). */
@@ -44,6 +46,7 @@ void hal_pic18_delay_ms(uint8_t ms);
 #include <xc.h>
 
 #define HAL_PIC18_ISR_HIGH(name) void __interrupt(high_priority) name(void)
+#define HAL_PIC18_ISR_LOW(name) void __interrupt(low_priority) name(void)
 #define HAL_PIC18_CLRWDT() CLRWDT()
 /* XC8's built-in, which needs _XTAL_FREQ (Fosc, not Fosc/4). */
 #define HAL_PIC18_DELAY_MS(ms) __delay_ms(ms)

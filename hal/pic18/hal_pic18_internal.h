@@ -44,13 +44,13 @@ extern volatile uint8_t hal_ps2_pic18_edge_data[2];
 #define hal_ps2_pic18_apply_edge_data0() HAL_PS2_PIC18_APPLY_EDGE_DATA(0, LATB3, TRISB3)
 #define hal_ps2_pic18_apply_edge_data1() HAL_PS2_PIC18_APPLY_EDGE_DATA(1, LATB4, TRISB4)
 
-/* The time base (hal_pic18_time.c reads it, the vector in hal_pic18_isr.c advances it, fw_timing.h): us at the last
- * tick, Timer0's count at that moment, and the ticks (FW_TICK_PERIOD_US each). */
+/* The time base (hal_pic18_time.c reads it, the low-priority vector in hal_pic18_isr.c advances it, fw_timing.h): us
+ * at the last tick, Timer0's count at that moment, and the ticks (FW_TICK_PERIOD_US each). */
 extern volatile uint32_t hal_pic18_time_base_us;
 extern volatile uint16_t hal_pic18_time_t0_at_base;
 extern volatile uint16_t hal_pic18_time_ticks;
 
-/* The receive ring (hal_uart.h): the vector (hal_pic18_isr.c, hal_pic18_isr_sdcc.asm) writes ring[head & mask] and
+/* The receive ring (hal_uart.h): the low-priority vector (hal_pic18_isr.c, hal_pic18_isr_sdcc.asm) writes ring[head & mask] and
  * head, the main loop (hal_pic18_uart.c) tail. 8-bit free-running indices: head - tail is the fill, 0..128. A loss
  * (OERR, or the ring full) sets lost and, if it was clear, lost_at = head: hal_uart_rx_read() reports it when tail
  * reaches that place, with the interrupt off while it looks. */
@@ -63,7 +63,7 @@ extern volatile uint8_t hal_uart_rx_tail;
 extern volatile uint8_t hal_uart_rx_lost;
 extern volatile uint8_t hal_uart_rx_lost_at;
 
-/* The vector's work for one received byte (RC1IF up; a macro, so that XC8's vector has no call in it): RCSTA1 first
+/* The low-priority vector's work for one received byte (RC1IF up; a macro, so that XC8's vector has no call in it): RCSTA1 first
  * (FERR belongs to the byte RCREG1 gives next: Microchip DS39778, EUSART asynchronous receiver), then RCREG1, which
  * clears RC1IF once the FIFO is empty; an overrun (OERR) stops the receiver until CREN is cleared and set again.
  * The byte is stored (HAL_UART_RX_GARBLED for a framing error), or a loss marked: nothing else. */
@@ -101,23 +101,35 @@ extern volatile uint8_t hal_uart_rx_lost_at;
         (v) = (uint16_t)((uint16_t)((uint16_t)TMR0H << 8) | lo_); \
     } while (0)
 
-/* us = floor(d * 0.4) for d Timer0 counts, d < FW_T0_US_MAX_COUNTS: (d * 52429) >> 17 (fw_timing.h), from four
- * 8 x 8 products in 16-bit arithmetic (d and us uint16_t variables; a statement: no call, no 32-bit value). */
-#define HAL_PIC18_T0_US_MUL_HI ((uint8_t)(FW_T0_US_MUL >> 8))
-#define HAL_PIC18_T0_US_MUL_LO ((uint8_t)FW_T0_US_MUL)
+/* us = floor(d * 0.4) for any 16-bit count d of Timer0 (a whole wrap, 26.2 ms), from two 8 x 8 products:
+ * d * 0.4 = dh * 102.4 + dl * 0.4 = dh * 102 + (dh + dl) * 0.4, so floor(d * 0.4) = dh * 102 + floor(s * 0.4) with
+ * s = dh + dl < 511, and floor(s * 0.4) = (s * 205) >> 9 for every s < 512 (205 / 512 = 0.4 + 0.00039; the error,
+ * under 0.2, never reaches the next whole number, since s * 0.4 is a multiple of 0.2). The product s * 205 has 17
+ * bits: it is formed as (s & 0xFF) * 205 plus 205 << 8 when bit 8 of s is set (d and us uint16_t variables; a
+ * statement: no call, no 32-bit value). The assembly vector does the same (hal_pic18_isr_sdcc.asm). */
+#define HAL_PIC18_T0_US_PER_256_COUNTS 102u /* floor(256 x 0.4) */
+#define HAL_PIC18_T0_US_FRAC_MUL 205u       /* 0.4 x 2^9, rounded up */
+#define HAL_PIC18_T0_US_FRAC_SHIFT 9u
 #define HAL_PIC18_T0_COUNTS_TO_US(d, us) \
     do { \
         uint8_t dh_ = (uint8_t)((d) >> 8); \
-        uint8_t dl_ = (uint8_t)(d); \
-        /* d * M = hh * 2^16 + (lh + hl) * 2^8 + ll; the middle sum carries into bit 16 */ \
-        uint16_t m1_ = (uint16_t)(HAL_PIC18_MUL_U8(dl_, HAL_PIC18_T0_US_MUL_HI) + \
-                                  (uint8_t)(HAL_PIC18_MUL_U8(dl_, HAL_PIC18_T0_US_MUL_LO) >> 8)); \
-        uint16_t m2_ = (uint16_t)(m1_ + HAL_PIC18_MUL_U8(dh_, HAL_PIC18_T0_US_MUL_LO)); \
-        uint16_t hi_ = (uint16_t)(HAL_PIC18_MUL_U8(dh_, HAL_PIC18_T0_US_MUL_HI) + (uint8_t)(m2_ >> 8)); \
-        if (m2_ < m1_) { \
-            hi_ = (uint16_t)(hi_ + 0x100u); \
+        uint16_t s_ = (uint16_t)((uint16_t)dh_ + (uint8_t)(d)); \
+        uint16_t lo_ = HAL_PIC18_MUL_U8((uint8_t)s_, HAL_PIC18_T0_US_FRAC_MUL); \
+        uint8_t frac_ = (uint8_t)(lo_ >> HAL_PIC18_T0_US_FRAC_SHIFT); /* s < 256 */ \
+        if (s_ >= 0x100u) {                                           /* + 205 << 8: bits 9..16 of the 17-bit sum */ \
+            frac_ = (uint8_t)((uint16_t)((uint16_t)(lo_ >> 8) + HAL_PIC18_T0_US_FRAC_MUL) >> 1); \
         } \
-        (us) = (uint16_t)(hi_ >> (FW_T0_US_SHIFT - 16u)); \
+        (us) = (uint16_t)(HAL_PIC18_MUL_U8(dh_, HAL_PIC18_T0_US_PER_256_COUNTS) + frac_); \
     } while (0)
+
+/* What the high-priority vector reads of the time base, published by the low-priority one (hal_pic18_isr.c): the
+ * tick writes the half the index does not name, then flips the index (one byte: one write), so that the high
+ * vector, which can interrupt the tick anywhere, always reads a whole half. */
+typedef struct {
+    uint16_t t0_at_base; /* hal_pic18_time_t0_at_base */
+    uint16_t base_us16;  /* the low 16 bits of hal_pic18_time_base_us */
+} hal_pic18_time_pub_t;
+extern volatile hal_pic18_time_pub_t hal_pic18_time_pub[2];
+extern volatile uint8_t hal_pic18_time_pub_idx; /* 0 or 1: the half to read */
 
 #endif /* HAL_PIC18_INTERNAL_H */

@@ -1,27 +1,32 @@
 /* SPDX-License-Identifier: MIT */
-/* hal_pic18_isr.c: the interrupt vector (XC8 v2 syntax, hardware.md §2 "XC8 toolchain").
+/* hal_pic18_isr.c: the interrupt vectors (XC8 v2 syntax, hardware.md §2 "XC8 toolchain"), with priorities on
+ * (RCON.IPEN = 1, hal_pic18_board.c).
  *
- *   high priority (0x0008), the only vector in use:
- *     - PS/2 clock falling edges, INT1 (RB1) = port 0, INT2 (RB2) = port 1: the flags and both Data lines
- *       (RB3, RB4) are read first and the flags read are cleared; then the Timer2 period, if due; then the host
- *       bits the driver prepared are put on Data (hal_ps2_data_at_next_edge), the time is read once, and
- *       HAL_PS2_EDGES_ISR(flagged, data_bits, t_us16) (hal_ps2_isr.h) runs once for the ports flagged. An edge
- *       that comes after the read keeps its flag and is read afresh on the next turn of the vector's loop, which
- *       ends when no enabled flag is set.
- *     - the tick (Timer2 with postscale 1:10: 1 ms; the time base, hal_pic18_time.c), served in each turn
- *       before the time is read. It is high priority too, so that a run of PS/2 edges cannot hold it off for
- *       long (as a low-priority interrupt it waited for whole runs: both mice answering a poll clock for about
- *       5 ms).
+ *   high priority (0x0008): the PS/2 clock falling edges only, INT1 (RB1) = port 0, INT2 (RB2) = port 1. Each turn
+ *     of its loop reads the flags and both Data lines (RB3, RB4) first and clears the flags read; puts on Data the
+ *     host bits the driver prepared for the ports flagged (hal_ps2_data_at_next_edge); reads the time once; runs
+ *     HAL_PS2_EDGES_ISR(port's bit, data_bits, t_us16) (hal_ps2_isr.h) for port 0, then port 1. Then a look at
+ *     INTCON3: a port not flagged at the turn's read whose edge came during the steps is served in the same turn
+ *     (its flag, then its Data, then its step, with the turn's time, read before the steps, so at most one step
+ *     earlier than the edge), and the look is taken again. A flag up again of a port served in the turn is that
+ *     port's next edge: another turn. The vector returns when no enabled clock flag is up.
+ *   low priority (0x0018): the tick (Timer2 with postscale 1:10: 1 ms; the time base, hal_pic18_time.c), a byte
+ *     received (RC1IF, once hal_uart_rx_enable() set RC1IE: stored in the receive ring, or a loss flagged,
+ *     hal_pic18_internal.h; parsing is the main loop's), and the UART's transmit register free (TX1IF, while the
+ *     application enables TX1IE: hal_uart.h, one byte per pass through hal_uart_tx_isr()); again while any was
+ *     served. None of these delays an edge: the high vector interrupts them anywhere.
+ * The time base: the tick advances the 32-bit us base and Timer0's count at it (read by the main loop,
+ * hal_pic18_time.c, which retries until the base reads the same twice) and publishes the count and the base's low 16
+ * bits for the high vector in a double buffer (hal_pic18_time_pub: the half the index does not name, then the index
+ * in one write). A tick held off (by edges, or by the main loop with GIEL off) only lets the counts since the base
+ * grow: the high vector's stamp and hal_time_us() convert any 16-bit count (HAL_PIC18_T0_COUNTS_TO_US), and the tick
+ * catches up every 2500 counts that have passed, so the time stays right as long as the tick runs once per Timer0
+ * wrap (26.2 ms). The high vector's longest entry is tens of microseconds and the low vector runs whenever it ends.
  * Everything an edge of a device frame needs is inline here and in the driver's edge step, with no call: on the PIC18 a
- * call costs tens of cycles (SDCC passes arguments on a software stack and saves the callee's temporaries), and
- * the budget of a turn is 200 cycles, both ports and the time base included (docs/firmware.md "The interrupt's
- * budget", measured in gpsim by tests/pic18/pic18_isr.c).
- *     - a byte received (RC1IF, once hal_uart_rx_enable() set RC1IE), after the ports: stored in the receive ring,
- *       or a loss flagged (hal_pic18_internal.h); parsing is the main loop's.
- *     - the UART's transmit register free (TX1IF, while the application enables TX1IE: hal_uart.h), after the
- *       ports: one byte per turn through hal_uart_tx_isr().
- * Nothing else is interrupt-driven: the SPI and the buttons are polled from the main loop, and no source is low
- * priority (GIEL stays 0). */
+ * call costs tens of cycles (SDCC passes arguments on a software stack and saves the callee's temporaries), and an
+ * entry of the high vector has 200 cycles for both ports (issue 21; docs/firmware.md "The interrupt's budget",
+ * measured in gpsim by tests/pic18/pic18_isr.c).
+ * The SPI and the buttons are polled from the main loop. */
 #include "hal_pic18_cc.h"
 #include <stdint.h>
 
@@ -35,10 +40,12 @@
 #include "hal_ps2_isr.h"
 #include "hal_uart.h"
 
-/* The time base's state (hal_pic18_internal.h), advanced here only. */
+/* The time base's state (hal_pic18_internal.h), advanced here only (the low vector), and its published part. */
 volatile uint32_t hal_pic18_time_base_us;
 volatile uint16_t hal_pic18_time_t0_at_base;
 volatile uint16_t hal_pic18_time_ticks;
+volatile hal_pic18_time_pub_t hal_pic18_time_pub[2];
+volatile uint8_t hal_pic18_time_pub_idx;
 
 /* The receive ring's state (hal_pic18_internal.h), filled here only. */
 volatile uint8_t hal_uart_rx_ring[HAL_UART_RX_RING_BYTES];
@@ -64,81 +71,120 @@ typedef char hal_pic18_isr_asm_layout
       offsetof(ps2_tx_t, first_edge_us16) == 10u && offsetof(ps2_tx_t, last_edge_us16) == 12u &&
       offsetof(ps2_port_t, mode) == 87u && offsetof(ps2_port_t, tx_result) == 88u && PS2_FIFO_LEN == 16u &&
       PS2_BIT_TIMEOUT_US == 150u && FW_T0_COUNTS_PER_TICK == 2500u && FW_TICK_PERIOD_US == 1000u &&
-      FW_T0_US_MUL == 52429u && FW_T0_US_SHIFT == 17u)
+      HAL_PIC18_T0_US_PER_256_COUNTS == 102u && HAL_PIC18_T0_US_FRAC_MUL == 205u &&
+      sizeof(hal_pic18_time_pub_t) == 4u && offsetof(hal_pic18_time_pub_t, t0_at_base) == 0u &&
+      offsetof(hal_pic18_time_pub_t, base_us16) == 2u)
          ? 1
          : -1];
 #else
 
-/* A turn's edge work, handed over in these (the vector's only; written just before the call). */
-static uint8_t s_flagged; /* bit n: port n's Clock fell */
-static uint8_t s_portb;   /* PORTB as the turn read it */
+/* Port n's flag up and its interrupt enabled (INTCON3 read once). */
+#define HAL_PIC18_PS2_FLAGGED(intcon3) \
+    ((uint8_t)((intcon3) & (uint8_t)((intcon3) >> HAL_PIC18_INTCON3_IE_TO_IF_SHIFT) & HAL_PIC18_INTCON3_PS2_IF_MASK))
+/* Both Data lines from PORTB (bit n: port n). */
+#define HAL_PIC18_PS2_DATA_BITS(portb) \
+    ((uint8_t)((uint8_t)((portb) >> HAL_PIC18_PORTB_PS2_DATA_SHIFT) & HAL_PIC18_PS2_PORTS_MASK))
 
-/* The edge work of one turn, out of line: the vector saves only the temporaries it uses itself, so a turn with
- * the time base alone (10,000 a second) does not pay for the ones the ports' steps need. */
-static void hal_pic18_ps2_turn(void)
+/* The low 16 bits of the us clock: the published base and the Timer0 counts since it (hal_pic18_time.c). */
+static uint16_t hal_pic18_isr_stamp(void)
 {
-    uint8_t flagged = s_flagged;
-    /* Sending: each port's next host bit goes on Data now, before the driver's step. */
-    if ((flagged & 0x01u) != 0u) {
-        hal_ps2_pic18_apply_edge_data0();
-    }
-    if ((flagged & 0x02u) != 0u) {
-        hal_ps2_pic18_apply_edge_data1();
-    }
-    {
-        /* One time stamp for both ports (port 1's edge must not be stamped after port 0's step): the base and the
-         * Timer0 counts since it (hal_pic18_time.c). */
-        uint16_t count;
-        uint16_t since;
-        uint16_t us;
-        uint16_t t_us16;
-        HAL_PIC18_READ_TMR0(count);
-        since = (uint16_t)(count - hal_pic18_time_t0_at_base);
-        HAL_PIC18_T0_COUNTS_TO_US(since, us);
-        t_us16 = (uint16_t)((uint16_t)hal_pic18_time_base_us + us);
-        HAL_PS2_EDGES_ISR(flagged,
-                          (uint8_t)((uint8_t)(s_portb >> HAL_PIC18_PORTB_PS2_DATA_SHIFT) & HAL_PIC18_PS2_PORTS_MASK),
-                          t_us16);
-    }
+    const volatile hal_pic18_time_pub_t *pub = &hal_pic18_time_pub[hal_pic18_time_pub_idx & 1u];
+    uint16_t count;
+    uint16_t us;
+    HAL_PIC18_READ_TMR0(count);
+    count = (uint16_t)(count - pub->t0_at_base);
+    HAL_PIC18_T0_COUNTS_TO_US(count, us);
+    return (uint16_t)(pub->base_us16 + us);
 }
 
 HAL_PIC18_ISR_HIGH(hal_pic18_isr_high)
 {
-    for (;;) {
-        /* Flags first, then Data: a flag read here was set by an edge before the PORTB read. Bit n of flagged: port
-         * n's flag up and its interrupt enabled. Each flag is cleared by one bcf (atomic: another flag set
-         * meanwhile is kept). */
+    uint8_t pending;
+    do {
+        /* Flags first, then Data: a flag read here was set by an edge before the PORTB read. Each flag is cleared
+         * by one bcf (atomic: another flag set meanwhile is kept). */
         uint8_t intcon3 = INTCON3;
         uint8_t portb = PORTB;
-        uint8_t flagged =
-            (uint8_t)(intcon3 & (uint8_t)(intcon3 >> HAL_PIC18_INTCON3_IE_TO_IF_SHIFT) & HAL_PIC18_INTCON3_PS2_IF_MASK);
-        uint8_t served = 0u; /* the tick or the UART served: look again */
-        if ((flagged & 0x01u) != 0u) {
-            INTCON3bits.INT1IF = 0;
-        }
-        if ((flagged & 0x02u) != 0u) {
-            INTCON3bits.INT2IF = 0;
-        }
-        if (PIR1bits.TMR2IF != 0u && PIE1bits.TMR2IE != 0u) {
-            /* The tick (1 ms): every tick whose Timer0 counts have all passed, one unless the vector was held off
-             * a whole tick. Nothing interrupts this (the only vector), so the main loop's readers see the base, its
-             * count and the ticks change together. */
-            uint16_t count;
-            uint16_t at = hal_pic18_time_t0_at_base;
-            PIR1bits.TMR2IF = 0;
-            HAL_PIC18_READ_TMR0(count);
-            while ((uint16_t)(count - at) >= (uint16_t)FW_T0_COUNTS_PER_TICK) {
-                at = (uint16_t)(at + (uint16_t)FW_T0_COUNTS_PER_TICK);
-                hal_pic18_time_base_us += FW_TICK_PERIOD_US;
-                hal_pic18_time_ticks++;
+        uint8_t served = HAL_PIC18_PS2_FLAGGED(intcon3); /* bit n: port n served in this turn */
+        pending = served;
+        if (served != 0u) {
+            uint16_t t_us16;
+            if ((served & 0x01u) != 0u) {
+                INTCON3bits.INT1IF = 0;
             }
-            hal_pic18_time_t0_at_base = at;
-            served = 1u;
+            if ((served & 0x02u) != 0u) {
+                INTCON3bits.INT2IF = 0;
+            }
+            /* Sending: each flagged port's next host bit goes on Data now, before either step. */
+            if ((served & 0x01u) != 0u) {
+                hal_ps2_pic18_apply_edge_data0();
+            }
+            if ((served & 0x02u) != 0u) {
+                hal_ps2_pic18_apply_edge_data1();
+            }
+            t_us16 = hal_pic18_isr_stamp(); /* one stamp for the turn: port 1's is not taken after port 0's step */
+            if ((served & 0x01u) != 0u) {
+                HAL_PS2_EDGES_ISR(0x01u, HAL_PIC18_PS2_DATA_BITS(portb), t_us16);
+            }
+            if ((served & 0x02u) != 0u) {
+                HAL_PS2_EDGES_ISR(0x02u, HAL_PIC18_PS2_DATA_BITS(portb), t_us16);
+            }
+            /* A port not served in this turn whose edge came during the steps: its flag, then its Data, then its
+             * step, with the turn's stamp (taken before the steps: at most one step earlier than the edge). */
+            for (;;) {
+                uint8_t late;
+                intcon3 = INTCON3;
+                late = (uint8_t)(HAL_PIC18_PS2_FLAGGED(intcon3) & (uint8_t)~served);
+                if ((late & 0x01u) != 0u) {
+                    INTCON3bits.INT1IF = 0;
+                    portb = PORTB;
+                    hal_ps2_pic18_apply_edge_data0();
+                    served = (uint8_t)(served | 0x01u);
+                    HAL_PS2_EDGES_ISR(0x01u, HAL_PIC18_PS2_DATA_BITS(portb), t_us16);
+                } else if ((late & 0x02u) != 0u) {
+                    INTCON3bits.INT2IF = 0;
+                    portb = PORTB;
+                    hal_ps2_pic18_apply_edge_data1();
+                    served = (uint8_t)(served | 0x02u);
+                    HAL_PS2_EDGES_ISR(0x02u, HAL_PIC18_PS2_DATA_BITS(portb), t_us16);
+                } else {
+                    break;
+                }
+            }
+            /* a served port's flag up again is its next edge: another turn */
+            pending = HAL_PIC18_PS2_FLAGGED(INTCON3);
         }
-        if (flagged != 0u) {
-            s_flagged = flagged;
-            s_portb = portb;
-            hal_pic18_ps2_turn();
+    } while (pending != 0u);
+}
+
+/* The tick (1 ms): every tick whose Timer0 counts have all passed, one unless the tick was held off a whole tick;
+ * then the base published for the high vector. */
+static void hal_pic18_isr_tick(void)
+{
+    uint16_t count;
+    uint16_t at = hal_pic18_time_t0_at_base;
+    uint8_t next = (uint8_t)((hal_pic18_time_pub_idx & 1u) ^ 1u);
+    HAL_PIC18_READ_TMR0(count);
+    while ((uint16_t)(count - at) >= (uint16_t)FW_T0_COUNTS_PER_TICK) {
+        at = (uint16_t)(at + (uint16_t)FW_T0_COUNTS_PER_TICK);
+        hal_pic18_time_base_us += FW_TICK_PERIOD_US;
+        hal_pic18_time_ticks++;
+    }
+    hal_pic18_time_t0_at_base = at;
+    hal_pic18_time_pub[next].t0_at_base = at;
+    hal_pic18_time_pub[next].base_us16 = (uint16_t)hal_pic18_time_base_us;
+    hal_pic18_time_pub_idx = next; /* one write: the high vector reads the new half from here on */
+}
+
+HAL_PIC18_ISR_LOW(hal_pic18_isr_low)
+{
+    uint8_t served;
+    do {
+        served = 0u;
+        if (PIR1bits.TMR2IF != 0u && PIE1bits.TMR2IE != 0u) {
+            PIR1bits.TMR2IF = 0;
+            hal_pic18_isr_tick();
+            served = 1u;
         }
         if (PIE1bits.RC1IE != 0u && PIR1bits.RC1IF != 0u) {
             HAL_PIC18_UART_RX_STEP();
@@ -148,10 +194,6 @@ HAL_PIC18_ISR_HIGH(hal_pic18_isr_high)
             hal_uart_tx_isr(); /* one byte, or the interrupt off (hal_uart.h) */
             served = 1u;
         }
-        if (flagged == 0u && served == 0u) {
-            break;
-        }
-        /* an edge may have come meanwhile: another turn */
-    }
+    } while (served != 0u);
 }
 #endif /* HAL_PIC18_ISR_ASM */

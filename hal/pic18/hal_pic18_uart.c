@@ -20,8 +20,8 @@ void hal_uart_init(void)
     RCSTA1 = 0x80u; /* SPEN (CREN = 0: receive off) */
     PIE1bits.TX1IE = 0;
     PIE1bits.RC1IE = 0;
-    IPR1bits.TX1IP = 1; /* served by the high-priority vector (hal_pic18_isr.c) */
-    IPR1bits.RC1IP = 1;
+    IPR1bits.TX1IP = 0; /* served by the low-priority vector (hal_pic18_isr.c) */
+    IPR1bits.RC1IP = 0;
     hal_uart_rx_head = 0u;
     hal_uart_rx_tail = 0u;
     hal_uart_rx_lost = 0u;

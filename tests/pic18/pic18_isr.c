@@ -1,7 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* pic18_isr.c: the firmware's high-priority interrupt (hal_pic18_isr.c: both PS/2 ports' clock edges and the Timer2
- * time base) on the PIC18 instruction set, built by SDCC and run in gpsim with both mice played by a stimulus
- * (pic18_isr_tool writes it; docs/firmware.md "The interrupt's budget").
+/* pic18_isr.c: the firmware's interrupts (hal_pic18_isr.c: the high-priority vector with both PS/2 ports' clock edges,
+ * the low-priority one with the Timer2 time base) on the PIC18 instruction set, built by SDCC and run in gpsim with
+ * both mice played by a stimulus (pic18_isr_tool writes it; docs/firmware.md "The interrupt's budget").
  *
  * The vector, the time base, the PS/2 pins and the driver are the firmware's own sources; the vector expands the
  * driver's step on g_isr_driver (this directory's hal_ps2_isr_app.h, as the firmware's on its fw_app_t). Both mice are taken as ready (their init exchange is the driver's tests' business, on the
@@ -10,7 +10,8 @@
  *
  * What is measured: the main loop below is the only other code that runs while the mice play. Each turn writes LATD
  * once and takes the same number of cycles; gpsim logs every write with the cycle counter, so a gap longer than a
- * turn is the time the vector took from the interrupt's acceptance to its retfie (pic18_isr_tool report). The turn
+ * turn is the time the vectors took (pic18_isr_tool report, which also times each high-priority entry on its own
+ * from its pushes and pops). The loop itself pushes nothing on the software stack. The turn
  * also empties both ports' rings (the main loop's drain, without the mouse's decoding, which is not interrupt time).
  * The run ends when the stimulus raises RB0.
  * Output (g_out): first the result of starting the poll; after the run, per port, the result of the host frame and
@@ -49,12 +50,13 @@ int main(void) {
         g_isr_driver.port[i].mouse.state = (uint8_t)PS2_MOUSE_READY;
         g_isr_driver.port[i].mouse.phase = 0u;
     }
-    /* As hal_board_init(): priorities on, Timer2 and both clock edges high priority, GIEL off. */
+    /* As hal_board_init(): priorities on, both clock edges high priority, Timer2 low, GIEH and GIEL on. */
     RCONbits.IPEN = 1;
-    IPR1bits.TMR2IP = 1;
+    IPR1bits.TMR2IP = 0;
     INTCON3bits.INT1IP = 1;
     INTCON3bits.INT2IP = 1;
     INTCONbits.GIEH = 1;
+    INTCONbits.GIEL = 1;
     /* One poll on each port (fw_app.c at a sample): both inhibits start here, released by ps2_driver_poll(). */
     t0_us = hal_time_us();
     g_out = (uint8_t)ps2_driver_start_sample(&g_isr_driver, t0_us);

@@ -23,7 +23,8 @@ extern "C" {
 #include "hal_spi.h"
 #include "hal_time.h"
 #include "hal_uart.h"
-#include "hal_pic18_internal.h" /* HAL_PIC18_UART_RX_STEP: the vector's receive step */
+#include "hal_pic18_cc.h"       /* HAL_PIC18_MUL_U8, for HAL_PIC18_T0_COUNTS_TO_US */
+#include "hal_pic18_internal.h" /* HAL_PIC18_UART_RX_STEP: the low vector's receive step; the time base */
 
 unsigned char regsim_sfr[4096];
 static unsigned long g_delay_cycles;
@@ -36,6 +37,7 @@ void regcheck_sleep(void) {}
 void regcheck_delay_cycles(unsigned long cycles) { g_delay_cycles += cycles; }
 static bool g_port0_step_moves_data1;   // port 0's step takes so long that port 1's Data changes meanwhile
 static bool g_port0_step_brings_edge1;  // port 1's Clock falls during port 0's step, with Data high
+static bool g_port1_step_brings_edge0;  // port 0's Clock falls during port 1's step, with Data high
 static unsigned g_trisb_at_port0_step;
 static std::vector<std::uint32_t>* g_edge_t_us;
 static std::function<void(uint8_t)> g_step_work;  // what a port's step does to the simulated MCU (time passing, edges)
@@ -55,9 +57,15 @@ void regcheck_ps2_edges(uint8_t flagged, uint8_t data_bits, uint16_t t_us16) {
             INTCON3bits.INT2IF = 1;
         }
         if (port == 0u && g_port0_step_moves_data1) PORTB = static_cast<unsigned char>(PORTB ^ 0x10u);
+        if (port == 1u && g_port1_step_brings_edge0) {
+            g_port1_step_brings_edge0 = false;
+            PORTB = static_cast<unsigned char>(PORTB | 0x08u);
+            INTCON3bits.INT1IF = 1;
+        }
     }
 }
 void hal_pic18_isr_high(void);
+void hal_pic18_isr_low(void);
 static unsigned g_uart_tx_isr_calls;
 void hal_uart_tx_isr(void) {
     ++g_uart_tx_isr_calls;
@@ -86,6 +94,7 @@ class Pic18Hal : public ::testing::Test {
         g_step_work = nullptr;
         g_port0_step_moves_data1 = false;
         g_port0_step_brings_edge1 = false;
+        g_port1_step_brings_edge0 = false;
     }
     std::vector<int> edges_;
     std::vector<int> edge_data_;
@@ -100,11 +109,13 @@ TEST_F(Pic18Hal, BoardInitSetsClockPinsPrioritiesAndPeripherals) {
     EXPECT_EQ(v(ANCON1), 0xFF);
     EXPECT_EQ(v(WDTCONbits.ADSHR), 0u);  // back to the normal view
     EXPECT_EQ(v(RCONbits.IPEN), 1u);
-    EXPECT_EQ(v(IPR1bits.TMR2IP), 1u);  // the time base is served by the high-priority vector too
+    EXPECT_EQ(v(IPR1bits.TMR2IP), 0u);  // the time base's tick is low priority: the edges are alone in the high one
+    EXPECT_EQ(v(IPR1bits.TX1IP), 0u);   // the UART too
+    EXPECT_EQ(v(IPR1bits.RC1IP), 0u);
     EXPECT_EQ(v(INTCON3bits.INT1IP), 1u);
     EXPECT_EQ(v(INTCON3bits.INT2IP), 1u);
     EXPECT_EQ(v(INTCONbits.GIEH), 1u);
-    EXPECT_EQ(v(INTCONbits.GIEL), 0u);  // no low-priority source
+    EXPECT_EQ(v(INTCONbits.GIEL), 1u);
     // Timer2: PR2 = 249, prescale 1:4 (T2CKPS = 01), postscale 1:10 (T2OUTPS = 1001: the 1 ms tick), on; its
     // interrupt enabled. Timer0: on, 16-bit, Fosc/4, prescale 1:4 (T0CON = 1000 0001).
     EXPECT_EQ(v(PR2), 249);
@@ -200,12 +211,16 @@ TEST_F(Pic18Hal, TimeBaseCountsTicksAndTheTimer0CountsSinceTheLast) {
     t.advance(125);  // 125 x 0.4 us
     EXPECT_EQ(hal_time_us(), 50u);
     INTCONbits.GIEH = 1;
+    INTCONbits.GIEL = 1;
     for (int i = 0; i < 25; ++i) {  // 25 ticks, each served as it comes
         t.advance(2500u - (i == 0 ? 125u : 0u));
         ASSERT_EQ(v(PIR1bits.TMR2IF), 1u);
-        hal_pic18_isr_high();
+        hal_pic18_isr_high();  // not the high vector's: the flag stays up
+        ASSERT_EQ(v(PIR1bits.TMR2IF), 1u);
+        hal_pic18_isr_low();
         EXPECT_EQ(v(PIR1bits.TMR2IF), 0u);
-        EXPECT_EQ(v(INTCONbits.GIEH), 1u);  // the handler never touches GIEH (retfie does, in the vector)
+        EXPECT_EQ(v(INTCONbits.GIEH), 1u);  // the handlers never touch GIEH or GIEL (retfie does, in the vector)
+        EXPECT_EQ(v(INTCONbits.GIEL), 1u);
     }
     EXPECT_TRUE(edges_.empty());  // no PS/2 flag: no port step
     t.advance(10);
@@ -213,11 +228,12 @@ TEST_F(Pic18Hal, TimeBaseCountsTicksAndTheTimer0CountsSinceTheLast) {
     EXPECT_EQ(hal_time_ticks(), 25u);
 }
 
-// Sweep true time count by count over 30 ticks. After each tick the interrupt stays pending for `latency` counts (as
-// inside the high-priority PS/2 vector, or longer: up to more than two whole ticks, whose flags are then lost);
-// hal_time_us() must still return floor(true time) and never go backwards, and the ticks catch up once served.
+// Sweep true time count by count over 30 ticks. After each tick the interrupt stays pending for `latency` counts (held
+// off by the high-priority PS/2 vector, or longer: up to 63,000 counts, more than 25 whole ticks, whose flags are then
+// lost); hal_time_us() must still return floor(true time) and never go backwards, and the ticks catch up once served.
+// The bound: the counts since the base (at most the latency and one tick, 65,500 here) must fit Timer0's 16 bits.
 TEST_F(Pic18Hal, TimeIsRightWhileATickInterruptIsPendingForAnyTime) {
-    for (unsigned latency : {0u, 1u, 20u, 1249u, 1250u, 2499u, 2500u, 6000u}) {
+    for (unsigned latency : {0u, 1u, 20u, 1249u, 1250u, 2499u, 2500u, 6000u, 30000u, 63000u}) {
         hal_time_init();
         TimerModel t;
         std::uint32_t last = 0;
@@ -225,7 +241,7 @@ TEST_F(Pic18Hal, TimeIsRightWhileATickInterruptIsPendingForAnyTime) {
         for (unsigned c = 0; c < 2500u * 30u; ++c) {
             t.advance(1);
             if (PIR1bits.TMR2IF && ++pending_for > latency) {
-                hal_pic18_isr_high();
+                hal_pic18_isr_low();
                 pending_for = 0;
                 ASSERT_EQ(hal_time_ticks(), t.counts / 2500u) << "count " << t.counts << " latency " << latency;
             }
@@ -237,19 +253,19 @@ TEST_F(Pic18Hal, TimeIsRightWhileATickInterruptIsPendingForAnyTime) {
     }
 }
 
-// Both mice answer a poll at the same moment, so for about 5 ms their edges keep the vector busy: here each
-// port's step takes 40 us and both Clocks fall again during every turn, so the loop never finds its flags
-// clear. The time base must keep every tick all the same (as a low-priority interrupt it waited for the whole run
-// and the clock ran slow for good), and both ports' edges of a turn are stamped with the time of the turn, not
-// port 1's after port 0's step.
-TEST_F(Pic18Hal, TheTimeBaseKeepsEveryTickWhileBothMiceClockWithoutAPause) {
+// Both mice answer a poll at the same moment, so for about 5 ms their edges keep the high vector busy: here each
+// port's step takes 40 us and both Clocks fall again during every turn, so the loop never finds its flags clear
+// and the low vector's tick waits for the whole run. The stamps must be right all the same (the published base and
+// the counts since it), both ports' edges of a turn are stamped with the time of the turn, not port 1's after port 0's
+// step, and once the low vector runs, it catches up every tick the run held off.
+TEST_F(Pic18Hal, TheTimeStaysRightWhileBothMiceClockWithoutAPause) {
     hal_board_init();
     INTCON3bits.INT1IE = 1;
     INTCON3bits.INT2IE = 1;
     TimerModel t;
     for (int i = 0; i < 6; ++i) {  // some time before the poll, each tick served as it comes
         t.advance(2500);
-        hal_pic18_isr_high();
+        hal_pic18_isr_low();
     }
     ASSERT_EQ(t.lost, 0u);
     ASSERT_EQ(hal_time_us(), t.true_us());
@@ -272,25 +288,73 @@ TEST_F(Pic18Hal, TheTimeBaseKeepsEveryTickWhileBothMiceClockWithoutAPause) {
     g_step_work = nullptr;
     g_edge_t_us = nullptr;
     ASSERT_GE(edges_.size(), 120u);  // about 62 turns of two steps, in one call of the vector
-    EXPECT_EQ(t.lost, 0u) << "a tick came while the previous one was still pending";
+    EXPECT_GT(t.lost, 0u);           // the tick's flag was up for the whole run
     EXPECT_EQ(hal_time_us(), t.true_us());
-    EXPECT_EQ(hal_time_ticks(), t.counts / 2500u);
     ASSERT_EQ(stamps.size(), 2u * turn_start_us.size());
     for (std::size_t turn = 0; turn < turn_start_us.size(); ++turn) {
         EXPECT_EQ(stamps[2 * turn], turn_start_us[turn] & 0xFFFFu) << "turn " << turn;
         EXPECT_EQ(stamps[2 * turn + 1], turn_start_us[turn] & 0xFFFFu) << "turn " << turn << ": port 1 stamped late";
     }
+    EXPECT_LT(hal_time_ticks(), t.counts / 2500u);
+    hal_pic18_isr_low();
+    EXPECT_EQ(hal_time_ticks(), t.counts / 2500u);
+    EXPECT_EQ(hal_time_us(), t.true_us());
 }
 
-// A tick that comes while only an edge is being served is counted in the same vector call, and the vector leaves
-// once neither is pending.
-TEST_F(Pic18Hal, TheVectorServesTheTickAloneAndBesideAnEdge) {
+// The high vector reads the time base from the half of hal_pic18_time_pub that the index names, and the tick writes
+// the other half before it flips the index: so the high vector, which may interrupt the tick anywhere, never reads a
+// half being written.
+TEST_F(Pic18Hal, TheHighVectorStampsFromThePublishedHalfTheTickWroteLast) {
+    hal_board_init();
+    INTCON3bits.INT1IE = 1;
+    TimerModel t;
+    t.advance(2500);  // a tick: base 1000 us at count 2500
+    hal_pic18_isr_low();
+    const unsigned idx = hal_pic18_time_pub_idx;
+    ASSERT_LE(idx, 1u);
+    EXPECT_EQ(hal_pic18_time_pub[idx].t0_at_base, 2500u);
+    EXPECT_EQ(hal_pic18_time_pub[idx].base_us16, 1000u);
+    EXPECT_EQ(hal_pic18_time_pub[idx ^ 1u].t0_at_base, 0u);  // the previous half, as it was
+    std::vector<std::uint32_t> stamps;
+    g_edge_t_us = &stamps;
+    t.advance(50);  // 20 us after the tick
+    // The other half changed, as by a tick the edge interrupted before it flipped the index: not read.
+    hal_pic18_time_pub[idx ^ 1u].t0_at_base = 1234u;
+    hal_pic18_time_pub[idx ^ 1u].base_us16 = 4321u;
+    INTCON3bits.INT1IF = 1;
+    hal_pic18_isr_high();
+    ASSERT_EQ(stamps.size(), 1u);
+    EXPECT_EQ(stamps[0], 1020u);
+    g_edge_t_us = nullptr;
+    t.advance(2500);  // the next tick writes that half and flips the index
+    hal_pic18_isr_low();
+    EXPECT_EQ(hal_pic18_time_pub_idx, idx ^ 1u);
+    EXPECT_EQ(hal_pic18_time_pub[idx ^ 1u].t0_at_base, 5000u);
+    EXPECT_EQ(hal_pic18_time_pub[idx ^ 1u].base_us16, 2000u);
+}
+
+// floor(d * 0.4) from two 8 x 8 products, for every 16-bit Timer0 count (hal_pic18_internal.h; the assembly vector
+// computes the same).
+TEST_F(Pic18Hal, Timer0CountsToUsIsExactForEvery16BitCount) {
+    for (std::uint32_t d = 0; d <= 0xFFFFu; ++d) {
+        const auto d16 = static_cast<std::uint16_t>(d);
+        std::uint16_t us = 0;
+        HAL_PIC18_T0_COUNTS_TO_US(d16, us);
+        ASSERT_EQ(us, d * 4u / 10u) << d;
+    }
+}
+
+// The high vector leaves the tick to the low one, even when an edge's step carries the timers past it; the low
+// vector then counts every tick that passed, and leaves once nothing is pending.
+TEST_F(Pic18Hal, TheLowVectorServesTheTickAndTheHighOneLeavesItAlone) {
     hal_board_init();
     INTCON3bits.INT1IE = 1;
     TimerModel t;
     t.advance(2500);  // one tick: TMR2IF up, no edge
     ASSERT_EQ(v(PIR1bits.TMR2IF), 1u);
     hal_pic18_isr_high();
+    EXPECT_EQ(v(PIR1bits.TMR2IF), 1u);
+    hal_pic18_isr_low();
     EXPECT_EQ(v(PIR1bits.TMR2IF), 0u);
     EXPECT_TRUE(edges_.empty());
     EXPECT_EQ(hal_time_us(), t.true_us());
@@ -298,6 +362,11 @@ TEST_F(Pic18Hal, TheVectorServesTheTickAloneAndBesideAnEdge) {
     INTCON3bits.INT1IF = 1;
     hal_pic18_isr_high();
     EXPECT_EQ(edges_, std::vector<int>({0}));
+    EXPECT_EQ(v(PIR1bits.TMR2IF), 1u);
+    EXPECT_EQ(hal_time_ticks(), 1u);
+    EXPECT_EQ(hal_time_us(), t.true_us());  // right before the tick is served, from the counts since the base
+    g_step_work = nullptr;
+    hal_pic18_isr_low();
     EXPECT_EQ(v(PIR1bits.TMR2IF), 0u);
     EXPECT_EQ(t.lost, 0u);
     EXPECT_EQ(hal_time_us(), t.true_us());
@@ -328,15 +397,15 @@ TEST_F(Pic18Hal, UartButtonsLedsWatchdog) {
     EXPECT_EQ(g_clrwdt, 1u);
 }
 
-TEST_F(Pic18Hal, UartReceiverOnlyWhenEnabledAndItsInterruptIsHighPriority) {
+TEST_F(Pic18Hal, UartReceiverOnlyWhenEnabledAndItsInterruptIsLowPriority) {
     hal_board_init();
     EXPECT_EQ(v(RCSTA1bits.CREN), 0u);
     EXPECT_EQ(v(PIE1bits.RC1IE), 0u);
-    EXPECT_EQ(v(IPR1bits.RC1IP), 1u);
+    EXPECT_EQ(v(IPR1bits.RC1IP), 0u);
     // Not enabled: the vector leaves a received byte alone (RC1IF stays up; nothing is stored).
     PIR1bits.RC1IF = 1;
     RCREG1 = 'Z';
-    hal_pic18_isr_high();
+    hal_pic18_isr_low();
     uint8_t b = 0;
     EXPECT_EQ(hal_uart_rx_read(&b), HAL_UART_RX_NONE);
     hal_uart_rx_enable();
@@ -483,6 +552,38 @@ TEST_F(Pic18Hal, HighPriorityVectorServesAnEdgeThatCameDuringTheOtherPortsStep) 
     hal_pic18_isr_high();
     EXPECT_EQ(edges_, std::vector<int>({0, 1}));
     EXPECT_EQ(edge_data_, std::vector<int>({0, 1}));
+    EXPECT_EQ(v(INTCON3bits.INT1IF) + v(INTCON3bits.INT2IF), 0u);
+}
+
+// An edge of the port that was not flagged when the turn began, come during the other port's step, is served in the
+// same turn (one look at its flag after that step), with its Data read after its flag and the turn's stamp (taken
+// before the step: at most that step earlier than the edge); the other way round too (port 0 after port 1).
+TEST_F(Pic18Hal, HighPriorityVectorServesALateEdgeInTheSameTurnWithTheTurnsStamp) {
+    hal_board_init();
+    TimerModel t;
+    t.advance(100);  // 40 us
+    std::vector<std::uint32_t> stamps;
+    g_edge_t_us = &stamps;
+    g_step_work = [&](uint8_t) { t.advance(25); };  // 10 us a step
+    INTCON3bits.INT1IE = 1;
+    INTCON3bits.INT2IE = 1;
+    PORTB = 0x00u;
+    INTCON3bits.INT1IF = 1;
+    g_port0_step_brings_edge1 = true;
+    hal_pic18_isr_high();
+    EXPECT_EQ(edges_, std::vector<int>({0, 1}));
+    EXPECT_EQ(edge_data_, std::vector<int>({0, 1}));
+    EXPECT_EQ(stamps, std::vector<std::uint32_t>({40u, 40u}));
+    edges_.clear();
+    edge_data_.clear();
+    stamps.clear();
+    PORTB = 0x00u;
+    INTCON3bits.INT2IF = 1;
+    g_port1_step_brings_edge0 = true;
+    hal_pic18_isr_high();
+    EXPECT_EQ(edges_, std::vector<int>({1, 0}));
+    EXPECT_EQ(edge_data_, std::vector<int>({0, 1}));
+    EXPECT_EQ(stamps, std::vector<std::uint32_t>({60u, 60u}));
     EXPECT_EQ(v(INTCON3bits.INT1IF) + v(INTCON3bits.INT2IF), 0u);
 }
 
