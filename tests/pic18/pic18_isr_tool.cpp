@@ -6,7 +6,9 @@
 //                                           the end on RB0, and the log of the writes the report reads
 //   pic18_isr_tool check LOG                checks what the driver received against what the mice sent (exit 1
 //                                           when it differs, 2 when the log cannot be read), then prints the cycles
-//                                           of each entry of the vector, by what it served, and its CPU share
+//                                           of each entry of the high vector, the time away from the main loop by
+//                                           what was served, each edge's delay to its Data read, the tick's lateness
+//                                           and the interrupts' CPU share
 //
 // The mice (both at the fastest PS/2 clock, 16.7 kHz: 60 us per bit, 30 us low):
 //   1. the product's exchange: the host's EB on each port (fw_app.c polls the mice once per sample), clocked by the
@@ -15,8 +17,9 @@
 //      against port 0's by a phase that sweeps the whole clock period, so that edges of the two ports and the
 //      time base's tick meet in every relation.
 // Cycles are instruction cycles (10 MIPS: 10 per us). The measured loop's turns are all the same length, so the
-// time of an entry is the gap between two of the loop's LATD writes minus one turn: from the interrupt's acceptance
-// (the instruction it waited for included) to the vector's retfie.
+// time away from the loop is the gap between two of its LATD writes minus one turn: from an interrupt's acceptance
+// (the instruction it waited for included) to the last RETFIE; an entry of the high vector is timed on its own from
+// its pushes and pops (high_entries).
 #include <algorithm>
 #include <cstdlib>
 #include <array>
@@ -53,6 +56,7 @@ constexpr std::size_t kFifoLen = 16;                           // PS2_FIFO_LEN
 constexpr std::uint8_t kRxByte = 1;                            // PS2_RX_BYTE
 constexpr std::uint8_t kTxOk = 1;                              // PS2_TX_OK
 constexpr std::uint8_t kMarkStart = 1, kMarkFinal = 0x10;      // pic18_pipeline_data.h
+constexpr unsigned kStackFirst = 0xE00, kStackLast = 0xEFF;    // pic18_isr.c: #pragma stack 0xE00 0x100
 
 using Wave = std::map<std::uint64_t, int>;  // cycle -> level, in order
 
@@ -142,17 +146,21 @@ int script(const std::string& cod, const std::string& log, const std::string& ou
     o << "node nclk0\nnode nclk1\nnode ndat0\nnode ndat1\nnode nstop\n"
          "attach nclk0 clk0 portb1\nattach nclk1 clk1 portb2\nattach ndat0 dat0 portb3\nattach ndat1 dat1 portb4\n"
          "attach nstop stop portb0\n"
-      << "log on " << log << "\nlog w latd\nlog w intcon3\nlog w pir1\nlog w _g_mark\nlog w _g_out\n"
-      << "break e _pic18_end\nrun\nquit\n";
+      << "log on " << log << "\nlog w latd\nlog w intcon3\nlog w pir1\nlog w _g_mark\nlog w _g_out\n";
+    // The vectors' pushes and pops (high_entries): gpsim logs every write of an instruction that writes a register
+    // logged, so the FSR1L a push or a pop leaves comes with the stack slot a push writes (pic18_isr.c: the stack is
+    // 0xE00-0xEFF) and with the register a pop writes (PRODL, PRODH, FSR0L, FSR0H).
+    for (unsigned a = kStackFirst; a <= kStackLast; ++a) o << "log w 0x" << std::hex << a << std::dec << "\n";
+    o << "log w prodl\nlog w prodh\nlog w fsr0l\nlog w fsr0h\nbreak e _pic18_end\nrun\nquit\n";
     return pic18tool::write_file(out_path, o.str()) ? 0 : 2;
 }
 
-enum Reg : std::size_t { kLatd, kIntcon3, kPir1, kMark, kOut };
+enum Reg : std::size_t { kLatd, kIntcon3, kPir1, kMark, kOut, kFsr1l };
 
 struct Entry {
     std::uint64_t at;      // cycle of the loop's write after it
     std::uint64_t cycles;  // gap - one turn
-    int edges;             // INTCON3 writes: clock flags cleared (one per port's edge)
+    int edges;             // device edges whose flags the vector cleared in it
     int ticks;             // PIR1 writes: time-base periods served
 };
 
@@ -206,11 +214,84 @@ int check_reception(const std::vector<std::uint8_t>& out, const std::array<Mouse
     return bad ? 1 : 0;
 }
 
+// The high-priority vector's entries, each on its own even when another entry follows at once or when it interrupts
+// the low-priority vector: the vector's first four instructions push PRODL, PRODH, FSR0L and FSR0H on the software
+// stack and its last four pop them (hal_pic18_isr_sdcc.asm), so FSR1L, whose writes gpsim logs, steps down by one
+// four times two cycles apart and later comes back to where it was, four pops two cycles apart. The low vector
+// pushes two (FSR0) and nothing else in this harness (its UART hook stays off); the measured loop pushes nothing.
+struct HighEntry {
+    std::uint64_t push;  // cycle of the first push
+    std::uint64_t pop;   // cycle of the last pop
+    int edges;           // device edges whose flags it cleared
+};
+
+// clears: the cycles at which the vector cleared a device edge's flag, in order (edge_to_clear).
+std::vector<HighEntry> high_entries(const std::vector<gpsim_log::Write>& w, const std::vector<std::uint64_t>& clears,
+                                    std::uint64_t from, std::uint64_t to, std::string& err) {
+    std::vector<const gpsim_log::Write*> sp;
+    for (const auto& x : w)
+        if (x.reg == kFsr1l && x.cycle > from && x.cycle < to) sp.push_back(&x);
+    const auto run = [&](std::size_t i, int step) {  // writes i..i+3: four steps of `step`, two cycles apart
+        if (i + 3 >= sp.size()) return false;
+        for (std::size_t k = i; k < i + 3; ++k) {
+            if (sp[k + 1]->cycle != sp[k]->cycle + 2) return false;
+            if (static_cast<int>(sp[k + 1]->value) - static_cast<int>(sp[k]->value) != step) return false;
+        }
+        return true;
+    };
+    std::vector<HighEntry> out;
+    for (std::size_t i = 1; i < sp.size(); ++i) {
+        if (static_cast<int>(sp[i]->value) - static_cast<int>(sp[i - 1]->value) != -1 || !run(i, -1)) continue;
+        if (sp[i]->cycle == sp[i - 1]->cycle + 2) continue;  // inside a longer run: not the vector's pushes
+        const std::uint8_t before = sp[i - 1]->value;
+        std::size_t j = i + 4;
+        while (j < sp.size() && sp[j]->value != before) ++j;
+        if (j >= sp.size() || j < 3 || !run(j - 3, +1)) {
+            err = "the high vector's pushes at cycle " + std::to_string(sp[i]->cycle) + " have no matching pops";
+            return {};
+        }
+        HighEntry e{sp[i]->cycle, sp[j]->cycle, 0};
+        const auto lo = std::upper_bound(clears.begin(), clears.end(), e.push);
+        e.edges = static_cast<int>(std::lower_bound(lo, clears.end(), e.pop) - lo);
+        out.push_back(e);
+        i = j;
+    }
+    return out;
+}
+
+// For each device edge the stimulus played while the loop ran, the cycles until the vector cleared that port's flag:
+// the first INTCON3 write after the edge with the port's flag bit 0 (the other port's bcf writes it back as 1 while
+// it is up; gpsim logs a pin's setting of a flag as a write only now and then, with the bit 1). The vector reads
+// PORTB just before it clears the flags it read with it, or, for an edge found by its look after the steps, in the
+// instruction after the clear (hal_pic18_isr_sdcc.asm): the Data read is at most 2 cycles after the clear. Returns
+// the delays; clears gets the cycles of the clears, in order.
+Stat edge_to_clear(const std::vector<gpsim_log::Write>& w, const std::array<Mouse, 2>& mice, std::uint64_t from,
+                   std::uint64_t to, std::vector<std::uint64_t>& clears) {
+    std::vector<const gpsim_log::Write*> intcon3;
+    for (const auto& x : w)
+        if (x.reg == kIntcon3) intcon3.push_back(&x);
+    Stat st;
+    for (std::size_t p = 0; p < 2; ++p) {
+        for (const auto& [c, v] : mice[p].clk) {
+            if (v != 0 || c <= from || c >= to) continue;
+            auto it = std::upper_bound(intcon3.begin(), intcon3.end(), c,
+                                       [](std::uint64_t cyc, const gpsim_log::Write* x) { return cyc < x->cycle; });
+            while (it != intcon3.end() && (((*it)->value >> p) & 1u) != 0u) ++it;
+            if (it != intcon3.end()) {
+                st.add((*it)->cycle - c);
+                clears.push_back((*it)->cycle);
+            }
+        }
+    }
+    std::sort(clears.begin(), clears.end());
+    return st;
+}
+
 int report(const std::string& log) {
     std::vector<gpsim_log::Write> w;
     std::string err;
-    if (!gpsim_log::read_writes(log, {"@0x0F8C", "@0x0FF0", "@0x0F9E", "_g_mark", "_g_out"}, w,
-                                err)) {  // LATD, INTCON3, PIR1
+    if (!gpsim_log::read_writes(log, {"@0x0F8C", "@0x0FF0", "@0x0F9E", "_g_mark", "_g_out", "@0x0FE1"}, w,
+                                err)) {  // LATD, INTCON3, PIR1, ..., FSR1L
         std::cerr << "pic18_isr_tool: " << err << "\n";
         return 2;
     }
@@ -245,38 +326,18 @@ int report(const std::string& log) {
     std::uint64_t turn = ~0ull;
     for (std::size_t i = 1; i < latd.size(); ++i) turn = std::min(turn, latd[i] - latd[i - 1]);
     std::vector<Entry> entries;
-    // The vector's turns inside an entry: each turn that found a clock flag clears it (an INTCON3 write; both
-    // ports' writes a few cycles apart), so consecutive turns start at consecutive groups of INTCON3 writes. A turn
-    // followed by another is timed exactly from its start to the next one's; by the ports it served (and whether it
-    // served the tick too: a PIR1 write inside it).
-    constexpr std::uint64_t kSameTurnCycles = 12;
-    std::map<std::pair<int, int>, Stat> turns;
+    std::vector<std::uint64_t> clears;  // each device edge's flag cleared by the vector, in order
+    const Stat to_clear = edge_to_clear(w, mice, loop_start, loop_end, clears);
     std::size_t k = 0;
     for (std::size_t i = 1; i < latd.size(); ++i) {
         const std::uint64_t gap = latd[i] - latd[i - 1];
         Entry e{latd[i], gap - turn, 0, 0};
-        std::vector<std::pair<std::uint64_t, int>> starts;  // turn start, ports served
-        std::vector<std::uint64_t> tick_at;
         while (k < w.size() && w[k].cycle < latd[i]) {
-            if (w[k].cycle > latd[i - 1]) {
-                e.edges += w[k].reg == kIntcon3;
-                e.ticks += w[k].reg == kPir1;
-                if (w[k].reg == kIntcon3) {
-                    if (starts.empty() || w[k].cycle - starts.back().first > kSameTurnCycles)
-                        starts.push_back({w[k].cycle, 1});
-                    else
-                        ++starts.back().second;
-                }
-                if (w[k].reg == kPir1) tick_at.push_back(w[k].cycle);
-            }
+            if (w[k].cycle > latd[i - 1]) e.ticks += w[k].reg == kPir1;
             ++k;
         }
-        for (std::size_t j = 0; j + 1 < starts.size(); ++j) {
-            const bool tick = std::any_of(tick_at.begin(), tick_at.end(), [&](std::uint64_t t) {
-                return t > starts[j].first && t < starts[j + 1].first;
-            });
-            turns[{starts[j].second, tick ? 1 : 0}].v.push_back(starts[j + 1].first - starts[j].first);
-        }
+        e.edges = static_cast<int>(std::lower_bound(clears.begin(), clears.end(), latd[i]) -
+                                   std::upper_bound(clears.begin(), clears.end(), latd[i - 1]));
         if (gap > turn) entries.push_back(e);
         if (std::getenv("ISR_DEBUG") && gap > turn && e.at > kTxStart - 1000 && e.at < kTxStart + 20000)
             std::cerr << "entry at " << e.at << " cycles " << e.cycles << " edges " << e.edges << " ticks " << e.ticks
@@ -300,31 +361,84 @@ int report(const std::string& log) {
                             static_cast<double>(exchange_isr + (kSamplePeriod / kTickCycles) * tick_only.median()) /
                             static_cast<double>(kSamplePeriod);
 
-    std::cout << "PIC18 high-priority interrupt (hal_pic18_isr.c with the firmware's PS/2 driver and time base; SDCC "
-                 "4.2.0 pic16, gpsim p18f4620)\n"
-              << "from the interrupt's acceptance to retfie, instruction cycles (10 MIPS: 0.1 us each); the main "
-                 "loop's turn is "
+    // The high vector's entries on their own. Pushes to pops leave out a constant: the acceptance (with the
+    // instruction the interrupt waited for), the vector's GOTO, the cycles of the last pop and RETFIE. It is taken
+    // from the loop gaps that hold one high entry and nothing else (gap - turn = the entry); the largest is used.
+    std::string herr;
+    const auto highs = high_entries(w, clears, loop_start, loop_end, herr);
+    if (!herr.empty() || highs.empty()) {
+        std::cerr << "pic18_isr_tool: " << (herr.empty() ? "no entry of the high vector found" : herr) << "\n";
+        return 2;
+    }
+    Stat k_cal;
+    {
+        std::size_t h = 0;
+        for (const auto& e : entries) {
+            const std::uint64_t start = e.at - e.cycles - turn;
+            while (h < highs.size() && highs[h].push < start) ++h;
+            std::size_t n = 0;
+            while (h + n < highs.size() && highs[h + n].pop < e.at) ++n;
+            if (e.ticks == 0 && n == 1) k_cal.add(e.cycles - (highs[h].pop - highs[h].push));
+        }
+    }
+    if (k_cal.v.empty()) {
+        std::cerr << "pic18_isr_tool: no loop gap holds a single high entry: the entries cannot be timed\n";
+        return 2;
+    }
+    const std::uint64_t k_max = k_cal.max();
+    std::map<int, Stat> high_by_edges;
+    Stat high_all;
+    for (const auto& h : highs) {
+        if (std::getenv("ISR_DEBUG") && (h.pop - h.push + k_max > 240 || h.edges > 2))
+            std::cerr << "high entry at " << h.push << ": " << h.pop - h.push + k_max << " cycles, " << h.edges
+                      << " flag clears\n";
+        high_by_edges[h.edges].add(h.pop - h.push + k_max);
+        high_all.add(h.pop - h.push + k_max);
+    }
+    constexpr std::uint64_t kClearToRead = 2;  // the Data read is at most this after the clear (edge_to_clear)
+    // The tick: TMR2IF comes every kTickCycles exactly (Timer2 runs from the instruction clock); each bcf of it by
+    // the low vector, against the earliest of them all, shows how late the tick was served.
+    std::vector<std::uint64_t> tick_at;
+    for (const auto& x : w)
+        if (x.reg == kPir1 && x.cycle > loop_start && x.cycle < loop_end) tick_at.push_back(x.cycle);
+    std::uint64_t tick_late_max = 0;
+    if (!tick_at.empty()) {
+        std::vector<std::uint64_t> phase;
+        for (const auto c : tick_at) phase.push_back((c - tick_at.front() + kTickCycles / 2) % kTickCycles);
+        const auto [mn, mx] = std::minmax_element(phase.begin(), phase.end());
+        tick_late_max = *mx - *mn;
+    }
+
+    std::cout << "PIC18 interrupts (hal_pic18_isr.c with the firmware's PS/2 driver and time base; SDCC 4.2.0 pic16, "
+                 "gpsim p18f4620), instruction cycles (10 MIPS: 0.1 us each); the main loop's turn is "
               << turn << " cycles\n"
+              << "high-priority vector (the PS/2 edges), each entry from the interrupt's acceptance to retfie (its "
+                 "pushes to its pops + "
+              << k_max << "; " << k_cal.min() << "-" << k_cal.max() << " over " << k_cal.v.size() << " lone entries):\n"
               << std::left << std::setw(22) << "entry served" << std::right << std::setw(8) << "count"
               << " |" << std::setw(8) << "min" << std::setw(8) << "median" << std::setw(8) << "max"
               << "\n";
-    for (const auto& [kind, s] : by_kind) {
-        std::cout << std::left << std::setw(22) << kind_name(kind.first, kind.second) << std::right << std::setw(8)
-                  << s.v.size() << " |" << std::setw(8) << s.min() << std::setw(8) << s.median() << std::setw(8)
-                  << s.max() << "\n";
+    for (const auto& [edges, st] : high_by_edges) {
+        std::cout << std::left << std::setw(22) << kind_name(edges, 0) << std::right << std::setw(8) << st.v.size()
+                  << " |" << std::setw(8) << st.min() << std::setw(8) << st.median() << std::setw(8) << st.max()
+                  << "\n";
     }
-    std::cout << "turns of the vector's loop followed by another (from one turn's flag reads to the next's):\n";
-    std::uint64_t turn_max = 0;
-    for (const auto& [kind, st] : turns) {
+    std::cout << "time away from the main loop, by what was served (entries back to back and the low vector with the "
+                 "high entries inside it count as one):\n";
+    for (const auto& [kind, st] : by_kind) {
         std::cout << std::left << std::setw(22) << kind_name(kind.first, kind.second) << std::right << std::setw(8)
                   << st.v.size() << " |" << std::setw(8) << st.min() << std::setw(8) << st.median() << std::setw(8)
                   << st.max() << "\n";
-        turn_max = std::max(turn_max, st.max());
     }
-    std::cout << std::fixed << std::setprecision(1) << "longest turn: " << turn_max << " cycles ("
-              << static_cast<double>(turn_max) / kCyclesPerUs << " us)\n"
-              << "worst single entry: " << all.max() << " cycles (" << static_cast<double>(all.max()) / kCyclesPerUs
-              << " us; the clock's low phase is 30 us)\n"
+    const std::uint64_t read_max = to_clear.max() + kClearToRead;
+    std::cout << std::fixed << std::setprecision(1) << "worst single entry of the high vector: " << high_all.max()
+              << " cycles (" << static_cast<double>(high_all.max()) / kCyclesPerUs << " us)\n"
+              << "longest time away from the main loop: " << all.max() << " cycles\n"
+              << "a device edge to its port's Data read: at most " << read_max << " cycles ("
+              << static_cast<double>(read_max) / kCyclesPerUs << " us; the clock's low phase is 30 us), median "
+              << to_clear.median() + kClearToRead << ", over " << to_clear.v.size() << " edges\n"
+              << "the tick served at most " << tick_late_max << " cycles later than its earliest service, over "
+              << tick_at.size() << " ticks\n"
               << "CPU share, both mice streaming 200 packets/s at 16.7 kHz, with the time base: " << stream_pct
               << " %\n"
               << "CPU share, the product's 100 Hz polls (one EB + FA + 3-byte packet per port per 10 ms, measured "
@@ -332,8 +446,10 @@ int report(const std::string& log) {
               << "time base alone: " << tick_only.median() << " cycles per 1 ms tick ("
               << 100.0 * static_cast<double>(tick_only.median()) / static_cast<double>(kTickCycles)
               << " % of the CPU)\n"
-              << "isr_cycles_max=" << all.max() << "\n"
-              << "isr_turn_cycles_max=" << turn_max << "\n"
+              << "isr_cycles_max=" << high_all.max() << "\n"
+              << "isr_away_cycles_max=" << all.max() << "\n"
+              << "isr_edge_to_read_cycles_max=" << read_max << "\n"
+              << "isr_tick_late_cycles_max=" << tick_late_max << "\n"
               << "isr_cpu_pct=" << stream_pct << "\n"
               << "isr_poll_cpu_pct=" << poll_pct << "\n"
               << "isr_tick_cycles=" << tick_only.median() << "\n";
