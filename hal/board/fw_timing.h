@@ -42,11 +42,8 @@
 #define FW_T0CON_BITS 0x81u
 #define FW_T0_COUNT_NS ((4UL * FW_T0_PRESCALE * 1000UL) / (FW_FOSC_HZ / 1000000UL)) /* 400 ns */
 #define FW_T0_COUNTS_PER_TICK ((FW_TICK_PERIOD_US * 1000UL) / FW_T0_COUNT_NS)       /* 2500 */
-/* Timer0 counts since the base -> whole microseconds without a division: floor(d * 0.4) == (d * 52429) >> 17 for
- * d < 32768 (13 ms; the base advances every 1 ms), checked exhaustively by the tests. */
-#define FW_T0_US_MUL 52429UL
-#define FW_T0_US_SHIFT 17u
-#define FW_T0_US_MAX_COUNTS 32768UL
+/* Timer0 counts -> whole microseconds: hal/pic18/hal_pic18_internal.h (HAL_PIC18_T0_COUNTS_TO_US, exact for every 16-bit
+ * count). */
 
 /* ---- EUSART1 (hardware.md §2 "EUSART"): BRG16 = BRGH = 1: baud = Fosc / (4 (n + 1)). ---- */
 #define FW_UART_BAUD 115200UL
@@ -81,7 +78,6 @@ FW_STATIC_ASSERT(tick_whole_t2_periods, (FW_TICK_PERIOD_US % FW_T2_PERIOD_US) ==
 FW_STATIC_ASSERT(t2_postscale_fits, FW_TICK_T2_PERIODS >= 1UL && FW_TICK_T2_PERIODS <= 16UL);
 FW_STATIC_ASSERT(t0_counts_as_t2, FW_T0_COUNT_NS == FW_T2_COUNT_NS);
 FW_STATIC_ASSERT(tick_whole_t0_counts, ((FW_TICK_PERIOD_US * 1000UL) % FW_T0_COUNT_NS) == 0UL);
-FW_STATIC_ASSERT(t0_conversion_no_overflow, FW_T0_US_MUL <= 0xFFFFFFFFUL / FW_T0_US_MAX_COUNTS);
 FW_STATIC_ASSERT(brg_fits_16_bits, FW_UART_BRG <= 65535UL);
 /* Baud error within +-1 % (8N1 tolerates about +-2 % between both ends). */
 FW_STATIC_ASSERT(baud_error_small, (FW_UART_ACTUAL_BAUD > (FW_UART_BAUD * 99UL) / 100UL) &&

@@ -38,16 +38,6 @@ TEST(Timing, TimeBaseFromTimer2) {
     EXPECT_EQ(FW_TICK_T2_PERIODS * FW_T2_PERIOD_US, FW_TICK_PERIOD_US);
 }
 
-TEST(Timing, Timer0CountsToMicrosecondsIsExactFloorForEveryCountItIsUsedFor) {
-    // floor(d * 0.4) == (d * 52429) >> 17 for every d below FW_T0_US_MAX_COUNTS (13 ms; the base advances every 1 ms)
-    for (unsigned long d = 0; d < FW_T0_US_MAX_COUNTS; ++d) {
-        const unsigned long fast = (d * FW_T0_US_MUL) >> FW_T0_US_SHIFT;
-        const auto exact =
-            static_cast<unsigned long>(std::floor(static_cast<double>(d) * (FW_T0_COUNT_NS / 1000.0) + 1e-9));
-        ASSERT_EQ(fast, exact) << "d = " << d;
-    }
-}
-
 TEST(Timing, Timer0AndTheTickCountTheSameClockAsTimer2) {
     // T0CON = 1000 0001: TMR0ON, 16-bit, Fosc/4, prescaler assigned, 1:4 (T0PS = 001: 1:2^(T0PS+1))
     EXPECT_EQ(FW_T0CON_BITS, 0x81u);

@@ -783,12 +783,15 @@ int report(const std::string& map_path, const std::string& peak_log, const std::
     }
     CallGraph g;
     if (!read_call_graph(asm_files, g)) return 2;
-    std::vector<std::string> main_chain, isr_chain;
+    std::vector<std::string> main_chain, isr_chain, isr_low_chain;
     std::set<std::string> on_path;
     const int main_depth = g.depth("main", main_chain, on_path);
     const int isr_depth = g.calls.count("hal_pic18_isr_high") ? g.depth("hal_pic18_isr_high", isr_chain, on_path) : 0;
-    // crt0i's entry calls _main: one more return address below main; the interrupt pushes one.
-    const int depth_max = main_depth + 1 + isr_depth;
+    const int isr_low_depth =
+        g.calls.count("hal_pic18_isr_low") ? g.depth("hal_pic18_isr_low", isr_low_chain, on_path) : 0;
+    // crt0i's entry calls _main: one more return address below main. Each vector's depth counts the return address
+    // its interrupt pushes; the high-priority one can interrupt the low-priority one at its deepest.
+    const int depth_max = main_depth + 1 + isr_low_depth + isr_depth;
 
     std::printf("PIC18F87J11 firmware image (SDCC 4.2.0 pic16, gplink): %s\n", map_path.c_str());
     std::printf("%-22s %12s %10s\n", "module", "flash_bytes", "ram_bytes");
@@ -802,9 +805,14 @@ int report(const std::string& map_path, const std::string& peak_log, const std::
                 stack_reserved, peak);
     std::printf("deepest call chain from main (%d levels below crt0): %s\n", main_depth,
                 join_chain(main_chain).c_str());
-    std::printf("deepest call chain from the ISR (%d levels): %s\n", isr_depth, join_chain(isr_chain).c_str());
-    std::printf("hardware return stack: %d + 1 + %d = %d of %d levels\n", main_depth, isr_depth, depth_max,
-                kReturnStackLevels);
+    std::printf("deepest call chain from the high-priority vector (%d levels): %s\n", isr_depth,
+                join_chain(isr_chain).c_str());
+    std::printf("deepest call chain from the low-priority vector (%d levels): %s\n", isr_low_depth,
+                join_chain(isr_low_chain).c_str());
+    std::printf(
+        "hardware return stack: %d + 1 + %d + %d = %d of %d levels (main, crt0, the low vector, the high one "
+        "inside it)\n",
+        main_depth, isr_low_depth, isr_depth, depth_max, kReturnStackLevels);
     std::printf("flash_bytes=%u\nram_bytes=%u\nstack_reserved_bytes=%u\nstack_peak_bytes=%u\ncall_depth_max=%d\n",
                 flash, ram, stack_reserved, peak, depth_max);
     int rc = 0;
