@@ -25,6 +25,8 @@ struct State {
     std::uint64_t now_ns = 0;
     std::uint64_t time_origin_ns = 0; // virtual time of hal_time_init()
     SpiSink spi_sink;
+    SpiDevice spi_eeprom;
+    std::uint8_t spi_miso_idle = 0xFF;
     std::uint32_t spi_byte_ns = 0;
     std::uint64_t spi_transactions = 0;
     bool spi_init = false;
@@ -75,11 +77,13 @@ void emit(SpiEvent::Kind k, std::uint8_t b = 0)
 void reset()
 {
     SpiSink keep_sink = std::move(st().spi_sink);
+    SpiDevice keep_eeprom = std::move(st().spi_eeprom);
     auto keep_hook = std::move(st().hook);
     auto keep_tx_isr = std::move(st().uart_tx_isr);
     UartSink keep_uart_sink = std::move(st().uart_sink);
     st() = State{};
     st().spi_sink = std::move(keep_sink);
+    st().spi_eeprom = std::move(keep_eeprom);
     st().hook = std::move(keep_hook);
     st().uart_tx_isr = std::move(keep_tx_isr);
     st().uart_sink = std::move(keep_uart_sink);
@@ -102,6 +106,14 @@ void advance_ns(std::uint64_t dt_ns)
 void set_spi_sink(SpiSink sink)
 {
     st().spi_sink = std::move(sink);
+}
+void set_spi_eeprom(SpiDevice device)
+{
+    st().spi_eeprom = std::move(device);
+}
+void set_spi_miso_idle(std::uint8_t byte)
+{
+    st().spi_miso_idle = byte;
 }
 void set_spi_byte_ns(std::uint32_t ns)
 {
@@ -287,6 +299,33 @@ void hal_spi_write(const uint8_t *bytes, uint8_t count)
         hal_host::emit(K::kByte, bytes[i]);
     }
     hal_host::emit(K::kDeselect);
+    ++st().spi_transactions;
+}
+void hal_spi_transfer(uint8_t device, uint8_t *buf, uint8_t count)
+{
+    hal_host::hook("hal_spi_transfer");
+    using K = hal_host::SpiEvent::Kind;
+    if (device != HAL_SPI_EEPROM) {
+        hal_host::emit(K::kSelect);
+        for (uint8_t i = 0; i < count; ++i) {
+            st().now_ns += st().spi_byte_ns;
+            hal_host::emit(K::kByte, buf[i]);
+            buf[i] = st().spi_miso_idle; // the expander's SO is not wired (hardware.md §1)
+        }
+        hal_host::emit(K::kDeselect);
+        ++st().spi_transactions;
+        return;
+    }
+    auto &dev = st().spi_eeprom;
+    auto event = [&](K k, std::uint8_t b) -> std::uint8_t {
+        return dev ? dev(hal_host::SpiEvent{k, b, st().now_ns}) : st().spi_miso_idle;
+    };
+    (void)event(K::kSelect, 0);
+    for (uint8_t i = 0; i < count; ++i) {
+        st().now_ns += st().spi_byte_ns; // the byte has been clocked through when the device has seen it
+        buf[i] = dev ? event(K::kByte, buf[i]) : st().spi_miso_idle;
+    }
+    (void)event(K::kDeselect, 0);
     ++st().spi_transactions;
 }
 void hal_spi_expander_reset(uint8_t asserted)

@@ -34,7 +34,13 @@ struct SpiEvent {
     std::uint64_t t_ns; // virtual time of the event
 };
 using SpiSink = std::function<void(const SpiEvent &)>;
-void set_spi_sink(SpiSink sink); // receives every event (none kept otherwise)
+void set_spi_sink(SpiSink sink); // receives every event of the expander (/CS RA2; none kept otherwise)
+// The EEPROM's side of the bus (/CS RA3, hal_spi_transfer(HAL_SPI_EEPROM, ...)): every event of its transactions;
+// for a kByte, the device returns the byte it drove on SO meanwhile (full duplex). Without a device, SDI1 reads
+// set_spi_miso_idle()'s byte (default 0xFF). reset() keeps the device.
+using SpiDevice = std::function<std::uint8_t(const SpiEvent &)>;
+void set_spi_eeprom(SpiDevice device);
+void set_spi_miso_idle(std::uint8_t byte); // what SDI1 reads with no device answering (a MISO stuck high or low)
 // Virtual time each SPI byte takes (default 0: the bus is instantaneous). Set FW_SPI_BYTE_NS to
 // model the real 2.5 MHz bus; time then advances inside hal_spi_write().
 void set_spi_byte_ns(std::uint32_t ns);

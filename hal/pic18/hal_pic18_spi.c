@@ -1,6 +1,6 @@
 /* SPDX-License-Identifier: MIT */
-/* hal_pic18_spi.c: MSSP1 SPI master to the MCP23S17 (hal_spi.h; hardware.md §1/§2).
- * /CS = RA2, EEPROM /CS = RA3 (held high), /RESET = RF6, SCK1 = RC3, SDI1 = RC4, SDO1 = RC5.
+/* hal_pic18_spi.c: MSSP1 SPI master to the MCP23S17 and the 25LC256 (hal_spi.h; hardware.md §1/§2).
+ * Expander /CS = RA2, EEPROM /CS = RA3, /RESET = RF6, SCK1 = RC3, SDI1 = RC4, SDO1 = RC5.
  * Mode 0,0 (CKP = 0, CKE = 1, SMP = 0) as Microchip's board code; Fosc/16 = 2.5 MHz. */
 #include "hal_pic18_cc.h"
 #include <stdint.h>
@@ -15,7 +15,7 @@
 void hal_spi_init(void)
 {
     LATAbits.LATA2 = 1; /* expander /CS high */
-    LATAbits.LATA3 = 1; /* EEPROM /CS high: keep it off the bus */
+    LATAbits.LATA3 = 1; /* EEPROM /CS high (idle) */
     LATFbits.LATF6 = 1; /* /RESET released */
     TRISAbits.TRISA2 = 0;
     TRISAbits.TRISA3 = 0;
@@ -40,6 +40,26 @@ void hal_spi_write(const uint8_t *bytes, uint8_t count)
         }
         (void)SSP1BUF; /* clears BF */
     }
+    LATAbits.LATA2 = 1;
+}
+
+void hal_spi_transfer(uint8_t device, uint8_t *buf, uint8_t count)
+{
+    uint8_t i;
+    if (device == (uint8_t)HAL_SPI_EEPROM) {
+        LATAbits.LATA3 = 0;
+    } else {
+        LATAbits.LATA2 = 0;
+    }
+    for (i = 0u; i < count; ++i) {
+        uint8_t polls = SPI_POLL_LIMIT;
+        PIR1bits.SSP1IF = 0;
+        SSP1BUF = buf[i];
+        while (PIR1bits.SSP1IF == 0u && --polls != 0u) {
+        }
+        buf[i] = SSP1BUF; /* the byte shifted in from SDI1 meanwhile; reading clears BF */
+    }
+    LATAbits.LATA3 = 1;
     LATAbits.LATA2 = 1;
 }
 

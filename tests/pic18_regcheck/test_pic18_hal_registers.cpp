@@ -401,6 +401,31 @@ TEST_F(Pic18Hal, SpiLeavesTheBusIdleAndResetDrivesRf6) {
     EXPECT_EQ(v(LATFbits.LATF6), 1u);
 }
 
+// The full-duplex transfer (hal_spi.h): its bytes go out through SSP1BUF (no MSSP is simulated: the register reads
+// back what was written, so what comes in is not checked here but in the world's EEPROM model), count is respected,
+// and both chip selects are high again after either device's transaction.
+TEST_F(Pic18Hal, SpiTransferSendsThroughSsp1bufAndReleasesBothChipSelects) {
+    hal_board_init();
+    for (const uint8_t device : {uint8_t{HAL_SPI_EEPROM}, uint8_t{HAL_SPI_EXPANDER}}) {
+        uint8_t buf[3] = {0x05, 0x00, 0x00};
+        LATAbits.LATA2 = 0;  // as if left low: the transfer must leave both released
+        LATAbits.LATA3 = 0;
+        SSP1BUF = 0xA5;
+        hal_spi_transfer(device, buf, 2);
+        EXPECT_EQ(buf[0], 0x05);
+        EXPECT_EQ(buf[1], 0x00);
+        EXPECT_EQ(v(SSP1BUF), 0x00);  // the last byte of the two went out
+        buf[0] = 0x03;
+        buf[1] = 0x7F;
+        buf[2] = 0x40;
+        hal_spi_transfer(device, buf, 3);
+        EXPECT_EQ(v(SSP1BUF), 0x40);
+        EXPECT_EQ(v(LATAbits.LATA2), 1u);
+        EXPECT_EQ(v(LATAbits.LATA3), 1u);
+        EXPECT_EQ(v(TRISAbits.TRISA3), 0u);  // the EEPROM's /CS is an output
+    }
+}
+
 // hal/pic18/hal_ps2_pic18.c (hardware.md §2-3): open collector on RB1-RB4 (LAT = 0, TRIS = 1 releases, TRIS = 0 drives low),
 // falling edges on INT1/INT2 at high priority, and PORTB's weak pull-ups off (far weaker than the bus's 1-10 kOhm).
 TEST_F(Pic18Hal, Ps2PinsAreOpenCollectorWithFallingEdgesAndWeakPullupsOff) {
