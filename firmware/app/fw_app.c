@@ -123,6 +123,7 @@ dr_config_status_t fw_app_init(fw_app_t DR_RAM *app, uint32_t now_us)
     fw_path_init(&app->path, &fw_path_table2);
     fw_controls_init(&app->controls, now_us);
     config = fw_app_use_default_cal(app);
+    fw_app_store_load(app); /* the EEPROM's newest valid slot, if any, replaces it (before the first header) */
     fw_app_init_pipeline(app);
     fw_cmd_line_clear(&app->cmd_line);
     app->cmd_ready = 0u;
@@ -365,7 +366,7 @@ void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us)
         meta.baseline_counts = app->baseline_counts;
         meta.cpi = app->unit_cpi;
         meta.sample_hz = (uint16_t)FW_SAMPLE_HZ;
-        meta.calibration = app->cal_uploaded != 0u ? "uploaded" : "default";
+        meta.calibration = app->cal_uploaded != 0u ? "stored" : "default"; /* an uploaded one is always stored */
         meta.calibration_crc8 = app->cal_crc8;
         if (fw_log_header(&app->log, &meta) == FW_LOG_OK) {
             app->header_pending = 0u;
@@ -382,7 +383,8 @@ void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us)
     } else if (app->lcd_refresh_pending != 0u) {
         fw_app_refresh_lcd(app);
     } else {
-        fw_app_cmd_answer(app); /* a command's parse and its work (dr_cal_init) in a pass of their own */
+        fw_app_cmd_answer(app);         /* a command's parse and its work (dr_cal_init) in a pass of their own */
+        fw_app_store_step(app, now_us); /* an EEPROM write in progress: one transaction (after the LCD's: no overlap) */
     }
     fw_app_cmd_receive(app);
 }
@@ -390,8 +392,8 @@ void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us)
 uint8_t fw_app_busy(const fw_app_t DR_RAM *app)
 {
     return (uint8_t)((app->header_pending != 0u || app->process_pending != 0u || app->lcd_refresh_pending != 0u ||
-                      app->cmd_ready != 0u || app->reply_len != 0u || fw_lcd_status(&app->lcd) != FW_LCD_IDLE ||
-                      ps2_driver_idle(&app->ps2) == 0u)
+                      app->cmd_ready != 0u || app->reply_len != 0u || fw_app_store_busy(app) != 0u ||
+                      fw_lcd_status(&app->lcd) != FW_LCD_IDLE || ps2_driver_idle(&app->ps2) == 0u)
                          ? 1u
                          : 0u);
 }

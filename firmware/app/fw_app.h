@@ -54,6 +54,29 @@ extern "C" {
 
 #include "fw_flags.h"
 #include "fw_cmd.h"
+#include "fw_calstore.h"
+
+/* A write to the EEPROM that has not finished its cycle after this long (4 x Twc) failed: WIP stuck at 1 (no chip
+ * answering, SO floating high). */
+#define FW_STORE_WRITE_TIMEOUT_US (4UL * FW_EE_WRITE_CYCLE_MAX_US)
+/* The longest EEPROM transaction: instruction, 2 address bytes, a slot (the page write and the read-back). */
+#define FW_STORE_XFER_BYTES (3u + FW_CALSTORE_SLOT_BYTES)
+
+/* The calibration store's shell (fw_app_store.c): one set or clear at a time, written to the older slot, one SPI
+ * transaction per main-loop pass. */
+typedef struct {
+    uint8_t state;       /* FW_STORE_* (fw_app_store.c) */
+    uint8_t verb;        /* FW_CMD_SET or FW_CMD_CLEAR being stored (answered once verified) */
+    uint8_t slot;        /* the slot being written */
+    uint8_t newest;      /* the newest valid slot (the calibration in force), FW_CALSTORE_NONE for none */
+    uint16_t newest_seq; /* its sequence number */
+    uint16_t seq;        /* the sequence number being written */
+    uint32_t since_us;   /* when the write cycle started (the page write's /CS rise) */
+    uint16_t writes;     /* slots written and verified since boot (wraps) */
+    uint16_t failures;   /* writes refused as FW_CMD_E_EEPROM since boot (saturates) */
+    uint8_t image[FW_CALSTORE_SLOT_BYTES]; /* the slot being written */
+    uint8_t xfer[FW_STORE_XFER_BYTES];     /* the transaction's bytes out, then in (hal_spi_transfer) */
+} fw_store_t;
 
 typedef struct {
     ps2_driver_t ps2;
@@ -93,9 +116,11 @@ typedef struct {
     char reply[FW_CMD_REPLY_MAX];
     uint8_t reply_len;   /* a reply waiting for room in the log's ring (0: none) */
     uint16_t cmd_errors; /* command lines refused since boot (saturates) */
+    fw_store_t store;    /* the calibration kept in the 25LC256 (docs/firmware.md "The calibration store") */
 } fw_app_t;
 
-/* Power-up at now_us: everything initialised, the path idle (start with the RB0 button), the
+/* Power-up at now_us: everything initialised, the calibration the EEPROM's newest valid slot holds (else the
+ * compiled-in one: two reads of the EEPROM, about 0.3 ms), the path idle (start with the RB0 button), the
  * metadata header queued. hal_board_init() must have run. Returns the core's dr_config_init() status for the
  * baseline: DR_CONFIG_OK for every baseline that compiles (fw_app.c checks the range with #error); on any other
  * the pose cannot be computed and the caller must not run fw_app_step(). */

@@ -26,7 +26,7 @@ void fw_app_cmd_receive(fw_app_t DR_RAM *app)
 /* A set command's calibration put in use: the pose so far is in the old one's counts, so the log starts a new
  * segment from the start pose (a metadata block naming the new calibration), as after the reset button. Sampling
  * goes on: no interval is skipped. */
-static void fw_app_apply_set(fw_app_t DR_RAM *app)
+void fw_app_apply_set(fw_app_t DR_RAM *app)
 {
     uint8_t i, k;
     for (i = 0u; i < 2u; ++i) {
@@ -44,17 +44,19 @@ static void fw_app_apply_set(fw_app_t DR_RAM *app)
     fw_app_reset_pose(app);
 }
 
-/* The reply to the parsed command (its work done first). */
+/* The reply to the parsed command (its work done first); 0 for set and clear, answered by the store once the
+ * EEPROM holds them (fw_app_store.c), or a refusal while it is busy. */
 static uint8_t fw_app_cmd_execute(fw_app_t DR_RAM *app)
 {
+    fw_cmd_status_t st;
     switch (app->cmd.verb) {
         case FW_CMD_SET:
-            fw_app_apply_set(app);
-            return fw_cmd_reply_changed(app->reply, (uint8_t)FW_CMD_SET, app->cal_crc8);
         case FW_CMD_CLEAR:
-            (void)fw_app_use_default_cal(app); /* its D compiled, so the core takes it (fw_app.c's #error) */
-            fw_app_reset_pose(app);
-            return fw_cmd_reply_changed(app->reply, (uint8_t)FW_CMD_CLEAR, app->cal_crc8);
+            st = fw_app_store_begin(app);
+            if (st != FW_CMD_OK) {
+                return fw_cmd_reply_error(app->reply, st);
+            }
+            return 0u;
         case FW_CMD_GET:
             return fw_cmd_reply_cal(app->reply, app->cal_uploaded, &app->cal_params, app->baseline_counts);
         default:

@@ -57,7 +57,9 @@ typedef enum {
     FW_CMD_E_FIELDS = 4, /* the wrong number of fields for the verb (a truncated or padded command) */
     FW_CMD_E_RANGE = 5,  /* a number over 2^32 - 1, or a calibration the core refuses (dr_cal_init, D range) */
     FW_CMD_E_LONG = 6,   /* the line is longer than FW_CMD_LINE_MAX */
-    FW_CMD_E_RX = 7      /* a byte of the line was lost (receiver overrun, ring full) or garbled (framing error) */
+    FW_CMD_E_RX = 7,     /* a byte of the line was lost (receiver overrun, ring full) or garbled (framing error) */
+    FW_CMD_E_BUSY = 8,   /* set or clear while the previous one is still being written to the EEPROM (fw_app_store.c) */
+    FW_CMD_E_EEPROM = 9  /* set or clear not kept: the EEPROM write or its read-back failed; nothing changed */
 } fw_cmd_status_t;
 
 /* A command that passed every check. For FW_CMD_SET, cal is dr_cal_init(params) (so applying it cannot fail). */
@@ -91,7 +93,7 @@ void fw_cmd_line_mark_rx_error(fw_cmd_line_t DR_RAM *lb);
  * is left as it was and the rest may hold a refused set command's fields (use none of it). */
 fw_cmd_status_t fw_cmd_line_parse(const fw_cmd_line_t DR_RAM *lb, fw_cmd_t DR_RAM *out);
 
-/* The reason word of an error reply ("crc", "syntax", "verb", "fields", "range", "long", "rx"). */
+/* The reason word of an error reply ("crc", "syntax", "verb", "fields", "range", "long", "rx", "busy", "eeprom"). */
 const char *fw_cmd_reason(fw_cmd_status_t st);
 
 /* Replies, each a whole line with its '\n' into dst (FW_CMD_REPLY_MAX bytes); return its length. */
@@ -101,6 +103,12 @@ uint8_t fw_cmd_reply_version(char DR_RAM *dst, const char *version);
 uint8_t fw_cmd_reply_changed(char DR_RAM *dst, uint8_t verb, uint8_t cal_crc8);
 /* "#>ok,cal,<uploaded|default>,<fields>,<cal_crc8>". */
 uint8_t fw_cmd_reply_cal(char DR_RAM *dst, uint8_t uploaded, const dr_cal_params_t *params, uint16_t baseline_counts);
+
+/* The nine set fields of a calibration, in the set command's order, into fields[FW_CMD_SET_FIELDS]. */
+void fw_cmd_fields_of(const dr_cal_params_t *params, uint16_t baseline_counts, uint32_t DR_RAM *fields);
+/* The nine set fields into out->params, out->baseline_counts and out->cal (dr_cal_init) after the set command's
+ * range checks: FW_CMD_OK, or FW_CMD_E_RANGE (use none of out). out->verb is left as it was. */
+fw_cmd_status_t fw_cmd_set_from_fields(const uint32_t DR_RAM *fields, fw_cmd_t DR_RAM *out);
 
 /* cal_crc8 of a calibration (the header comment). */
 uint8_t fw_cmd_cal_crc8(const dr_cal_params_t *params, uint16_t baseline_counts);

@@ -8,8 +8,9 @@ add_executable(test_firmware_parts
   test_motor.cpp
   test_hal_host.cpp
   test_flags.cpp
-  test_cmd.cpp)
-target_link_libraries(test_firmware_parts PRIVATE fw_lcd fw_log fw_cmd fw_motor fw_flags hal_host lcd_model dead_reckoning drtool_common
+  test_cmd.cpp
+  test_calstore.cpp)
+target_link_libraries(test_firmware_parts PRIVATE fw_lcd fw_log fw_cmd fw_calstore fw_motor fw_flags hal_host lcd_model dead_reckoning drtool_common
   GTest::gtest_main)
 target_compile_options(test_firmware_parts PRIVATE ${DR_CXX_WARNINGS})
 target_compile_definitions(test_firmware_parts PRIVATE FW_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

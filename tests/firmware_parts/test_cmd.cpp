@@ -184,7 +184,7 @@ TEST(FwCmd, ReceiveErrorsAndLongLinesOutrankTheText) {
 
 TEST(FwCmd, RepliesCarryTheirCrcAndNoMetadata) {
     char buf[FW_CMD_REPLY_MAX];
-    for (int st = FW_CMD_E_CRC; st <= FW_CMD_E_RX; ++st) {
+    for (int st = FW_CMD_E_CRC; st <= FW_CMD_E_EEPROM; ++st) {
         const std::string r = reply_text(buf, fw_cmd_reply_error(buf, static_cast<fw_cmd_status_t>(st)));
         expect_reply_crc(r);
         EXPECT_EQ(r.rfind("#>err,", 0), 0u) << r;

@@ -15,3 +15,9 @@ add_executable(test_serial_commands test_serial_commands.cpp)
 target_link_libraries(test_serial_commands PRIVATE firmware_sim GTest::gtest_main)
 target_compile_options(test_serial_commands PRIVATE ${DR_CXX_WARNINGS})
 gtest_discover_tests(test_serial_commands PROPERTIES LABELS "firmware_sim" DISCOVERY_TIMEOUT 60)
+# The calibration store: the 25LC256 model, power cuts at every byte and moment of a write, reboots, and uploads while
+# the robot drives.
+add_executable(test_calibration_store test_calibration_store.cpp)
+target_link_libraries(test_calibration_store PRIVATE firmware_sim GTest::gtest_main)
+target_compile_options(test_calibration_store PRIVATE ${DR_CXX_WARNINGS})
+gtest_discover_tests(test_calibration_store PROPERTIES LABELS "firmware_sim" DISCOVERY_TIMEOUT 60)

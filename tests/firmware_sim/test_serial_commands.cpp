@@ -108,7 +108,7 @@ TEST(SerialCommands, SetIsReadBackNamedInANewBlockAndClearedWhileSamplingGoesOn)
     // Three blocks: boot, after set (the new calibration's unit and D), after clear.
     const auto named = with_prefix(log, "# calibration=");
     ASSERT_EQ(named.size(), 3u) << log;
-    EXPECT_EQ(named[1], std::string("# calibration=uploaded crc8=") + crc);
+    EXPECT_EQ(named[1], std::string("# calibration=stored crc8=") + crc);
     EXPECT_EQ(named[2].rfind("# calibration=default", 0), 0u);
     const auto cpis = with_prefix(log, "# cpi=");
     ASSERT_EQ(cpis.size(), 3u);

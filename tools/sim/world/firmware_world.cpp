@@ -47,6 +47,9 @@ struct FirmwareWorld::Impl {
     std::unique_ptr<ps2sim::Ps2MouseEmulator> emu[2];
     drsim::CountQuantizer quant[2][2];
     lcdsim::Mcp23s17 expander{0};
+    std::shared_ptr<eepromsim::Eeprom25lc256> eeprom;
+    bool eeprom_selected = false, expander_selected = false;
+    bool power_lost = false;
     std::multimap<std::uint64_t, std::function<void()>> schedule;
     std::deque<std::pair<std::uint64_t, std::uint8_t>> rx;  // bytes on their way to RX1: arrival (ns), byte
     // Hands over the received bytes that have arrived by now.
@@ -118,9 +121,28 @@ FirmwareWorld::FirmwareWorld(WorldConfig cfg) : impl_(std::make_unique<Impl>()) 
     hal_host::reset();
     hal_ps2_host_reset();
     hal_host::set_spi_byte_ns(w.cfg.model_spi_time ? static_cast<std::uint32_t>(FW_SPI_BYTE_NS) : 0u);
+    if (!w.cfg.eeprom) w.cfg.eeprom = std::make_shared<eepromsim::Eeprom25lc256>(w.cfg.seed);
+    w.eeprom = w.cfg.eeprom;
+    w.eeprom->power_on();
+    hal_host::set_spi_miso_idle(w.cfg.eeprom_missing_miso.value_or(0xFF));
+    if (w.cfg.eeprom_missing_miso) {
+        hal_host::set_spi_eeprom({});
+    } else {
+        hal_host::set_spi_eeprom([this](const hal_host::SpiEvent& e) {
+            Impl& s = *impl_;
+            using K = hal_host::SpiEvent::Kind;
+            if (s.expander_selected) ++s.stats.spi_overlaps;
+            if (e.kind == K::kSelect) s.eeprom_selected = true;
+            if (e.kind == K::kDeselect) s.eeprom_selected = false;
+            return s.eeprom->spi(e);
+        });
+    }
     hal_host::set_spi_sink([this](const hal_host::SpiEvent& e) {
         using K = hal_host::SpiEvent::Kind;
         auto& x = impl_->expander;
+        if (impl_->eeprom_selected) ++impl_->stats.spi_overlaps;
+        if (e.kind == K::kSelect) impl_->expander_selected = true;
+        if (e.kind == K::kDeselect) impl_->expander_selected = false;
         switch (e.kind) {
             case K::kSelect: x.select(e.t_ns); break;
             case K::kByte: x.byte(e.byte, e.t_ns); break;
@@ -175,6 +197,8 @@ FirmwareWorld::FirmwareWorld(WorldConfig cfg) : impl_(std::make_unique<Impl>()) 
 FirmwareWorld::~FirmwareWorld() {
     hal_host::set_call_hook({});
     hal_host::set_spi_sink({});
+    hal_host::set_spi_eeprom({});
+    hal_host::set_spi_miso_idle(0xFF);
     hal_host::set_uart_tx_isr({});
     hal_host::set_uart_sink({});
     for (int p = 0; p < 2; ++p) hal_ps2_host_set_isr(static_cast<std::uint8_t>(p), nullptr, nullptr);
@@ -211,9 +235,22 @@ void FirmwareWorld::send_to_board(const std::string& bytes) {
 ps2sim::Ps2MouseEmulator& FirmwareWorld::mouse(int port) { return *impl_->emu[port & 1]; }
 drsim::Robot& FirmwareWorld::robot() { return *impl_->robot; }
 
+bool FirmwareWorld::power_lost() const { return impl_->power_lost; }
+eepromsim::Eeprom25lc256& FirmwareWorld::eeprom() { return *impl_->eeprom; }
+std::uint16_t FirmwareWorld::eeprom_writes() const { return impl_->app.store.writes; }
+std::uint16_t FirmwareWorld::eeprom_failures() const { return impl_->app.store.failures; }
+
 void FirmwareWorld::run_until_us(std::uint64_t end_us) {
     Impl& w = *impl_;
+    if (w.power_lost) return;
     while (now_us() < end_us) {
+        // A power cut the EEPROM model has reached: what the UART sent before it went out; nothing runs after it.
+        w.eeprom->advance_to(hal_host::now_ns());
+        if (!w.eeprom->powered()) {
+            hal_host::run_uart_tx_isr(std::min(hal_host::now_ns(), *w.eeprom->power_cut_ns()));
+            w.power_lost = true;
+            return;
+        }
         hal_host::run_uart_tx_isr(hal_host::now_ns());  // the bytes the transmit interrupt sent until now
         w.deliver_rx();
         const std::uint64_t t0_ns = hal_host::now_ns();
@@ -352,6 +389,7 @@ WorldStats FirmwareWorld::stats() const {
     s.log_lines_dropped = impl_->app.log.lines_dropped;
     s.uart_overruns = hal_host::uart_overruns();
     s.lcd_violations = impl_->expander.violations().size();
+    s.eeprom_violations = impl_->eeprom->violations().size();
     return s;
 }
 

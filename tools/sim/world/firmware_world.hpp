@@ -5,6 +5,7 @@
 //   robot (drsim)  <- PWM duties (hal_host)            firmware/app: fw_app_step() each pass
 //   robot mice     -> two PS/2 mouse emulators (bit level, tools/sim/ps2) <-> hal_ps2_host bus <-> ISR
 //   hal_host SPI   -> MCP23S17 + HD44780 model (tools/sim/lcd): what the LCD shows
+//                  -> 25LC256 EEPROM model (eeprom_25lc256.hpp): the calibration store, which outlives the world
 //   hal_host UART  -> the serial log (trace format v1), captured
 //
 // Time: one clock. After each main-loop pass the world moves to the next event: the next PS/2 clock
@@ -23,6 +24,7 @@
 #include <vector>
 
 #include "drsim.hpp"
+#include "eeprom_25lc256.hpp"
 #include "ps2_emulator.hpp"
 
 namespace fwsim {
@@ -70,6 +72,11 @@ struct WorldConfig {
     // between two calls takes time on the chip, none here unless this is set. 0 = none. (The PS/2 pin calls of
     // hal_ps2_host are not counted: they are not hooked.)
     std::uint64_t main_hal_call_ns = 0;
+    // The board's 25LC256. Shared, so that it outlives the world: a new world on the same EEPROM is a power cycle
+    // (FirmwareWorld powers it on). Null: a new chip (every byte 0xFF).
+    std::shared_ptr<eepromsim::Eeprom25lc256> eeprom;
+    // No EEPROM answering: SDI1 (MISO) reads this byte (a stuck line: 0xFF floating high, 0x00 shorted low).
+    std::optional<std::uint8_t> eeprom_missing_miso;
 };
 
 // The firmware's configuration that the world needs to know (from fw_app.h / fw_board_config.h).
@@ -106,6 +113,8 @@ struct WorldStats {
     std::uint64_t log_lines_dropped = 0;  // sample lines the firmware's log dropped (seq shows the gaps)
     std::uint64_t uart_overruns = 0;      // bytes written while the UART was busy (a firmware bug)
     std::uint64_t lcd_violations = 0;     // timing or protocol violations seen by the LCD model
+    std::uint64_t eeprom_violations = 0;  // protocol misuse seen by the EEPROM model
+    std::uint64_t spi_overlaps = 0;       // an expander event while the EEPROM's /CS was low (or the reverse)
     // The firmware's Clock inhibits (host Clock low) per port, in HAL time (exact: the pin call takes no time, and a
     // change is seen at the next HAL call or at the pass's end): how many ended and the shortest.
     std::uint64_t ps2_inhibits[2] = {0, 0};
@@ -125,8 +134,14 @@ class FirmwareWorld {
     FirmwareWorld(const FirmwareWorld&) = delete;
     FirmwareWorld& operator=(const FirmwareWorld&) = delete;
 
-    // Runs the world until virtual time t_us (absolute, from power-on).
+    // Runs the world until virtual time t_us (absolute, from power-on), or until the power fails (an EEPROM power
+    // cut armed on eeprom()): then the world stands still for good (power_lost()).
     void run_until_us(std::uint64_t t_us);
+    bool power_lost() const;
+    eepromsim::Eeprom25lc256& eeprom();
+    // The firmware's counts of EEPROM writes verified and failed since boot.
+    std::uint16_t eeprom_writes() const;
+    std::uint16_t eeprom_failures() const;
     std::uint64_t now_us() const;
 
     // Schedules an action (e.g. [&]{ w.press_button(mask); }) at t_us (must be in the future).
