@@ -7,7 +7,7 @@
 #   pty_test.sh DRTOOL SCENARIO WORKDIR
 #
 # Scenarios: capture, reset, midstream, midstream_baseline, wrong_baud, sigint, terminal, rx, commands, upload,
-# errors (no pty).
+# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, errors (no pty).
 set -euo pipefail
 drtool=$1
 scenario=$2
@@ -211,19 +211,99 @@ CAL
     "$drtool" board port version >b1.out 2>&1 || fail "board version failed: $(cat b1.out)"
     has b1.out "board: version,0.3.0"
     "$drtool" board port set robot.cal >b2.out 2>&1 || fail "board set failed: $(cat b2.out)"
-    has b2.out "uploaded and read back identical"
+    has b2.out "uploaded, kept in the board's EEPROM and read back identical"
     "$drtool" board port get >b3.out 2>&1 || fail "board get failed: $(cat b3.out)"
     has b3.out "board: cal,uploaded,"
     "$drtool" board port clear >b4.out 2>&1 || fail "board clear failed: $(cat b4.out)"
     has b4.out "board: clear,4a"
     exec 3<&-
     wait_board
-    grep -q "^# calibration=uploaded crc8=" board.csv || fail "board.csv: no block names the uploaded calibration"
+    grep -q "^# calibration=stored crc8=" board.csv || fail "board.csv: no block names the uploaded calibration"
     grep -q "^# cpi=400" board.csv || fail "board.csv: no block with the calibration's unit_cpi"
     rc=0
     "$drtool" board /dev/null version --timeout 0.2 --tries 2 >b5.out 2>&1 || rc=$?
     [ "$rc" -eq 1 ] || fail "a port without a board is not exit 1 ($rc)"
     has b5.out "drtool: error: /dev/null: the port hung up while waiting for the board's reply"
+    ;;
+upload_powercut_*)
+    # Two calibrations uploaded in turn (A, then B: two EEPROM page writes) with the power cut during page write N, for
+    # N = 2 then 1; fw-sim is started again on the same EEPROM file (a power cycle) and the calibration read back:
+    # always the last acknowledged one or the one being written, never anything else. Where in the page write:
+    #   byte: after its 20th byte, before /CS rises (nothing written: the old one for sure)
+    #   cycle: in the middle of its 5 ms write cycle (its bytes undefined: either)
+    #   end: at the end of its write cycle, before the board's read-back (written, never acknowledged: the new one)
+    mode=${scenario#upload_powercut_}
+    case "$mode" in
+    byte) cut=(--power-cut-byte 20) ;;
+    cycle) cut=(--power-cut-cycle-us 2500) ;;
+    end) cut=(--power-cut-cycle-us 5000) ;;
+    *) fail "unknown cut $mode" ;;
+    esac
+    printf '%s\n' "# format=dr_calib_v1" unit_cpi=400 baseline_in=3.9499 pair_yaw_deg=0.3015 left.cpi_x=401.5 \
+        left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
+    sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
+    # the crc8 a get reply ends with, and its source word: "uploaded 78", "default 4a"
+    named() { sed -n 's/^board: cal,\(uploaded\|default\),.*,\([0-9a-f][0-9a-f]\)$/\1 \2/p' "$1"; }
+    crc_of() { sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' "$1"; }
+    # B's name (crc8), from an upload with no cut
+    start_board --no-wait --speed 1 --duration 20 --eeprom b.bin
+    exec 3<>port
+    stty -F port 115200 raw -echo
+    "$drtool" board port set b.cal >b0.out 2>&1 || fail "set B failed: $(cat b0.out)"
+    exec 3<&-
+    kill -TERM "$board_pid"
+    wait_board
+    crc_b=$(crc_of b0.out)
+    [ -n "$crc_b" ] || fail "b0.out: no crc8 of B"
+    crc_a=
+    for n in 2 1; do
+        rm -f ee.bin
+        start_board --no-wait --speed 1 --duration 20 --eeprom ee.bin --power-cut-at "$n" "${cut[@]}"
+        exec 3<>port
+        stty -F port 115200 raw -echo
+        rc=0
+        "$drtool" board port set a.cal --timeout 0.5 --tries 1 >b1.out 2>&1 || rc=$?
+        if [ "$n" = 2 ]; then
+            [ "$rc" -eq 0 ] || fail "set A before the cut failed: $(cat b1.out)"
+            crc_a=$(crc_of b1.out)
+            rc=0
+            "$drtool" board port set b.cal --timeout 0.5 --tries 1 >b2.out 2>&1 || rc=$?
+        fi
+        [ "$rc" -eq 1 ] || fail "the upload cut at page write $n was not an error ($rc)"
+        exec 3<&-
+        wait_board
+        has board.out "fw-sim: power cut at"
+        [ -s ee.bin ] || fail "fw-sim wrote no EEPROM file"
+        mv board.csv cut$n.csv
+        start_board --no-wait --speed 1 --duration 20 --eeprom ee.bin
+        exec 3<>port
+        stty -F port 115200 raw -echo
+        "$drtool" board port get >b3.out 2>&1 || fail "board get after the power cycle failed: $(cat b3.out)"
+        exec 3<&-
+        kill -TERM "$board_pid"
+        wait_board
+        got=$(named b3.out)
+        [ -n "$got" ] || fail "b3.out: no calibration read back"
+        # the board's first metadata block names the same one
+        word=stored
+        [ "${got% *}" = default ] && word=default
+        head -n 8 board.csv | grep -qx "# calibration=$word crc8=${got#* }" || fail "board.csv: the boot block does not name $got"
+        if [ "$n" = 2 ]; then
+            [ -n "$crc_a" ] || fail "b1.out: no crc8 of A"
+            [ "$crc_a" != "$crc_b" ] || fail "A and B have the same name"
+            case "$mode:$got" in
+            byte:"uploaded $crc_a" | cycle:"uploaded $crc_a" | cycle:"uploaded $crc_b" | end:"uploaded $crc_b") ;;
+            *) fail "after a cut in B's page write the board came up with '$got' (A is $crc_a, B $crc_b)" ;;
+            esac
+            echo "cut in page write 2 ($mode): $got (A: $crc_a, B: $crc_b)"
+        else
+            case "$mode:$got" in
+            byte:default* | cycle:default* | cycle:"uploaded $crc_a" | end:"uploaded $crc_a") ;;
+            *) fail "after a cut in A's page write the board came up with '$got' (A is $crc_a)" ;;
+            esac
+            echo "cut in page write 1 ($mode): $got"
+        fi
+    done
     ;;
 errors)
     # The errors capture and fw-sim say before anything runs, and a file read as a port (not a terminal) to its end.

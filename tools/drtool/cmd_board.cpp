@@ -2,7 +2,8 @@
 // drtool board: the board's serial commands (docs/serial-protocol.md) over its port: version, get, clear, and set a
 // calibration file (drtool calibrate -o), which is then read back and compared. Each command is one line with its
 // crc8; the reply is the first "#>" line with a good crc8 among the log lines the board sends meanwhile. A line the
-// board refuses as garbled on the way (rx, crc) or a reply that does not come is sent again, up to --tries times.
+// board refuses as garbled on the way (rx, crc) or while it is busy writing its EEPROM (busy), or a reply that does
+// not come, is sent again, up to --tries times.
 #include <poll.h>
 #include <unistd.h>
 
@@ -67,7 +68,8 @@ class BoardLink {
         for (int t = 0; t < o_.tries; ++t) {
             write_line(line);
             last = wait_reply();
-            if (last != "#>err,rx" && last != "#>err,crc" && !last.empty()) return last;
+            // garbled on the way, or a set/clear while the board still writes the previous one to its EEPROM
+            if (last != "#>err,rx" && last != "#>err,crc" && last != "#>err,busy" && !last.empty()) return last;
         }
         throw InputError(o_.port + ": '" + body + "': " +
                          (last.empty() ? "no reply from the board in " + number_text(o_.timeout_s) + " s"
@@ -141,20 +143,25 @@ ExitCode run_board(const BoardOptions& o) {
     BoardLink link(o);
     if (o.action == "version" || o.action == "get" || o.action == "clear") {
         const std::string r = link.exchange("!" + o.action);
-        if (r.rfind("#>ok,", 0) != 0) throw InputError(o.port + ": the board refused '!" + o.action + "': " + r);
+        if (r.rfind("#>ok,", 0) != 0)
+            throw InputError(o.port + ": the board refused '!" + o.action + "': " + r +
+                             (r == "#>err,eeprom" ? " (its EEPROM write or read-back failed: nothing changed)" : ""));
         std::printf("board: %s\n", r.substr(5).c_str());
         return ExitCode::kOk;
     }
     const std::string crc = crc8_hex(fields);
     const std::string r = link.exchange("!set," + fields);
     if (r != "#>ok,set," + crc)
-        throw InputError(o.port + ": the board did not take the calibration " + o.calib + ": " + r);
+        throw InputError(o.port + ": the board did not take the calibration " + o.calib + ": " + r +
+                         (r == "#>err,eeprom"
+                              ? " (its EEPROM write or read-back failed: the board keeps the calibration it had)"
+                              : ""));
     const std::string back = link.exchange("!get");
     if (back != "#>ok,cal,uploaded," + fields + "," + crc)
         throw InputError(o.port + ": the calibration read back differs from the one sent: sent " + fields + " (crc8 " +
                          crc + "), read " + back);
-    std::printf("board: calibration %s uploaded and read back identical (crc8 %s): %s\n", o.calib.c_str(), crc.c_str(),
-                fields.c_str());
+    std::printf("board: calibration %s uploaded, kept in the board's EEPROM and read back identical (crc8 %s): %s\n",
+                o.calib.c_str(), crc.c_str(), fields.c_str());
     return ExitCode::kOk;
 }
 

@@ -61,12 +61,21 @@ struct FwSimOptions {
     unsigned clock_hz[2] = {12500, 12500};
     unsigned seed = 1;
     double noise_counts = 0.0;
-    bool pty = false;             // the UART behind a pseudo-terminal, in real time
-    std::string pty_link;         // a symbolic link to its slave side
-    std::optional<double> speed;  // --pty: virtual seconds per wall-clock second (default 1)
-    bool no_wait = false;         // --pty: power on at once, not when a reader opens the port
-    std::string rx_log_path;      // --pty: the bytes the board's RX pin received
+    bool pty = false;                        // the UART behind a pseudo-terminal, in real time
+    std::string pty_link;                    // a symbolic link to its slave side
+    std::optional<double> speed;             // --pty: virtual seconds per wall-clock second (default 1)
+    bool no_wait = false;                    // --pty: power on at once, not when a reader opens the port
+    std::string rx_log_path;                 // --pty: the bytes the board's RX pin received
+    std::string eeprom_path;                 // the 25LC256's contents, read at power-on and written at the end
+    std::optional<unsigned> cut_page_write;  // --power-cut-at: the n-th page write of the run
+    std::optional<unsigned> cut_byte;        // --power-cut-byte: after this byte of it
+    std::optional<double> cut_cycle_us;      // --power-cut-cycle-us: this far into its write cycle
 };
+
+// The 25LC256's page write: instruction, two address bytes, up to a 64-byte page.
+constexpr unsigned kMaxPageWriteBytes = 3 + 64;
+constexpr double kDefaultCutCycleUs = 2500.0;  // the middle of the 5 ms write cycle
+constexpr double kMaxCutCycleUs = 1e6;
 
 struct Unplug {
     int port;
@@ -172,6 +181,17 @@ void check_option_combinations(const FwSimOptions& o, const std::vector<Unplug>&
     };
     apart("--start-at", o.start_at_s);
     apart("--reset-at", o.reset_at_s);
+    if (!o.cut_page_write) {
+        for (const auto& opt : {std::make_pair("--power-cut-byte", o.cut_byte.has_value()),
+                                std::make_pair("--power-cut-cycle-us", o.cut_cycle_us.has_value())})
+            if (opt.second)
+                throw does_not_apply(opt.first, "no --power-cut-at",
+                                     "it says where in that page write the power fails");
+    }
+    if (o.cut_byte && o.cut_cycle_us)
+        throw UsageError(
+            "--power-cut-byte and --power-cut-cycle-us exclude each other: the power fails once, before "
+            "the page write's /CS rises or during its write cycle");
     if (o.duration_s && o.settle_s)
         throw UsageError("--settle " + number_text(*o.settle_s) +
                          " applies only without --duration: it extends a run that lasts "
@@ -234,7 +254,7 @@ struct SimRun {
             w.run_until_us(t_us);
         }
     }
-    bool stopped() const { return pty && pty->stopped(); }
+    bool stopped() const { return (pty && pty->stopped()) || w.power_lost(); }
 };
 
 struct Schedule {
@@ -442,10 +462,41 @@ ExitCode run_fw_sim(const FwSimOptions& o) {
     cfg.mouse_port[1].clock_hz = o.clock_hz[1];
     cfg.mice = drsim::default_mice(fwsim::firmware_baseline_counts(), fwsim::firmware_cpi());
     for (auto& m : cfg.mice) m.noise_counts = o.noise_counts;
+    cfg.eeprom = std::make_shared<eepromsim::Eeprom25lc256>(o.seed);
+    if (!o.eeprom_path.empty()) cfg.eeprom->load(o.eeprom_path);  // a missing file: a new chip
     fwsim::FirmwareWorld w(cfg);
+    if (o.cut_page_write) {
+        eepromsim::PowerCut cut;
+        cut.page_write = *o.cut_page_write;
+        if (o.cut_byte) {
+            cut.at = eepromsim::PowerCut::At::kByte;
+            cut.byte = *o.cut_byte;
+        } else {
+            cut.cycle_ns =
+                static_cast<std::uint64_t>(std::llround(o.cut_cycle_us.value_or(kDefaultCutCycleUs) * 1000.0));
+        }
+        w.eeprom().arm_power_cut(cut);
+    }
     if (pty) pty->start(w);
     SimRun r{w, pty.get()};
     run_to_end(o, r, schedule_and_start(o, unplugs, r), out.msg);
+    if (w.power_lost()) {
+        const double t_s = static_cast<double>(*w.eeprom().power_cut_ns()) / 1e9;
+        if (o.cut_byte)
+            std::fprintf(
+                out.msg,
+                "fw-sim: power cut at %.6f s after byte %u of page write %u, before its /CS rose: nothing written\n",
+                t_s, *o.cut_byte, *o.cut_page_write);
+        else
+            std::fprintf(out.msg, "fw-sim: power cut at %.6f s, %s us into the write cycle of page write %u%s\n", t_s,
+                         number_text(o.cut_cycle_us.value_or(kDefaultCutCycleUs)).c_str(), *o.cut_page_write,
+                         w.eeprom().cut_in_write_cycle() ? ": the bytes being written are undefined"
+                                                         : " (after its end: written)");
+    } else if (o.cut_page_write) {
+        std::fprintf(out.msg, "fw-sim: no power cut: the run made %llu page writes, not %u\n",
+                     static_cast<unsigned long long>(w.eeprom().page_writes()), *o.cut_page_write);
+    }
+    if (!o.eeprom_path.empty()) w.eeprom().save(o.eeprom_path);
     print_summary(w, out.msg);
     const auto pts = board_points(w.serial_log(), fwsim::firmware_cpi());
     print_board_pose(w, pts, out.msg);
@@ -542,6 +593,30 @@ void setup(CLI::App& sub, Runner& run) {
            "With --pty: write the bytes the board's receive pin got from the reader (as the board's UART decoded "
            "them), or -")
         ->type_name("FILE");
+    sub.add_option(
+           "--eeprom", o->eeprom_path,
+           "The board's 25LC256 EEPROM (its calibration slots) as a 32768-byte file: read at power-on (a missing "
+           "file is a new, blank chip) and written at the end, also after a power cut, so a second run is a "
+           "power cycle of the same board")
+        ->type_name("FILE");
+    sub.add_option(
+           "--power-cut-at", o->cut_page_write,
+           "Cut the power during the N-th EEPROM page write of the run (a set or a clear writes one), by default "
+           "in the middle of its write cycle; the run then ends (outputs and --eeprom written)")
+        ->check(CLI::Range(1u, 1000000u))
+        ->type_name("N");
+    sub.add_option("--power-cut-byte", o->cut_byte,
+                   "With --power-cut-at: cut after byte B (1.." + std::to_string(kMaxPageWriteBytes) +
+                       ") of that page write, before its /CS rises (the EEPROM then writes nothing)")
+        ->check(CLI::Range(1u, kMaxPageWriteBytes))
+        ->type_name("B");
+    sub.add_option("--power-cut-cycle-us", o->cut_cycle_us,
+                   "With --power-cut-at: cut T us into its write cycle, " + checks::range_text(0.0, kMaxCutCycleUs) +
+                       " (default " + number_text(kDefaultCutCycleUs) +
+                       "; before the cycle's 5 ms end the bytes being written become undefined, after it they are "
+                       "written)")
+        ->check(checks::range(0.0, kMaxCutCycleUs))
+        ->type_name("T");
     run = [o] { return run_fw_sim(*o); };
 }
 

@@ -208,7 +208,7 @@ void PtyLink::pump(fwsim::FirmwareWorld& w) {
 void PtyLink::run_until_us(fwsim::FirmwareWorld& w, std::uint64_t t_us) {
     for (;;) {
         pump(w);
-        if (w.now_us() >= t_us || stopped()) return;
+        if (w.now_us() >= t_us || stopped() || w.power_lost()) return;
         // The virtual time the wall clock has reached; the world runs to it in slices of at most 2 ms of it, so the
         // bytes go out within a few milliseconds of their time.
         const double due_us = static_cast<double>(virt0_us_) + (wall_s() - wall0_s_) * speed_ * 1e6;
