@@ -392,7 +392,7 @@ void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us)
 uint8_t fw_app_busy(const fw_app_t DR_RAM *app)
 {
     return (uint8_t)((app->header_pending != 0u || app->process_pending != 0u || app->lcd_refresh_pending != 0u ||
-                      app->cmd_ready != 0u || app->reply_len != 0u || fw_app_store_busy(app) != 0u ||
+                      app->cmd_ready != 0u || app->reply_len != 0u || fw_app_store_busy() != 0u ||
                       fw_lcd_status(&app->lcd) != FW_LCD_IDLE || ps2_driver_idle(&app->ps2) == 0u)
                          ? 1u
                          : 0u);

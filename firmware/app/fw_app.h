@@ -62,8 +62,8 @@ extern "C" {
 /* The longest EEPROM transaction: instruction, 2 address bytes, a slot (the page write and the read-back). */
 #define FW_STORE_XFER_BYTES (3u + FW_CALSTORE_SLOT_BYTES)
 
-/* The calibration store's shell (fw_app_store.c): one set or clear at a time, written to the older slot, one SPI
- * transaction per main-loop pass. */
+/* The calibration store's shell (fw_app_store.c, its one instance there): one set or clear at a time, written to
+ * the older slot, one SPI transaction per main-loop pass. */
 typedef struct {
     uint8_t state;       /* FW_STORE_* (fw_app_store.c) */
     uint8_t verb;        /* FW_CMD_SET or FW_CMD_CLEAR being stored (answered once verified) */
@@ -116,7 +116,6 @@ typedef struct {
     char reply[FW_CMD_REPLY_MAX];
     uint8_t reply_len;   /* a reply waiting for room in the log's ring (0: none) */
     uint16_t cmd_errors; /* command lines refused since boot (saturates) */
-    fw_store_t store;    /* the calibration kept in the 25LC256 (docs/firmware.md "The calibration store") */
 } fw_app_t;
 
 /* Power-up at now_us: everything initialised, the calibration the EEPROM's newest valid slot holds (else the

@@ -28,7 +28,10 @@ fw_cmd_status_t fw_app_store_begin(fw_app_t DR_RAM *app);
 /* One step of a write in progress: at most one SPI transaction (<= FW_STORE_XFER_BYTES bytes); never waits. */
 void fw_app_store_step(fw_app_t DR_RAM *app, uint32_t now_us);
 /* Nonzero while a write is in progress. */
-uint8_t fw_app_store_busy(const fw_app_t DR_RAM *app);
+uint8_t fw_app_store_busy(void);
+/* Slots written and verified since power-up (wraps), and writes refused as FW_CMD_E_EEPROM (saturates). */
+uint16_t fw_app_store_writes(void);
+uint16_t fw_app_store_failures(void);
 
 /* Received bytes into the command line until the ring is empty or a line is whole (every pass; bounded by the
  * ring's 128 bytes). */

@@ -78,7 +78,7 @@ uint16_t fw_calstore_crc16(const uint8_t DR_RAM *bytes, uint8_t count);
 
 /* A slot image (FW_CALSTORE_SLOT_BYTES into slot). kind FW_CALSTORE_KIND_SET stores params and baseline_counts;
  * FW_CALSTORE_KIND_DEFAULT stores zeros in their place (params may be 0). */
-void fw_calstore_encode(uint8_t DR_RAM *slot, uint16_t seq, uint8_t kind, const dr_cal_params_t *params,
+void fw_calstore_encode(uint8_t DR_RAM *slot, uint16_t seq, uint8_t kind, const dr_cal_params_t DR_RAM *params,
                         uint16_t baseline_counts);
 
 /* Checks a slot image read back. FW_CALSTORE_OK: *seq and *kind are set and, for FW_CALSTORE_KIND_SET, out->params,

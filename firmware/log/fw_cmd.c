@@ -98,6 +98,8 @@ static uint8_t word_is(const char DR_RAM *text, uint8_t n, const char *word)
 static fw_cmd_status_t parse_set(const char DR_RAM *text, const uint8_t DR_RAM *starts, const uint8_t DR_RAM *ends,
                                  fw_cmd_t DR_RAM *out)
 {
+    /* The fields of each mouse: cpi_x, cpi_y, yaw (left 0-2, right 3-5). */
+    static const uint8_t field_of_mouse[2][3] = {{0u, 1u, 2u}, {3u, 4u, 5u}};
     uint32_t v[FW_CMD_SET_FIELDS];
     uint8_t i;
     fw_cmd_status_t worst = FW_CMD_OK;
@@ -113,21 +115,14 @@ static fw_cmd_status_t parse_set(const char DR_RAM *text, const uint8_t DR_RAM *
     if (worst != FW_CMD_OK) {
         return worst;
     }
-    return fw_cmd_set_from_fields(v, out);
-}
-
-fw_cmd_status_t fw_cmd_set_from_fields(const uint32_t DR_RAM *v, fw_cmd_t DR_RAM *out)
-{
-    uint8_t i;
-    const uint32_t DR_RAM *m = v;
     if (v[6] > 0xFFFFu || v[8] < (uint32_t)DR_BASELINE_MIN_COUNTS || v[8] > (uint32_t)DR_BASELINE_MAX_COUNTS) {
         return FW_CMD_E_RANGE; /* unit_cpi, D */
     }
-    for (i = 0u; i < 2u; ++i) { /* the fields of each mouse: cpi_x, cpi_y, yaw (left 0-2, right 3-5) */
-        out->params.mouse[i].cpi_x_q8 = m[0];
-        out->params.mouse[i].cpi_y_q8 = m[1];
-        out->params.mouse[i].yaw_bam32 = m[2];
-        m += 3;
+    for (i = 0u; i < 2u; ++i) {
+        const uint8_t *m = &field_of_mouse[i][0];
+        out->params.mouse[i].cpi_x_q8 = v[m[0]];
+        out->params.mouse[i].cpi_y_q8 = v[m[1]];
+        out->params.mouse[i].yaw_bam32 = v[m[2]];
     }
     out->params.unit_cpi = (uint16_t)v[6];
     out->params.pair_yaw_bam32 = v[7];
@@ -137,21 +132,6 @@ fw_cmd_status_t fw_cmd_set_from_fields(const uint32_t DR_RAM *v, fw_cmd_t DR_RAM
         return FW_CMD_E_RANGE;
     }
     return FW_CMD_OK;
-}
-
-void fw_cmd_fields_of(const dr_cal_params_t *p, uint16_t baseline_counts, uint32_t DR_RAM *v)
-{
-    uint8_t i;
-    uint32_t DR_RAM *m = v;
-    for (i = 0u; i < 2u; ++i) {
-        m[0] = p->mouse[i].cpi_x_q8;
-        m[1] = p->mouse[i].cpi_y_q8;
-        m[2] = p->mouse[i].yaw_bam32;
-        m += 3;
-    }
-    v[6] = p->unit_cpi;
-    v[7] = p->pair_yaw_bam32;
-    v[8] = baseline_counts;
 }
 
 /* Fields of a line, including the verb's and the crc8's. */
@@ -321,15 +301,20 @@ uint8_t fw_cmd_reply_changed(char DR_RAM *dst, uint8_t verb, uint8_t cal_crc8)
 /* The nine set fields, comma-separated, into dst at at; returns the end. */
 static uint8_t put_fields(char DR_RAM *dst, uint8_t at, const dr_cal_params_t *p, uint16_t baseline_counts)
 {
-    uint32_t v[FW_CMD_SET_FIELDS];
     uint8_t i;
-    fw_cmd_fields_of(p, baseline_counts, v);
-    for (i = 0u; i < FW_CMD_SET_FIELDS; ++i) {
-        if (i != 0u) {
-            dst[at++] = ',';
-        }
-        at = (uint8_t)(at + fw_log_format_u32(&dst[at], v[i]));
+    for (i = 0u; i < 2u; ++i) {
+        at = (uint8_t)(at + fw_log_format_u32(&dst[at], p->mouse[i].cpi_x_q8));
+        dst[at++] = ',';
+        at = (uint8_t)(at + fw_log_format_u32(&dst[at], p->mouse[i].cpi_y_q8));
+        dst[at++] = ',';
+        at = (uint8_t)(at + fw_log_format_u32(&dst[at], p->mouse[i].yaw_bam32));
+        dst[at++] = ',';
     }
+    at = (uint8_t)(at + fw_log_format_u32(&dst[at], p->unit_cpi));
+    dst[at++] = ',';
+    at = (uint8_t)(at + fw_log_format_u32(&dst[at], p->pair_yaw_bam32));
+    dst[at++] = ',';
+    at = (uint8_t)(at + fw_log_format_u32(&dst[at], baseline_counts));
     return at;
 }
 

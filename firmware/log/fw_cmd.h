@@ -104,12 +104,6 @@ uint8_t fw_cmd_reply_changed(char DR_RAM *dst, uint8_t verb, uint8_t cal_crc8);
 /* "#>ok,cal,<uploaded|default>,<fields>,<cal_crc8>". */
 uint8_t fw_cmd_reply_cal(char DR_RAM *dst, uint8_t uploaded, const dr_cal_params_t *params, uint16_t baseline_counts);
 
-/* The nine set fields of a calibration, in the set command's order, into fields[FW_CMD_SET_FIELDS]. */
-void fw_cmd_fields_of(const dr_cal_params_t *params, uint16_t baseline_counts, uint32_t DR_RAM *fields);
-/* The nine set fields into out->params, out->baseline_counts and out->cal (dr_cal_init) after the set command's
- * range checks: FW_CMD_OK, or FW_CMD_E_RANGE (use none of out). out->verb is left as it was. */
-fw_cmd_status_t fw_cmd_set_from_fields(const uint32_t DR_RAM *fields, fw_cmd_t DR_RAM *out);
-
 /* cal_crc8 of a calibration (the header comment). */
 uint8_t fw_cmd_cal_crc8(const dr_cal_params_t *params, uint16_t baseline_counts);
 

@@ -15,6 +15,7 @@
 
 extern "C" {
 #include "fw_app.h"
+#include "fw_app_cmd.h" /* fw_app_store_writes, fw_app_store_failures */
 #include "fw_board_config.h"
 #include "fw_timing.h"
 #include "hal_board.h"
@@ -237,8 +238,8 @@ drsim::Robot& FirmwareWorld::robot() { return *impl_->robot; }
 
 bool FirmwareWorld::power_lost() const { return impl_->power_lost; }
 eepromsim::Eeprom25lc256& FirmwareWorld::eeprom() { return *impl_->eeprom; }
-std::uint16_t FirmwareWorld::eeprom_writes() const { return impl_->app.store.writes; }
-std::uint16_t FirmwareWorld::eeprom_failures() const { return impl_->app.store.failures; }
+std::uint16_t FirmwareWorld::eeprom_writes() const { return fw_app_store_writes(); }
+std::uint16_t FirmwareWorld::eeprom_failures() const { return fw_app_store_failures(); }
 
 void FirmwareWorld::run_until_us(std::uint64_t end_us) {
     Impl& w = *impl_;
