@@ -119,7 +119,7 @@ typedef struct {
 } fw_app_t;
 
 /* Power-up at now_us: everything initialised, the calibration the EEPROM's newest valid slot holds (else the
- * compiled-in one: two reads of the EEPROM, about 0.3 ms), the path idle (start with the RB0 button), the
+ * compiled-in one: three reads of the EEPROM, about 0.4 ms), the path idle (start with the RB0 button), the
  * metadata header queued. hal_board_init() must have run. Returns the core's dr_config_init() status for the
  * baseline: DR_CONFIG_OK for every baseline that compiles (fw_app.c checks the range with #error); on any other
  * the pose cannot be computed and the caller must not run fw_app_step(). */
