@@ -8,7 +8,7 @@
 #     -O0, so that lines and branches are the source's), and target dr_coverage_all builds the host test executables
 #     that run them in process (DR_COVERAGE_EXES). The tools, the benchmarks and the other suites are not built there.
 set(DR_COVERAGE_EXES test_core test_core_review test_core_as_cxx test_core_review_as_cxx test_calib_core ps2_tests
-    test_firmware_parts test_firmware_lcd_mm test_firmware_world)
+    test_firmware_parts test_firmware_lcd_mm test_firmware_world test_serial_commands test_calibration_store)
 
 if(DR_COVERAGE_BUILD)
   # Every library target of the project, by walking the directory tree.

@@ -423,6 +423,10 @@ TEST(CalibrationStore, UploadsWhileTheRobotDrivesMissNoSampleAndLoseNoCount) {
         ++rows;
     }
     const auto s = w.stats();
+    // The figures, for docs/firmware.md (--gtest_output=xml shows them).
+    RecordProperty("max_sample_gap_us", std::to_string(s.max_sample_gap_us));
+    RecordProperty("max_hal_call", std::to_string(s.max_hal_call_ns / 1000u) + " us " + s.max_hal_call_name);
+    RecordProperty("max_pass_hal_us", std::to_string(s.max_pass_hal_ns / 1000u));
     EXPECT_EQ(s.late_samples, 0u);
     EXPECT_EQ(s.log_lines_dropped, 0u);
     EXPECT_LE(s.max_sample_gap_us, fwsim::firmware_sample_period_us() + 200u);

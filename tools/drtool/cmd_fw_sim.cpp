@@ -601,14 +601,15 @@ void setup(CLI::App& sub, Runner& run) {
         ->type_name("FILE");
     sub.add_option(
            "--power-cut-at", o->cut_page_write,
-           "Cut the power during the N-th EEPROM page write of the run (a set or a clear writes one), by default "
+           "Cut the power during the N-th EEPROM page write of the run, N in 1..1000000 (a set or a clear writes "
+           "one), by default "
            "in the middle of its write cycle; the run then ends (outputs and --eeprom written)")
-        ->check(CLI::Range(1u, 1000000u))
+        ->transform(checks::integer(1u, 1000000u))
         ->type_name("N");
     sub.add_option("--power-cut-byte", o->cut_byte,
                    "With --power-cut-at: cut after byte B (1.." + std::to_string(kMaxPageWriteBytes) +
                        ") of that page write, before its /CS rises (the EEPROM then writes nothing)")
-        ->check(CLI::Range(1u, kMaxPageWriteBytes))
+        ->transform(checks::integer(1u, kMaxPageWriteBytes))
         ->type_name("B");
     sub.add_option("--power-cut-cycle-us", o->cut_cycle_us,
                    "With --power-cut-at: cut T us into its write cycle, " + checks::range_text(0.0, kMaxCutCycleUs) +

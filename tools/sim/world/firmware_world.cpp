@@ -121,7 +121,6 @@ FirmwareWorld::FirmwareWorld(WorldConfig cfg) : impl_(std::make_unique<Impl>()) 
 
     hal_host::reset();
     hal_ps2_host_reset();
-    hal_host::set_spi_byte_ns(w.cfg.model_spi_time ? static_cast<std::uint32_t>(FW_SPI_BYTE_NS) : 0u);
     if (!w.cfg.eeprom) w.cfg.eeprom = std::make_shared<eepromsim::Eeprom25lc256>(w.cfg.seed);
     w.eeprom = w.cfg.eeprom;
     w.eeprom->power_on();
@@ -184,10 +183,14 @@ FirmwareWorld::FirmwareWorld(WorldConfig cfg) : impl_(std::make_unique<Impl>()) 
         fw_log_tx_isr(&impl_->app.log);
         --g_isr_depth;
     });
+    // Power-on is at time 0 and the main loop's first pass too: the initialisation's SPI bytes (the calibration store's
+    // three slot reads, about 0.4 ms on the chip: docs/firmware.md) take no virtual time, as nothing runs meanwhile.
+    hal_host::set_spi_byte_ns(0u);
     hal_board_init();
     if (fw_app_init(&w.app, hal_time_us()) != DR_CONFIG_OK) {
         throw std::runtime_error("fw_app_init: the core refused the firmware's baseline (dr_config_init)");
     }
+    hal_host::set_spi_byte_ns(w.cfg.model_spi_time ? static_cast<std::uint32_t>(FW_SPI_BYTE_NS) : 0u);
     hal_board_watchdog_enable();
     w.first_deadline_us = w.app.next_sample_us;  // < 2^32: power-on is at time 0
     w.last_latch = truth_now(*w.robot);
