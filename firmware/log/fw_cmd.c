@@ -237,6 +237,10 @@ const char *fw_cmd_reason(fw_cmd_status_t st)
             return "long";
         case FW_CMD_E_RX:
             return "rx";
+        case FW_CMD_E_BUSY:
+            return "busy";
+        case FW_CMD_E_EEPROM:
+            return "eeprom";
         default:
             return "ok";
     }
