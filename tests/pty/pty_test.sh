@@ -7,7 +7,7 @@
 #   pty_test.sh DRTOOL SCENARIO WORKDIR
 #
 # Scenarios: capture, reset, midstream, midstream_baseline, wrong_baud, sigint, terminal, rx, commands, upload,
-# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, errors (no pty).
+# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, busy_port, errors (no pty).
 set -euo pipefail
 drtool=$1
 scenario=$2
@@ -304,6 +304,23 @@ upload_powercut_*)
             echo "cut in page write 1 ($mode): $got"
         fi
     done
+    ;;
+busy_port)
+    # A second drtool on a port that a capture holds is refused at once, and the capture keeps every byte.
+    start_board --speed 2 --duration 5
+    timeout 60 "$drtool" capture port -o cap.csv >cap.out 2>cap.err &
+    cap_pid=$!
+    for _ in $(seq 500); do
+        [ -s cap.csv ] && break
+        sleep 0.02
+    done
+    rc=0
+    "$drtool" board port version --timeout 0.5 --tries 1 >b1.out 2>&1 || rc=$?
+    [ "$rc" -eq 1 ] || fail "board on a port that a capture holds is not exit 1 ($rc)"
+    has b1.out "drtool: error: port: the port is in use by another drtool"
+    wait "$cap_pid" || fail "capture exited non-zero"
+    wait_board
+    cmp cap.csv board.csv || fail "the capture differs from what the board sent"
     ;;
 errors)
     # The errors capture and fw-sim say before anything runs, and a file read as a port (not a terminal) to its end.

@@ -7,6 +7,7 @@
 // raw, 8N1, no flow control, --baud (115200 by default, the board's rate: hal/board/fw_timing.h FW_UART_BAUD).
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <termios.h>
@@ -120,6 +121,15 @@ int open_port(const std::string& port, unsigned baud, bool& is_terminal) {
     termios t{};
     is_terminal = ::tcgetattr(fd, &t) == 0;
     if (!is_terminal) return fd;  // a file or a pipe: no line to set
+    // One drtool per port (the lock pySerial's exclusive=True takes too, flock(2)): two programs reading one port
+    // each get part of the board's bytes, so a capture would lose lines and a command its reply.
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+        ::close(fd);
+        throw InputError(port +
+                         ": the port is in use by another drtool (a capture, or a board command): two programs "
+                         "reading one port would each get part of the board's bytes; stop the other one first "
+                         "(Ctrl-C ends a capture, with everything it received kept)");
+    }
     speed_t speed = B115200;
     for (const auto& [n, b] : kSpeeds)
         if (n == baud) speed = b;

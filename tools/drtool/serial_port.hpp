@@ -10,7 +10,8 @@ namespace drtool {
 // --baud's check: one of the rates Linux's termios has.
 CLI::Validator baud_check();
 // Opens the port and sets it raw 8N1 at baud; a file or a FIFO that is not a terminal is opened as it is
-// (is_terminal false). Throws InputError naming the port and the reason.
+// (is_terminal false). A terminal is locked (flock) while it is open, so a second drtool on it is refused. Throws
+// InputError naming the port and the reason.
 int open_port(const std::string& port, unsigned baud, bool& is_terminal);
 
 }  // namespace drtool
