@@ -7,7 +7,7 @@
 #   pty_test.sh DRTOOL SCENARIO WORKDIR
 #
 # Scenarios: capture, reset, midstream, midstream_baseline, wrong_baud, sigint, terminal, rx, commands, upload,
-# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, busy_port, errors (no pty).
+# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, calibrated_run, busy_port, errors (no pty).
 set -euo pipefail
 drtool=$1
 scenario=$2
@@ -304,6 +304,45 @@ upload_powercut_*)
             echo "cut in page write 1 ($mode): $got"
         fi
     done
+    ;;
+calibrated_run)
+    # The owner's path (docs/board-guide.md section 15): a calibration set, the board powered off and on (fw-sim again
+    # on its EEPROM file), the calibrated run captured and replayed against the board's pose. The log names the
+    # calibration by its crc8 only: replay --check-board asks for the file that was sent, and refuses another one.
+    printf '%s\n' "# format=dr_calib_v1" unit_cpi=400 baseline_in=3.9499 pair_yaw_deg=0.3015 left.cpi_x=401.5 \
+        left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
+    sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
+    start_board --no-wait --speed 1 --duration 20 --eeprom ee.bin
+    exec 3<>port
+    stty -F port 115200 raw -echo
+    "$drtool" board port set a.cal >b1.out 2>&1 || fail "board set failed: $(cat b1.out)"
+    exec 3<&-
+    kill -TERM "$board_pid"
+    wait_board
+    crc=$(sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' b1.out)
+    [ -n "$crc" ] || fail "b1.out: no crc8"
+    start_board --speed 5 --duration 6 --eeprom ee.bin
+    capture
+    wait_board
+    grep -qx "# calibration=stored crc8=$crc" cap.csv || fail "cap.csv: the boot block does not name the stored $crc"
+    has cap.out "calibration board: stored crc8=$crc; replayed with none"
+    has cap.out "(not the board's: give --calib FILE.cal, the file sent with drtool board PORT set)"
+    rc=0
+    "$drtool" replay cap.csv --check-board >replay.out 2>replay.err || rc=$?
+    [ "$rc" -eq 1 ] || fail "replay --check-board of a calibrated run without --calib is not exit 1 ($rc)"
+    has replay.err "cap.csv: the board ran with an uploaded calibration ('# calibration=stored crc8=$crc'): --check-board needs it"
+    rc=0
+    "$drtool" replay cap.csv --check-board --calib b.cal >replay.out 2>replay.err || rc=$?
+    [ "$rc" -eq 1 ] || fail "replay --check-board with another calibration is not exit 1 ($rc)"
+    has replay.err "but --calib b.cal is the calibration crc8="
+    "$drtool" replay cap.csv --check-board --calib a.cal >replay.out 2>replay.err ||
+        fail "replay --check-board --calib a.cal of the calibrated run failed"
+    grep -qE 'board pose ([0-9]+)/\1 bit-identical' replay.out || fail "replay.out: the board pose is not bit-identical"
+    # the live view says so too when it is given another calibration than the board's
+    start_board --speed 5 --duration 3 --eeprom ee.bin
+    capture --overwrite --calib b.cal
+    wait_board
+    has cap.out "calibration board: stored crc8=$crc; replayed with b.cal (not the board's: b.cal is crc8="
     ;;
 busy_port)
     # A second drtool on a port that a capture holds is refused at once, and the capture keeps every byte.

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <utility>
 
+#include "board_cal.hpp"
 #include "errors.hpp"
 #include "fw_board_config.h"
 #include "trace.hpp"
@@ -170,7 +171,15 @@ ReplaySettings LiveView::segment_settings(const TraceReader& reader, bool assume
     }
     // A metadata line the firmware may write to name its calibration (issue 26): shown as the board's.
     const auto named = meta.values.find("calibration");
-    if (named != meta.values.end()) calibration = "board: " + named->second + "; replayed with " + calibration;
+    if (named != meta.values.end()) {
+        const std::optional<BoardCalName> board = parse_board_cal_name(named->second);
+        std::string hint;
+        if (board && o_.calib && board->crc8 != o_.calib_crc8)
+            hint = " (not the board's: " + o_.calib_name + " is crc8=" + o_.calib_crc8 + ")";
+        else if (board && !o_.calib && board->kind != "default")
+            hint = " (not the board's: give --calib FILE.cal, the file sent with drtool board PORT set)";
+        calibration = "board: " + named->second + "; replayed with " + calibration + hint;
+    }
     const bool board_cols = reader.column_index("board_x_q8") >= 0 && reader.column_index("board_y_q8") >= 0 &&
                             reader.column_index("board_heading_bam32") >= 0;
     // Not for a capture that began while the board ran (--baseline-counts): the board's pose started before it.

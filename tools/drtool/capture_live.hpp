@@ -24,6 +24,7 @@ struct LiveOptions {
     std::optional<double> cpi;                     // --cpi (overrides the metadata)
     std::optional<ReplayCalibration> calib;        // --calib
     std::string calib_name;                        // its file
+    std::string calib_crc8;                        // its name on the board (board_cal.hpp)
 };
 
 // What the view shows: the current segment's pose and the counts over the whole capture.

@@ -7,6 +7,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <memory>
 #include <string>
 
+#include "board_cal.hpp"
 #include "calib_file.hpp"
 #include "errors.hpp"
 #include "format_into.hpp"
@@ -123,9 +125,9 @@ class BoardLink {
     std::string pending_;
 };
 
-// The nine set fields of a calibration file, as the firmware prints them (its own formatting, fw_cmd.c).
-std::string set_fields(const std::string& path) {
-    const drcal::Calibration c = drcal::read_calibration(path);
+}  // namespace
+
+std::string board_cal_fields(const drcal::Calibration& c) {
     const dr_cal_params_t p = drcal::to_core_params(c);
     char buf[FW_CMD_REPLY_MAX];
     const std::string r(buf, fw_cmd_reply_cal(buf, 1, &p, c.baseline_counts()));
@@ -134,12 +136,27 @@ std::string set_fields(const std::string& path) {
     return body.substr(head.size(), body.rfind(',') - head.size());
 }
 
+std::string board_cal_crc8(const drcal::Calibration& c) { return crc8_hex(board_cal_fields(c)); }
+
+std::optional<BoardCalName> parse_board_cal_name(const std::string& value) {
+    const std::size_t sp = value.find(' ');
+    if (sp == std::string::npos || sp == 0) return std::nullopt;
+    const std::string crc = value.substr(sp + 1);
+    if (crc.size() != 7 || crc.rfind("crc8=", 0) != 0 || !std::isxdigit(static_cast<unsigned char>(crc[5])) ||
+        !std::isxdigit(static_cast<unsigned char>(crc[6])))
+        return std::nullopt;
+    return BoardCalName{value.substr(0, sp), crc.substr(5)};
+}
+
+namespace {
+
 ExitCode run_board(const BoardOptions& o) {
     if ((o.action == "set") != !o.calib.empty())
         throw UsageError(o.action == "set" ? "board PORT set needs the calibration file: board PORT set FILE.cal"
                                            : "only set takes a file");
     std::string fields;
-    if (o.action == "set") fields = set_fields(o.calib);  // a bad file is refused before the port is opened
+    if (o.action == "set")
+        fields = board_cal_fields(drcal::read_calibration(o.calib));  // a bad file is refused before the port is opened
     BoardLink link(o);
     if (o.action == "version" || o.action == "get" || o.action == "clear") {
         const std::string r = link.exchange("!" + o.action);

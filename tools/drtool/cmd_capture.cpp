@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "board_cal.hpp"
 #include "calib_file.hpp"
 #include "capture_live.hpp"
 #include "errors.hpp"
@@ -515,8 +516,10 @@ ExitCode run_capture(const CaptureOptions& o) {
     if (o.baseline_counts) lo.baseline_counts = static_cast<std::uint16_t>(*o.baseline_counts);
     lo.cpi = o.cpi;
     if (!o.calib.empty()) {
-        lo.calib = drcal::to_replay(drcal::read_calibration(o.calib));
+        const drcal::Calibration c = drcal::read_calibration(o.calib);
+        lo.calib = drcal::to_replay(c);
         lo.calib_name = o.calib;
+        lo.calib_crc8 = board_cal_crc8(c);
     }
     CaptureSession session(o, std::move(lo));
     const EndReason end = session.run();

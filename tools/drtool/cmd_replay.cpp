@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "board_cal.hpp"
 #include "calib_file.hpp"
 #include "dead_reckoning.h"
 #include "dr_oracle.hpp"
@@ -35,6 +36,8 @@ struct ReplayOptions {
 
 // The replay's settings: D and the unit from the options, else from the trace's metadata; the calibration from
 // --calib, or for a board log under --check-board the identity the firmware runs without a calibration header.
+// Under --check-board a log whose metadata names an uploaded calibration needs its file as --calib, and a --calib
+// whose crc8 is not the one the log names is refused: either would only end in every pose differing.
 ReplaySettings replay_settings(const ReplayOptions& o, const TraceReader& reader) {
     ReplaySettings settings;
     settings.reference = o.reference;
@@ -51,12 +54,29 @@ ReplaySettings replay_settings(const ReplayOptions& o, const TraceReader& reader
     } else if (reader.metadata().cpi) {
         settings.cpi = *reader.metadata().cpi;
     }
+    // The calibration the board names in its metadata block (firmware 0.3.0 on), by its crc8.
+    const auto named = reader.metadata().values.find("calibration");
+    const std::string board_cal_text = named == reader.metadata().values.end() ? std::string() : named->second;
+    const std::optional<BoardCalName> board_cal = parse_board_cal_name(board_cal_text);
     if (!o.calib.empty()) {
         if (o.reference)
             throw UsageError("--calib applies to the fixed-point core: it does not combine with --reference");
         if (o.baseline_counts || o.cpi)
             throw UsageError("--calib sets D and the unit: it does not combine with --baseline-counts or --cpi");
-        settings.calib = drcal::to_replay(drcal::read_calibration(o.calib));
+        const drcal::Calibration c = drcal::read_calibration(o.calib);
+        if (o.check_board && board_cal && board_cal->crc8 != board_cal_crc8(c))
+            throw InputError(reader.name() + ": the board ran with '# calibration=" + board_cal_text +
+                             "', but --calib " + o.calib + " is the calibration crc8=" + board_cal_crc8(c) +
+                             ": the board's pose cannot be reproduced with it; give the file that was sent with "
+                             "drtool board PORT set (drtool board PORT get shows the board's crc8 and fields)");
+        settings.calib = drcal::to_replay(c);
+    } else if (o.check_board && board_cal && board_cal->kind != "default") {
+        // An uploaded calibration: the log names it by its crc8 only, so its fields must come from its file.
+        throw InputError(reader.name() +
+                         ": the board ran with an uploaded calibration ('# calibration=" + board_cal_text +
+                         "'): --check-board needs it to replay the board's pipeline: give --calib FILE.cal, the "
+                         "file that was sent with drtool board PORT set (its crc8 is " +
+                         board_cal->crc8 + ")");
     } else if (o.check_board && reader.metadata().values.count("firmware") != 0) {
         // A board log (it names its firmware): replay it as the board ran it. A firmware built without a
         // calibration header uses the identity at its cpi and baseline and the default slip detector;
