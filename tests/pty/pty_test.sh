@@ -338,6 +338,12 @@ calibrated_run)
     "$drtool" replay cap.csv --check-board --calib a.cal >replay.out 2>replay.err ||
         fail "replay --check-board --calib a.cal of the calibrated run failed"
     grep -qE 'board pose ([0-9]+)/\1 bit-identical' replay.out || fail "replay.out: the board pose is not bit-identical"
+    # plot has no --calib: it says that its trajectory is not the board's, and how to draw that one
+    "$drtool" plot cap.csv -o plot.svg 2>plot.err || fail "plot of the calibrated run failed"
+    has plot.err "cap.csv: the board ran with an uploaded calibration ('# calibration=stored crc8=$crc'), which plot does not know"
+    "$drtool" replay cap.csv --calib a.cal -o traj.csv >/dev/null || fail "replay -o traj.csv failed"
+    "$drtool" plot traj.csv -o plot.svg 2>plot.err || fail "plot of the replayed trajectory failed"
+    lacks plot.err "which plot does not know"
     # the live view says so too when it is given another calibration than the board's
     start_board --speed 5 --duration 3 --eeprom ee.bin
     capture --overwrite --calib b.cal

@@ -11,10 +11,13 @@
 #include <string>
 #include <vector>
 
+#include "board_cal.hpp"
+#include "errors.hpp"
 #include "metrics.hpp"
 #include "run.hpp"
 #include "subcommand.hpp"
 #include "svg.hpp"
+#include "trace.hpp"
 #include "output_file.hpp"
 
 namespace drtool {
@@ -112,6 +115,27 @@ void check_plot_options(const PlotOptions& o) {
         throw UsageError("standard input ('-') can be read once: give it as one of the inputs only");
 }
 
+// A board log whose metadata names an uploaded calibration is drawn here without it (plot has no --calib): the
+// trajectory is not the board's, so say how to draw that one.
+void warn_uploaded_calibration(const std::string& path) {
+    std::optional<TraceReader> opened;
+    try {
+        opened.emplace(path);
+    } catch (const InputError&) {
+        return;  // load_run read it; a warning is no reason to fail now
+    }
+    const TraceReader& reader = *opened;
+    const auto named = reader.metadata().values.find("calibration");
+    if (named == reader.metadata().values.end()) return;
+    const std::optional<BoardCalName> cal = parse_board_cal_name(named->second);
+    if (!cal || cal->kind == "default") return;
+    warn(path + ": the board ran with an uploaded calibration ('# calibration=" + named->second +
+         "'), which plot does not know: this is the uncalibrated trajectory; for the board's, run 'drtool replay " +
+         path +
+         " --calib FILE.cal -o trajectory.csv' (FILE.cal: the file sent with drtool board PORT set) and "
+         "plot trajectory.csv");
+}
+
 // Every input loaded (a trace is replayed here); progress on standard error.
 std::vector<drreport::Run> load_plot_runs(const PlotOptions& o) {
     drreport::LoadOptions lo;
@@ -130,6 +154,8 @@ std::vector<drreport::Run> load_plot_runs(const PlotOptions& o) {
     }
     progress.finish();
     for (const auto& r : runs) warn_left_out(r.left_out);
+    for (std::size_t i = 0; i < runs.size(); ++i)
+        if (runs[i].from_trace && o.inputs[i] != "-") warn_uploaded_calibration(o.inputs[i]);
     return runs;
 }
 
