@@ -128,6 +128,14 @@ wrong_baud)
     has cap.out "capture: 0 segments;"
     has board.out "the reader's port was not at 115200 baud"
     if cmp -s cap.csv board.csv; then fail "the bytes came through unchanged at the wrong rate"; fi
+    # drtool board at the wrong rate names the right one
+    start_board --no-wait --speed 1 --duration 4
+    rc=0
+    "$drtool" board port version --baud 57600 --timeout 0.3 --tries 1 >b1.out 2>&1 || rc=$?
+    kill -TERM "$board_pid"
+    wait_board
+    [ "$rc" -eq 1 ] || fail "board version at 57600 is not exit 1 ($rc)"
+    has b1.out "(the board sends at 115200 baud; this port is set to 57600: give --baud 115200 or leave --baud out)"
     ;;
 sigint)
     # Ctrl-C: the file holds every byte received up to then (the start of the board's log), the summary is printed,

@@ -41,6 +41,8 @@ struct BoardOptions {
     int tries = 3;
 };
 
+constexpr unsigned kBoardBaud = 115200;  // the firmware's rate (hal/board/fw_timing.h FW_UART_BAUD)
+
 std::string crc8_hex(const std::string& text) {
     char hex[4];
     drtool::format_into(hex, "%02x", fw_log_crc8(0, text.data(), static_cast<std::uint8_t>(text.size())));
@@ -73,11 +75,16 @@ class BoardLink {
             // garbled on the way, or a set/clear while the board still writes the previous one to its EEPROM
             if (last != "#>err,rx" && last != "#>err,crc" && last != "#>err,busy" && !last.empty()) return last;
         }
+        const std::string why =
+            o_.baud != kBoardBaud
+                ? "the board sends at " + std::to_string(kBoardBaud) + " baud; this port is set to " +
+                      std::to_string(o_.baud) + ": give --baud " + std::to_string(kBoardBaud) + " or leave --baud out"
+            : received_ == 0 ? "nothing came from the port: is the board on this port, powered and flashed?"
+                             : "is the board on this port, at " + std::to_string(o_.baud) + " baud?";
         throw InputError(o_.port + ": '" + body + "': " +
                          (last.empty() ? "no reply from the board in " + number_text(o_.timeout_s) + " s"
                                        : "the board refused it as garbled (" + last + ")") +
-                         " after " + std::to_string(o_.tries) + " tries (is the board on this port, at " +
-                         std::to_string(o_.baud) + " baud?)");
+                         " after " + std::to_string(o_.tries) + " tries (" + why + ")");
     }
 
   private:
@@ -116,6 +123,7 @@ class BoardLink {
             if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
             if (n <= 0) throw InputError(o_.port + ": the port hung up while waiting for the board's reply");
             pending_.append(buf, static_cast<std::size_t>(n));
+            received_ += static_cast<unsigned long long>(n);
         }
     }
 
@@ -123,6 +131,7 @@ class BoardLink {
     const BoardOptions& o_;
     int fd_ = -1;
     std::string pending_;
+    unsigned long long received_ = 0;  // bytes read from the port, replies and log lines alike
 };
 
 }  // namespace
