@@ -7,7 +7,7 @@
 #   pty_test.sh DRTOOL SCENARIO WORKDIR
 #
 # Scenarios: capture, reset, midstream, midstream_baseline, wrong_baud, sigint, terminal, rx, commands, upload,
-# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, errors (no pty).
+# upload_powercut_byte, upload_powercut_cycle, upload_powercut_end, calibrated_run, busy_port, errors (no pty).
 set -euo pipefail
 drtool=$1
 scenario=$2
@@ -128,6 +128,14 @@ wrong_baud)
     has cap.out "capture: 0 segments;"
     has board.out "the reader's port was not at 115200 baud"
     if cmp -s cap.csv board.csv; then fail "the bytes came through unchanged at the wrong rate"; fi
+    # drtool board at the wrong rate names the right one
+    start_board --no-wait --speed 1 --duration 4
+    rc=0
+    "$drtool" board port version --baud 57600 --timeout 0.3 --tries 1 >b1.out 2>&1 || rc=$?
+    kill -TERM "$board_pid"
+    wait_board
+    [ "$rc" -eq 1 ] || fail "board version at 57600 is not exit 1 ($rc)"
+    has b1.out "(the board sends at 115200 baud; this port is set to 57600: give --baud 115200 or leave --baud out)"
     ;;
 sigint)
     # Ctrl-C: the file holds every byte received up to then (the start of the board's log), the summary is printed,
@@ -304,6 +312,68 @@ upload_powercut_*)
             echo "cut in page write 1 ($mode): $got"
         fi
     done
+    ;;
+calibrated_run)
+    # The owner's path (docs/board-guide.md section 15): a calibration set, the board powered off and on (fw-sim again
+    # on its EEPROM file), the calibrated run captured and replayed against the board's pose. The log names the
+    # calibration by its crc8 only: replay --check-board asks for the file that was sent, and refuses another one.
+    printf '%s\n' "# format=dr_calib_v1" unit_cpi=400 baseline_in=3.9499 pair_yaw_deg=0.3015 left.cpi_x=401.5 \
+        left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
+    sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
+    start_board --no-wait --speed 1 --duration 20 --eeprom ee.bin
+    exec 3<>port
+    stty -F port 115200 raw -echo
+    "$drtool" board port set a.cal >b1.out 2>&1 || fail "board set failed: $(cat b1.out)"
+    exec 3<&-
+    kill -TERM "$board_pid"
+    wait_board
+    crc=$(sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' b1.out)
+    [ -n "$crc" ] || fail "b1.out: no crc8"
+    start_board --speed 5 --duration 6 --eeprom ee.bin
+    capture
+    wait_board
+    grep -qx "# calibration=stored crc8=$crc" cap.csv || fail "cap.csv: the boot block does not name the stored $crc"
+    has cap.out "calibration board: stored crc8=$crc; replayed with none"
+    has cap.out "(not the board's: give --calib FILE.cal, the file sent with drtool board PORT set)"
+    rc=0
+    "$drtool" replay cap.csv --check-board >replay.out 2>replay.err || rc=$?
+    [ "$rc" -eq 1 ] || fail "replay --check-board of a calibrated run without --calib is not exit 1 ($rc)"
+    has replay.err "cap.csv: the board ran with an uploaded calibration ('# calibration=stored crc8=$crc'): --check-board needs it"
+    rc=0
+    "$drtool" replay cap.csv --check-board --calib b.cal >replay.out 2>replay.err || rc=$?
+    [ "$rc" -eq 1 ] || fail "replay --check-board with another calibration is not exit 1 ($rc)"
+    has replay.err "but --calib b.cal is the calibration crc8="
+    "$drtool" replay cap.csv --check-board --calib a.cal >replay.out 2>replay.err ||
+        fail "replay --check-board --calib a.cal of the calibrated run failed"
+    grep -qE 'board pose ([0-9]+)/\1 bit-identical' replay.out || fail "replay.out: the board pose is not bit-identical"
+    # plot has no --calib: it says that its trajectory is not the board's, and how to draw that one
+    "$drtool" plot cap.csv -o plot.svg 2>plot.err || fail "plot of the calibrated run failed"
+    has plot.err "cap.csv: the board ran with an uploaded calibration ('# calibration=stored crc8=$crc'), which plot does not know"
+    "$drtool" replay cap.csv --calib a.cal -o traj.csv >/dev/null || fail "replay -o traj.csv failed"
+    "$drtool" plot traj.csv -o plot.svg 2>plot.err || fail "plot of the replayed trajectory failed"
+    lacks plot.err "which plot does not know"
+    # the live view says so too when it is given another calibration than the board's
+    start_board --speed 5 --duration 3 --eeprom ee.bin
+    capture --overwrite --calib b.cal
+    wait_board
+    has cap.out "calibration board: stored crc8=$crc; replayed with b.cal (not the board's: b.cal is crc8="
+    ;;
+busy_port)
+    # A second drtool on a port that a capture holds is refused at once, and the capture keeps every byte.
+    start_board --speed 2 --duration 5
+    timeout 60 "$drtool" capture port -o cap.csv >cap.out 2>cap.err &
+    cap_pid=$!
+    for _ in $(seq 500); do
+        [ -s cap.csv ] && break
+        sleep 0.02
+    done
+    rc=0
+    "$drtool" board port version --timeout 0.5 --tries 1 >b1.out 2>&1 || rc=$?
+    [ "$rc" -eq 1 ] || fail "board on a port that a capture holds is not exit 1 ($rc)"
+    has b1.out "drtool: error: port: the port is in use by another drtool"
+    wait "$cap_pid" || fail "capture exited non-zero"
+    wait_board
+    cmp cap.csv board.csv || fail "the capture differs from what the board sent"
     ;;
 errors)
     # The errors capture and fw-sim say before anything runs, and a file read as a port (not a terminal) to its end.

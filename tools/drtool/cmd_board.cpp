@@ -7,6 +7,7 @@
 #include <poll.h>
 #include <unistd.h>
 
+#include <cctype>
 #include <cerrno>
 #include <algorithm>
 #include <chrono>
@@ -15,6 +16,7 @@
 #include <memory>
 #include <string>
 
+#include "board_cal.hpp"
 #include "calib_file.hpp"
 #include "errors.hpp"
 #include "format_into.hpp"
@@ -38,6 +40,8 @@ struct BoardOptions {
     double timeout_s = 2.0;
     int tries = 3;
 };
+
+constexpr unsigned kBoardBaud = 115200;  // the firmware's rate (hal/board/fw_timing.h FW_UART_BAUD)
 
 std::string crc8_hex(const std::string& text) {
     char hex[4];
@@ -71,11 +75,16 @@ class BoardLink {
             // garbled on the way, or a set/clear while the board still writes the previous one to its EEPROM
             if (last != "#>err,rx" && last != "#>err,crc" && last != "#>err,busy" && !last.empty()) return last;
         }
+        const std::string why =
+            o_.baud != kBoardBaud
+                ? "the board sends at " + std::to_string(kBoardBaud) + " baud; this port is set to " +
+                      std::to_string(o_.baud) + ": give --baud " + std::to_string(kBoardBaud) + " or leave --baud out"
+            : received_ == 0 ? "nothing came from the port: is the board on this port, powered and flashed?"
+                             : "is the board on this port, at " + std::to_string(o_.baud) + " baud?";
         throw InputError(o_.port + ": '" + body + "': " +
                          (last.empty() ? "no reply from the board in " + number_text(o_.timeout_s) + " s"
                                        : "the board refused it as garbled (" + last + ")") +
-                         " after " + std::to_string(o_.tries) + " tries (is the board on this port, at " +
-                         std::to_string(o_.baud) + " baud?)");
+                         " after " + std::to_string(o_.tries) + " tries (" + why + ")");
     }
 
   private:
@@ -114,6 +123,7 @@ class BoardLink {
             if (n < 0 && (errno == EINTR || errno == EAGAIN)) continue;
             if (n <= 0) throw InputError(o_.port + ": the port hung up while waiting for the board's reply");
             pending_.append(buf, static_cast<std::size_t>(n));
+            received_ += static_cast<unsigned long long>(n);
         }
     }
 
@@ -121,11 +131,12 @@ class BoardLink {
     const BoardOptions& o_;
     int fd_ = -1;
     std::string pending_;
+    unsigned long long received_ = 0;  // bytes read from the port, replies and log lines alike
 };
 
-// The nine set fields of a calibration file, as the firmware prints them (its own formatting, fw_cmd.c).
-std::string set_fields(const std::string& path) {
-    const drcal::Calibration c = drcal::read_calibration(path);
+}  // namespace
+
+std::string board_cal_fields(const drcal::Calibration& c) {
     const dr_cal_params_t p = drcal::to_core_params(c);
     char buf[FW_CMD_REPLY_MAX];
     const std::string r(buf, fw_cmd_reply_cal(buf, 1, &p, c.baseline_counts()));
@@ -134,12 +145,27 @@ std::string set_fields(const std::string& path) {
     return body.substr(head.size(), body.rfind(',') - head.size());
 }
 
+std::string board_cal_crc8(const drcal::Calibration& c) { return crc8_hex(board_cal_fields(c)); }
+
+std::optional<BoardCalName> parse_board_cal_name(const std::string& value) {
+    const std::size_t sp = value.find(' ');
+    if (sp == std::string::npos || sp == 0) return std::nullopt;
+    const std::string crc = value.substr(sp + 1);
+    if (crc.size() != 7 || crc.rfind("crc8=", 0) != 0 || !std::isxdigit(static_cast<unsigned char>(crc[5])) ||
+        !std::isxdigit(static_cast<unsigned char>(crc[6])))
+        return std::nullopt;
+    return BoardCalName{value.substr(0, sp), crc.substr(5)};
+}
+
+namespace {
+
 ExitCode run_board(const BoardOptions& o) {
     if ((o.action == "set") != !o.calib.empty())
         throw UsageError(o.action == "set" ? "board PORT set needs the calibration file: board PORT set FILE.cal"
                                            : "only set takes a file");
     std::string fields;
-    if (o.action == "set") fields = set_fields(o.calib);  // a bad file is refused before the port is opened
+    if (o.action == "set")
+        fields = board_cal_fields(drcal::read_calibration(o.calib));  // a bad file is refused before the port is opened
     BoardLink link(o);
     if (o.action == "version" || o.action == "get" || o.action == "clear") {
         const std::string r = link.exchange("!" + o.action);

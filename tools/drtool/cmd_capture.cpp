@@ -7,6 +7,7 @@
 // raw, 8N1, no flow control, --baud (115200 by default, the board's rate: hal/board/fw_timing.h FW_UART_BAUD).
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/file.h>
 #include <sys/ioctl.h>
 #include <sys/stat.h>
 #include <termios.h>
@@ -23,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "board_cal.hpp"
 #include "calib_file.hpp"
 #include "capture_live.hpp"
 #include "errors.hpp"
@@ -120,6 +122,15 @@ int open_port(const std::string& port, unsigned baud, bool& is_terminal) {
     termios t{};
     is_terminal = ::tcgetattr(fd, &t) == 0;
     if (!is_terminal) return fd;  // a file or a pipe: no line to set
+    // One drtool per port (the lock pySerial's exclusive=True takes too, flock(2)): two programs reading one port
+    // each get part of the board's bytes, so a capture would lose lines and a command its reply.
+    if (::flock(fd, LOCK_EX | LOCK_NB) != 0 && errno == EWOULDBLOCK) {
+        ::close(fd);
+        throw InputError(port +
+                         ": the port is in use by another drtool (a capture, or a board command): two programs "
+                         "reading one port would each get part of the board's bytes; stop the other one first "
+                         "(Ctrl-C ends a capture, with everything it received kept)");
+    }
     speed_t speed = B115200;
     for (const auto& [n, b] : kSpeeds)
         if (n == baud) speed = b;
@@ -505,8 +516,10 @@ ExitCode run_capture(const CaptureOptions& o) {
     if (o.baseline_counts) lo.baseline_counts = static_cast<std::uint16_t>(*o.baseline_counts);
     lo.cpi = o.cpi;
     if (!o.calib.empty()) {
-        lo.calib = drcal::to_replay(drcal::read_calibration(o.calib));
+        const drcal::Calibration c = drcal::read_calibration(o.calib);
+        lo.calib = drcal::to_replay(c);
         lo.calib_name = o.calib;
+        lo.calib_crc8 = board_cal_crc8(c);
     }
     CaptureSession session(o, std::move(lo));
     const EndReason end = session.run();
