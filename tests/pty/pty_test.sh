@@ -63,6 +63,12 @@ talk() {
 has() { grep -qF -- "$2" "$1" || fail "$1 lacks: $2"; }
 lacks() { ! grep -qF -- "$2" "$1" || fail "$1 has: $2"; }
 size() { stat -c %s "$1"; }
+# Two calibration files that differ in D only: a.cal, b.cal.
+write_cals() {
+    printf '%s\n' "# format=dr_calib_v1" unit_cpi=400 baseline_in=3.9499 pair_yaw_deg=0.3015 left.cpi_x=401.5 \
+        left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
+    sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
+}
 
 case "$scenario" in
 capture)
@@ -247,9 +253,7 @@ upload_powercut_*)
     end) cut=(--power-cut-cycle-us 5000) ;;
     *) fail "unknown cut $mode" ;;
     esac
-    printf '%s\n' "# format=dr_calib_v1" unit_cpi=400 baseline_in=3.9499 pair_yaw_deg=0.3015 left.cpi_x=401.5 \
-        left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
-    sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
+    write_cals
     # the crc8 a get reply ends with, and its source word: "uploaded 78", "default 4a"
     named() { sed -n 's/^board: cal,\(uploaded\|default\),.*,\([0-9a-f][0-9a-f]\)$/\1 \2/p' "$1"; }
     crc_of() { sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' "$1"; }
@@ -317,9 +321,7 @@ calibrated_run)
     # The owner's path (docs/board-guide.md section 15): a calibration set, the board powered off and on (fw-sim again
     # on its EEPROM file), the calibrated run captured and replayed against the board's pose. The log names the
     # calibration by its crc8 only: replay --check-board asks for the file that was sent, and refuses another one.
-    printf '%s\n' "# format=dr_calib_v1" unit_cpi=400 baseline_in=3.9499 pair_yaw_deg=0.3015 left.cpi_x=401.5 \
-        left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
-    sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
+    write_cals
     start_board --no-wait --speed 1 --duration 20 --eeprom ee.bin
     exec 3<>port
     stty -F port 115200 raw -echo
