@@ -24,8 +24,8 @@ static void dr_cfg_increment(uint16_t DR_RAM *v)
 }
 
 /* *out = v / 2^shift rounded to nearest, ties to even (v unsigned, 16-bit digits, most significant first): the
- * rounding of dr_u64_shr_round and dr_u64_shr_round64 (dr_fixed64.c), one bit per step, which is slow but small and
- * runs at configuration time only. Its own digits rather than those helpers so that an on-chip image links no 64-bit
+ * rounding of dr_u64_shr_round (dr_fixed64.c), one bit per step, which is slow but small and
+ * runs at configuration time only. Its own digits rather than that helper so that an on-chip image links no 64-bit
  * helper (docs/pic18.md). */
 static void dr_cfg_shr_round(const uint16_t DR_RAM *v, uint8_t shift, uint16_t DR_RAM *out)
 {

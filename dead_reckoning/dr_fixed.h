@@ -94,16 +94,13 @@ void dr_u64_add(const dr_u64_t DR_RAM *a, const dr_u64_t DR_RAM *b, dr_u64_t DR_
  * status); *overflow is left alone otherwise. */
 int32_t dr_s64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
 
-/* a * b / 2^shift rounded to nearest, ties to even (1 <= shift <= 62): dr_s64_shr_round of the exact product,
- * with its *overflow contract. */
-uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
-
 /* Unsigned variant: v / 2^shift rounded to nearest, ties to even, as uint32 (0 <= shift <= 63).
  * Sets *overflow = 1 when the result exceeds 0xFFFFFFFF. */
-int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow);
+uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RAM *overflow);
 
-/* *q = v / 2^shift rounded to nearest, ties to even, as a 64-bit value (v unsigned, 0 <= shift <= 63). */
-void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q);
+/* a * b / 2^shift rounded to nearest, ties to even (1 <= shift <= 62): dr_s64_shr_round of the exact product,
+ * with its *overflow contract. */
+int32_t dr_mul_s32_s32_shr_round(int32_t a, int32_t b, uint8_t shift, uint8_t DR_RAM *overflow);
 
 /* *neg = -v modulo 2^64. */
 void dr_u64_neg(const dr_u64_t DR_RAM *v, dr_u64_t DR_RAM *neg);

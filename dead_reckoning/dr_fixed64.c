@@ -69,13 +69,3 @@ uint32_t dr_u64_shr_round(const dr_u64_t DR_RAM *v, uint8_t shift, uint8_t DR_RA
     }
     return r;
 }
-
-void dr_u64_shr_round64(const dr_u64_t DR_RAM *v, uint8_t shift, dr_u64_t DR_RAM *q)
-{
-    uint8_t up;
-    dr_u64_t t;
-    dr_u64_shr(v, shift, &t);
-    up = dr_round_up(v, shift, t.lo); /* before *q is written: q may be v */
-    q->lo = t.lo + up;
-    q->hi = t.hi + ((q->lo < t.lo) ? 1u : 0u);
-}
