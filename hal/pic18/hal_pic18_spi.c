@@ -28,17 +28,24 @@ void hal_spi_init(void)
     SSP1CON1 = (uint8_t)(0x20u | FW_SPI_SSPM_BITS); /* SSPEN, CKP = 0, SSPM = 0001 (Fosc/16) */
 }
 
+/* One byte out on SDO1 and the byte shifted in from SDI1 meanwhile (reading SSP1BUF clears BF). /CS is the
+ * caller's. */
+static inline uint8_t spi_exchange(uint8_t out)
+{
+    uint8_t polls = SPI_POLL_LIMIT;
+    PIR1bits.SSP1IF = 0;
+    SSP1BUF = out;
+    while (PIR1bits.SSP1IF == 0u && --polls != 0u) {
+    }
+    return SSP1BUF;
+}
+
 void hal_spi_write(const uint8_t *bytes, uint8_t count)
 {
     uint8_t i;
     LATAbits.LATA2 = 0;
     for (i = 0u; i < count; ++i) {
-        uint8_t polls = SPI_POLL_LIMIT;
-        PIR1bits.SSP1IF = 0;
-        SSP1BUF = bytes[i];
-        while (PIR1bits.SSP1IF == 0u && --polls != 0u) {
-        }
-        (void)SSP1BUF; /* clears BF */
+        (void)spi_exchange(bytes[i]);
     }
     LATAbits.LATA2 = 1;
 }
@@ -52,12 +59,7 @@ void hal_spi_transfer(uint8_t device, uint8_t *buf, uint8_t count)
         LATAbits.LATA2 = 0;
     }
     for (i = 0u; i < count; ++i) {
-        uint8_t polls = SPI_POLL_LIMIT;
-        PIR1bits.SSP1IF = 0;
-        SSP1BUF = buf[i];
-        while (PIR1bits.SSP1IF == 0u && --polls != 0u) {
-        }
-        buf[i] = SSP1BUF; /* the byte shifted in from SDI1 meanwhile; reading clears BF */
+        buf[i] = spi_exchange(buf[i]);
     }
     LATAbits.LATA3 = 1;
     LATAbits.LATA2 = 1;
