@@ -3,75 +3,54 @@
  *   'C' u16 baseline_counts -> OK                          (resets the pose)
  *   'S' i16 left_dx, left_dy, right_dx, right_dy -> OK, f32 x, f32 y, f32 theta (IEEE bits, little-endian)
  *       with a MARK just before and just after the drf_step() call
- *   'E' -> OK (two MARKs with nothing between)   'Q' -> OK, then stops the simulation */
-#include <avr/interrupt.h>
-#include <avr/io.h>
-#include <avr/sleep.h>
+ *   'E', 'I', 'Q': the link's common commands (tests/avr/avr_link_io.h) */
 #include <stdint.h>
 #include <string.h>
 
-#include "avr_link.h"
+#include "avr_link_io.h"
 #include "dr_float.h"
-
-#define LINK_MARK _SFR_MEM8(DR_AVR_ADDR_MARK)
-#define LINK_IN _SFR_MEM8(DR_AVR_ADDR_IN)
-#define LINK_OUT _SFR_MEM8(DR_AVR_ADDR_OUT)
 
 static drf_pose_t pose;
 static drf_step_detail_t detail;
 static float baseline;
-
-static uint16_t in_u16(void) {
-    uint16_t lo = LINK_IN;
-    uint16_t hi = LINK_IN;
-    return (uint16_t)(lo | (uint16_t)(hi << 8));
-}
 
 static void out_f32(float v) {
     uint8_t b[4];
     uint8_t i;
     memcpy(b, &v, sizeof b);
     for (i = 0u; i < 4u; ++i) {
-        LINK_OUT = b[i];
+        out_u8(b[i]);
     }
 }
 
 int main(void) {
     for (;;) {
-        uint8_t cmd = LINK_IN;
+        uint8_t cmd = in_u8();
         switch (cmd) {
             case DR_AVR_CMD_CONFIG:
                 baseline = (float)in_u16();
                 pose.x = 0.0f;
                 pose.y = 0.0f;
                 pose.theta = 0.0f;
-                LINK_OUT = DR_AVR_REPLY_OK;
+                out_u8(DR_AVR_REPLY_OK);
                 break;
             case DR_AVR_CMD_STEP: {
                 int16_t ldx = (int16_t)in_u16();
                 int16_t ldy = (int16_t)in_u16();
                 int16_t rdx = (int16_t)in_u16();
                 int16_t rdy = (int16_t)in_u16();
-                LINK_MARK = 0u;
+                link_mark(0u);
                 drf_step(&pose, ldx, ldy, rdx, rdy, baseline, &detail);
-                LINK_MARK = 0u;
-                LINK_OUT = DR_AVR_REPLY_OK;
+                link_mark(0u);
+                out_u8(DR_AVR_REPLY_OK);
                 out_f32(pose.x);
                 out_f32(pose.y);
                 out_f32(pose.theta);
                 break;
             }
-            case DR_AVR_CMD_EMPTY_MARKS:
-                LINK_MARK = 0u;
-                LINK_MARK = 0u;
-                LINK_OUT = DR_AVR_REPLY_OK;
+            default:
+                if (!link_common_command(cmd)) out_u8(DR_AVR_REPLY_BAD_COMMAND);
                 break;
-            case DR_AVR_CMD_QUIT:
-                LINK_OUT = DR_AVR_REPLY_OK;
-                cli();
-                sleep_cpu();
-                break;
-            default: LINK_OUT = DR_AVR_REPLY_BAD_COMMAND; break;
         }
     }
 }
