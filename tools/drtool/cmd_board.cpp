@@ -22,10 +22,10 @@
 #include "format_into.hpp"
 #include "serial_port.hpp"
 #include "subcommand.hpp"
+#include "trace.hpp"
 
 extern "C" {
 #include "fw_cmd.h"
-#include "fw_log.h"
 }
 
 namespace drtool {
@@ -36,16 +36,16 @@ struct BoardOptions {
     std::string port;
     std::string action;
     std::string calib;
-    unsigned baud = 115200;
+    unsigned baud = drtool::kBoardBaud;
     double timeout_s = 2.0;
     int tries = 3;
 };
 
-constexpr unsigned kBoardBaud = 115200;  // the firmware's rate (hal/board/fw_timing.h FW_UART_BAUD)
+using drtool::kBoardBaud;
 
 std::string crc8_hex(const std::string& text) {
     char hex[4];
-    drtool::format_into(hex, "%02x", fw_log_crc8(0, text.data(), static_cast<std::uint8_t>(text.size())));
+    drtool::format_into(hex, "%02x", drtool::crc8_smbus(text));
     return hex;
 }
 

@@ -39,7 +39,7 @@ namespace drtool {
 
 namespace {
 
-constexpr unsigned kBoardBaud = 115200;    // the firmware's rate (FW_UART_BAUD)
+using drtool::kBoardBaud;
 constexpr double kTerminalStatusS = 0.25;  // the in-place status line: 4 updates a second at most
 constexpr double kPlainStatusS = 1.0;      // a plain status line each second when stdout is not a terminal
 constexpr double kPlotEveryS = 3.0;        // --plot is rewritten this often (when it has changed)

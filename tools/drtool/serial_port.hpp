@@ -5,7 +5,12 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "fw_timing.h"
+
 namespace drtool {
+
+// The rate the firmware sends and receives at (hal/board/fw_timing.h).
+inline constexpr unsigned kBoardBaud = FW_UART_BAUD;
 
 // --baud's check: one of the rates Linux's termios has.
 CLI::Validator baud_check();
