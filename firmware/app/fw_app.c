@@ -128,7 +128,6 @@ dr_config_status_t fw_app_init(fw_app_t DR_RAM *app, uint32_t now_us)
     fw_cmd_line_clear(&app->cmd_line);
     app->cmd_ready = 0u;
     app->reply_len = 0u;
-    app->cmd_errors = 0u;
     hal_uart_rx_enable();
     app->next_sample_us = now_us + FW_SAMPLE_PERIOD_US;
     app->seq = 0u;

@@ -114,8 +114,7 @@ typedef struct {
     uint8_t cmd_ready;      /* cmd_line holds a whole line, not answered yet */
     fw_cmd_t cmd;           /* the parsed command (scratch) */
     char reply[FW_CMD_REPLY_MAX];
-    uint8_t reply_len;   /* a reply waiting for room in the log's ring (0: none) */
-    uint16_t cmd_errors; /* command lines refused since boot (saturates) */
+    uint8_t reply_len; /* a reply waiting for room in the log's ring (0: none) */
 } fw_app_t;
 
 /* Power-up at now_us: everything initialised, the calibration the EEPROM's newest valid slot holds (else the

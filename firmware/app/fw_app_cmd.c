@@ -72,9 +72,6 @@ void fw_app_cmd_answer(fw_app_t DR_RAM *app)
             app->reply_len = fw_app_cmd_execute(app);
         } else {
             app->reply_len = fw_cmd_reply_error(app->reply, st); /* refused: nothing changed */
-            if (app->cmd_errors != 0xFFFFu) {
-                ++app->cmd_errors;
-            }
         }
         fw_cmd_line_clear(&app->cmd_line);
         app->cmd_ready = 0u;

@@ -49,7 +49,7 @@ typedef struct {
     uint16_t baseline_counts;
     uint16_t cpi;
     uint16_t sample_hz;
-    const char *calibration;  /* "default" / "uploaded" (up to 16 characters), or 0: no calibration line */
+    const char *calibration;  /* "default" / "stored" (up to 16 characters), or 0: no calibration line */
     uint8_t calibration_crc8; /* its cal_crc8 (fw_cmd.h) */
 } fw_log_meta_t;
 

@@ -205,14 +205,6 @@ void uart_rx_overrun()
     if (st().uart_rx_on)
         rx_mark_lost();
 }
-bool uart_rx_enabled()
-{
-    return st().uart_rx_on;
-}
-std::size_t uart_rx_waiting()
-{
-    return static_cast<std::uint8_t>(st().rx_head - st().rx_tail);
-}
 const std::string &uart_rx_input()
 {
     return st().uart_rx;

@@ -74,8 +74,6 @@ void uart_rx_arrived(std::uint8_t byte);
 void uart_rx_framing_error();
 // The receiver overran (OERR: the vector held off past the EUSART's two-byte FIFO): a loss marked here.
 void uart_rx_overrun();
-bool uart_rx_enabled();
-std::size_t uart_rx_waiting();      // bytes in the receive ring
 const std::string &uart_rx_input(); // every byte arrived since reset()
 
 // ---- PWM ----
