@@ -69,6 +69,9 @@ write_cals() {
         left.cpi_y=398.25 left.yaw_deg=2.0036 right.cpi_x=400 right.cpi_y=401 right.yaw_deg=-1.4951 >a.cal
     sed 's/^baseline_in=.*/baseline_in=4.25/' a.cal >b.cal
 }
+# The crc8 a get reply ends with, and its source word ("uploaded 78", "default 4a"); the crc8 a set reports.
+named() { sed -n 's/^board: cal,\(uploaded\|default\),.*,\([0-9a-f][0-9a-f]\)$/\1 \2/p' "$1"; }
+crc_of() { sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' "$1"; }
 
 case "$scenario" in
 capture)
@@ -206,18 +209,8 @@ commands)
 upload)
     # drtool board against the board: a calibration file uploaded, acknowledged, read back and compared; the next
     # metadata block names it; clear goes back to the compiled-in one; a board that does not answer is an error.
-    cat >robot.cal <<'CAL'
-# format=dr_calib_v1
-unit_cpi=400
-baseline_in=3.9499
-pair_yaw_deg=0.3015
-left.cpi_x=401.5
-left.cpi_y=398.25
-left.yaw_deg=2.0036
-right.cpi_x=400
-right.cpi_y=401
-right.yaw_deg=-1.4951
-CAL
+    write_cals
+    mv a.cal robot.cal
     start_board --no-wait --speed 1 --duration 6
     exec 3<>port # keeps the line open (and set) between the commands
     stty -F port 115200 raw -echo
@@ -254,9 +247,6 @@ upload_powercut_*)
     *) fail "unknown cut $mode" ;;
     esac
     write_cals
-    # the crc8 a get reply ends with, and its source word: "uploaded 78", "default 4a"
-    named() { sed -n 's/^board: cal,\(uploaded\|default\),.*,\([0-9a-f][0-9a-f]\)$/\1 \2/p' "$1"; }
-    crc_of() { sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' "$1"; }
     # B's name (crc8), from an upload with no cut
     start_board --no-wait --speed 1 --duration 20 --eeprom b.bin
     exec 3<>port
@@ -329,7 +319,7 @@ calibrated_run)
     exec 3<&-
     kill -TERM "$board_pid"
     wait_board
-    crc=$(sed -n 's/^board: calibration .* (crc8 \([0-9a-f]*\)): .*/\1/p' b1.out)
+    crc=$(crc_of b1.out)
     [ -n "$crc" ] || fail "b1.out: no crc8"
     start_board --speed 5 --duration 6 --eeprom ee.bin
     capture

@@ -385,7 +385,6 @@ TimeFigures check_time(const fwsim::FirmwareWorld& w, const std::vector<fwsim::S
     return t;
 }
 
-// `drtool replay --check-board` on the log: every line's on-board pose bit for bit.
 // 5. Serial RX garbage changed nothing: every reply the board wrote (a "#>" line, docs/serial-protocol.md) is a
 // refusal, and every metadata block names the calibration the run began with. Returns the replies by reason.
 std::map<std::string, unsigned> check_commands(const std::string& log, Failures& f) {
@@ -408,6 +407,7 @@ std::map<std::string, unsigned> check_commands(const std::string& log, Failures&
     return refused;
 }
 
+// `drtool replay --check-board` on the log: every line's on-board pose bit for bit.
 std::string check_replay(const std::string& drtool, const std::string& log, std::size_t lines, const std::string& path,
                          Failures& f) {
     std::ofstream(path) << log;
