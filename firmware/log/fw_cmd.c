@@ -3,12 +3,10 @@
 #include "fw_cmd.h"
 
 #include "dead_reckoning.h"
-#include "fw_log.h" /* fw_log_crc8, fw_log_format_u32 */
+#include "fw_log.h" /* fw_log_crc8, fw_log_format_u32, fw_log_put_hex2 */
 
 /* Longest decimal number: 2^32 - 1 has 10 digits. */
 #define FW_CMD_DIGITS_MAX 10u
-
-static const char k_hex[16] = {'0', '1', '2', '3', '4', '5', '6', '7', '8', '9', 'a', 'b', 'c', 'd', 'e', 'f'};
 
 void fw_cmd_line_clear(fw_cmd_line_t DR_RAM *lb)
 {
@@ -258,8 +256,7 @@ static uint8_t put_str(char DR_RAM *dst, uint8_t at, const char *s)
 
 static uint8_t put_hex2(char DR_RAM *dst, uint8_t at, uint8_t v)
 {
-    dst[at] = k_hex[(uint8_t)(v >> 4)];
-    dst[at + 1u] = k_hex[(uint8_t)(v & 0x0Fu)];
+    fw_log_put_hex2(&dst[at], v);
     return (uint8_t)(at + 2u);
 }
 

@@ -108,8 +108,7 @@ static uint16_t put_str(char DR_RAM *dst, uint16_t at, const char *s)
     return at;
 }
 
-/* A CRC-8 as two lowercase hex digits at dst (the row's crc8 field and the block's meta_crc8 line). */
-static void put_hex2(char DR_RAM *dst, uint8_t v)
+void fw_log_put_hex2(char DR_RAM *dst, uint8_t v)
 {
     dst[0] = k_hex[v >> 4];
     dst[1] = k_hex[v & 0x0Fu];
@@ -164,7 +163,7 @@ static uint16_t calibration_line(char DR_RAM *line, const fw_log_meta_t *meta)
         line[n++] = meta->calibration[i];
     }
     n = put_str(line, n, k_calibration_crc);
-    put_hex2(&line[n], meta->calibration_crc8);
+    fw_log_put_hex2(&line[n], meta->calibration_crc8);
     n = (uint16_t)(n + 2u);
     line[n++] = '\n';
     return n;
@@ -219,7 +218,7 @@ fw_log_status_t fw_log_header(fw_log_t DR_RAM *log, const fw_log_meta_t *meta)
         crc = ring_put_crc(log, line, n, crc);
     }
     ring_put(log, k_meta_crc_key, (uint16_t)(sizeof k_meta_crc_key - 1u));
-    put_hex2(line, crc);
+    fw_log_put_hex2(line, crc);
     line[2] = '\n';
     ring_put(log, line, 3u);
     ring_put(log, k_header_row, (uint16_t)(sizeof k_header_row - 1u));
@@ -267,7 +266,7 @@ fw_log_status_t fw_log_sample(fw_log_t DR_RAM *log, const fw_log_sample_t *s)
         /* crc8: of the text before its comma, two lowercase hex digits (a line garbled on the serial line). */
         uint8_t crc = crc8_ram(0u, line, n);
         line[n++] = ',';
-        put_hex2(&line[n], crc);
+        fw_log_put_hex2(&line[n], crc);
         n = (uint8_t)(n + 2u);
     }
     line[n++] = '\n';

@@ -104,6 +104,9 @@ uint8_t fw_log_format_i32(char DR_RAM *dst, int32_t value);
 /* CRC-8 (polynomial 0x07, not reflected, CRC-8/SMBUS) of n characters, continuing from crc (0 to start). */
 uint8_t fw_log_crc8(uint8_t crc, const char *s, uint8_t n);
 
+/* v as two lowercase hex digits at dst[0..1] (a line's crc8 field; no terminator). */
+void fw_log_put_hex2(char DR_RAM *dst, uint8_t v);
+
 #ifdef __cplusplus
 }
 #endif
