@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* dr_fixed64.c: rounding shifts of unsigned 64-bit values (dr_u64_t). Configuration time only (dr_config_init): a
- * file of its own so that an image links it only when something calls it (gplib archives, docs/pic18.md). */
+/* dr_fixed64.c: rounding shifts of unsigned 64-bit values (dr_u64_t). No on-chip caller since dr_config_init rounds
+ * on its own 16-bit digits; the host's exact reference for them (tests/common/dr_values.hpp). A file of its own so
+ * that an image links it only when something calls it (gplib archives, docs/pic18.md). */
 #include "dr_fixed.h"
 
 /* *q = floor(v / 2^shift) as a 64-bit value (logical shift of the words; sign handled by callers), 0 <= shift <= 63.

@@ -1,6 +1,7 @@
 /* SPDX-License-Identifier: MIT */
-/* dr_fixed_mul32.c: the rounded signed 32 x 32 product (dr_mul_s32_s32_shr_round), for dr_cal_init: configuration
- * time. A file of its own so that an image links it only when something calls it. */
+/* dr_fixed_mul32.c: the rounded signed 32 x 32 product (dr_mul_s32_s32_shr_round). No on-chip caller since
+ * dr_cal_init takes dr_mul_u31_u31_shr30_round; kept as the host's exact reference (dr_calib.c's Q30 products
+ * round as it does, tests/core). A file of its own so that an image links it only when something calls it. */
 #include "dr_fixed.h"
 
 #include "dr_fixed_inline.h"
