@@ -84,7 +84,6 @@ dr_config_status_t fw_app_use_default_cal(fw_app_t DR_RAM *app)
 #endif
     fw_app_copy_cal_params(&app->cal_params, &k_default_cal);
     app->baseline_counts = (uint16_t)FW_APP_BASELINE_COUNTS;
-    app->unit_cpi = k_default_cal.unit_cpi;
     app->cal_uploaded = 0u;
     app->cal_crc8 = fw_cmd_cal_crc8(&k_default_cal, app->baseline_counts);
     return dr_config_init(&app->dr_cfg, app->baseline_counts);
@@ -105,7 +104,7 @@ static void fw_app_refresh_lcd(fw_app_t DR_RAM *app)
 {
     char row0[FW_LCD_COLS];
     char row1[FW_LCD_COLS];
-    fw_lcd_format_pose(&app->pose, fw_lcd_flags(app), app->unit_cpi, row0, row1);
+    fw_lcd_format_pose(&app->pose, fw_lcd_flags(app), app->cal_params.unit_cpi, row0, row1);
     fw_lcd_set_row(&app->lcd, 0u, row0);
     fw_lcd_set_row(&app->lcd, 1u, row1);
     app->lcd_refresh_pending = 0u;
@@ -363,7 +362,7 @@ void fw_app_step(fw_app_t DR_RAM *app, uint32_t now_us)
         fw_log_meta_t meta;
         meta.firmware_version = FW_VERSION_STRING;
         meta.baseline_counts = app->baseline_counts;
-        meta.cpi = app->unit_cpi;
+        meta.cpi = app->cal_params.unit_cpi;
         meta.sample_hz = (uint16_t)FW_SAMPLE_HZ;
         meta.calibration = app->cal_uploaded != 0u ? "stored" : "default"; /* an uploaded one is always stored */
         meta.calibration_crc8 = app->cal_crc8;

@@ -103,11 +103,11 @@ typedef struct {
     uint8_t sampling;       /* a poll has been started (the first take is after it) */
     uint32_t samples;       /* samples taken since boot */
     uint32_t late_samples;  /* samples taken a whole period late */
-    /* The calibration in use (docs/serial-protocol.md): its parameters as a get reply names them, D in its
-     * counts, the pose's counts per inch (the LCD's and the log's cpi), uploaded (1) or the compiled-in default. */
+    /* The calibration in use (docs/serial-protocol.md): its parameters as a get reply names them (their unit_cpi
+     * is the pose's counts per inch: the LCD's and the log's cpi), D in its counts, uploaded (1) or the compiled-in
+     * default. */
     dr_cal_params_t cal_params;
     uint16_t baseline_counts;
-    uint16_t unit_cpi;
     uint8_t cal_uploaded;
     uint8_t cal_crc8;       /* fw_cmd_cal_crc8 of it */
     fw_cmd_line_t cmd_line; /* the command line being received */

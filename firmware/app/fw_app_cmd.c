@@ -36,7 +36,6 @@ void fw_app_apply_set(fw_app_t DR_RAM *app)
     }
     fw_app_copy_cal_params(&app->cal_params, &app->cmd.params);
     app->baseline_counts = app->cmd.baseline_counts;
-    app->unit_cpi = app->cmd.params.unit_cpi;
     app->cal_uploaded = 1u;
     app->cal_crc8 = fw_cmd_cal_crc8(&app->cmd.params, app->cmd.baseline_counts);
     dr_slip_config_default(&app->slip_cfg);
