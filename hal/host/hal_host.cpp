@@ -281,9 +281,9 @@ void hal_spi_init(void)
     hal_host::hook("hal_spi_init");
     st().spi_init = true;
 }
-void hal_spi_write(const uint8_t *bytes, uint8_t count)
+// One transaction to the LCD's expander: /CS low, the bytes, /CS high (its SO is not wired: hardware.md §1).
+static void spi_expander_transaction(const uint8_t *bytes, uint8_t count)
 {
-    hal_host::hook("hal_spi_write");
     using K = hal_host::SpiEvent::Kind;
     hal_host::emit(K::kSelect);
     for (uint8_t i = 0; i < count; ++i) {
@@ -293,19 +293,19 @@ void hal_spi_write(const uint8_t *bytes, uint8_t count)
     hal_host::emit(K::kDeselect);
     ++st().spi_transactions;
 }
+void hal_spi_write(const uint8_t *bytes, uint8_t count)
+{
+    hal_host::hook("hal_spi_write");
+    spi_expander_transaction(bytes, count);
+}
 void hal_spi_transfer(uint8_t device, uint8_t *buf, uint8_t count)
 {
     hal_host::hook("hal_spi_transfer");
     using K = hal_host::SpiEvent::Kind;
     if (device != HAL_SPI_EEPROM) {
-        hal_host::emit(K::kSelect);
-        for (uint8_t i = 0; i < count; ++i) {
-            st().now_ns += st().spi_byte_ns;
-            hal_host::emit(K::kByte, buf[i]);
-            buf[i] = st().spi_miso_idle; // the expander's SO is not wired (hardware.md §1)
-        }
-        hal_host::emit(K::kDeselect);
-        ++st().spi_transactions;
+        spi_expander_transaction(buf, count);
+        for (uint8_t i = 0; i < count; ++i)
+            buf[i] = st().spi_miso_idle; // what reads back from the unwired SO
         return;
     }
     auto &dev = st().spi_eeprom;
@@ -315,7 +315,7 @@ void hal_spi_transfer(uint8_t device, uint8_t *buf, uint8_t count)
     (void)event(K::kSelect, 0);
     for (uint8_t i = 0; i < count; ++i) {
         st().now_ns += st().spi_byte_ns; // the byte has been clocked through when the device has seen it
-        buf[i] = dev ? event(K::kByte, buf[i]) : st().spi_miso_idle;
+        buf[i] = event(K::kByte, buf[i]);
     }
     (void)event(K::kDeselect, 0);
     ++st().spi_transactions;
