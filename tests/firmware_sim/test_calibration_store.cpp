@@ -27,6 +27,8 @@ extern "C" {
 namespace {
 
 using drtest::crc8_hex;
+using drtest::kDefaultFields;
+using drtest::lines_with;
 using drtest::with_crc;
 using eepromsim::Eeprom25lc256;
 using eepromsim::PowerCut;
@@ -159,17 +161,8 @@ TEST(Eeprom25lc256, ItsContentsGoToAFileAndBackAndAWrongFileIsNamed) {
 namespace {
 
 // ---- the firmware in the world ----
-std::vector<std::string> lines_with(const std::string& log, const std::string& prefix) {
-    std::vector<std::string> out;
-    std::istringstream in(log);
-    for (std::string l; std::getline(in, l);)
-        if (l.rfind(prefix, 0) == 0) out.push_back(l);
-    return out;
-}
-
 // Nine set fields with D = d (the rest a plausible calibration at 400 cpi).
 std::string fields(unsigned d) { return "102784,101952,35791394,102400,102656,4259842731,400,0," + std::to_string(d); }
-const std::string kDefaultFields = "51968,51968,0,51968,51968,0,203,0,813";
 
 // The calibration named by a log's first metadata block: "stored <crc8>" or "default <crc8>".
 std::string boot_calibration(const std::string& log) {
@@ -201,11 +194,7 @@ struct Board {
         w->send_to_board(with_crc(body) + "\n");
         run(60000);
     }
-    std::vector<std::string> replies() const {
-        std::vector<std::string> out;
-        for (const auto& l : lines_with(w->serial_log(), "#>")) out.push_back(l.substr(0, l.rfind(',')));
-        return out;
-    }
+    std::vector<std::string> replies() const { return drtest::replies(w->serial_log()); }
 };
 
 // Boots a board on e and returns the calibration its first metadata block names (a power cycle).

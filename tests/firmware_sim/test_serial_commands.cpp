@@ -18,26 +18,15 @@ extern "C" {
 
 namespace {
 
+using drtest::kDefaultFields;
+using drtest::lines_with;
+using drtest::replies;
 using drtest::with_crc;
 
 std::vector<std::string> lines_of(const std::string& log) {
     std::vector<std::string> out;
     std::istringstream in(log);
     for (std::string l; std::getline(in, l);) out.push_back(l);
-    return out;
-}
-
-std::vector<std::string> replies(const std::string& log) {
-    std::vector<std::string> out;
-    for (const auto& l : lines_of(log))
-        if (l.rfind("#>", 0) == 0) out.push_back(l.substr(0, l.rfind(',')));  // without the line's crc8
-    return out;
-}
-
-std::vector<std::string> with_prefix(const std::string& log, const std::string& prefix) {
-    std::vector<std::string> out;
-    for (const auto& l : lines_of(log))
-        if (l.rfind(prefix, 0) == 0) out.push_back(l);
     return out;
 }
 
@@ -57,7 +46,6 @@ void expect_no_sample_lost(const std::string& log) {
     EXPECT_GT(rows, 50);
 }
 
-const std::string kDefaultFields = "51968,51968,0,51968,51968,0,203,0,813";
 const std::string kSetFields = "102784,101952,35791394,102400,102656,4259842731,400,0,1650";
 
 struct Board {
@@ -84,11 +72,11 @@ TEST(SerialCommands, VersionAndDefaultCalibration) {
     const std::string crc = drtest::crc8_hex(kDefaultFields);
     EXPECT_EQ(r[1], "#>ok,cal,default," + kDefaultFields + "," + crc);
     // The boot block names it.
-    const auto named = with_prefix(b.w.serial_log(), "# calibration=");
+    const auto named = lines_with(b.w.serial_log(), "# calibration=");
     ASSERT_EQ(named.size(), 1u);
     EXPECT_EQ(named[0], std::string("# calibration=default crc8=") + crc);
-    EXPECT_EQ(with_prefix(b.w.serial_log(), "# cpi=").at(0), "# cpi=203");
-    EXPECT_EQ(with_prefix(b.w.serial_log(), "# baseline_counts=").at(0), "# baseline_counts=813");
+    EXPECT_EQ(lines_with(b.w.serial_log(), "# cpi=").at(0), "# cpi=203");
+    EXPECT_EQ(lines_with(b.w.serial_log(), "# baseline_counts=").at(0), "# baseline_counts=813");
 }
 
 TEST(SerialCommands, SetIsReadBackNamedInANewBlockAndClearedWhileSamplingGoesOn) {
@@ -106,15 +94,15 @@ TEST(SerialCommands, SetIsReadBackNamedInANewBlockAndClearedWhileSamplingGoesOn)
     EXPECT_EQ(r[2].substr(0, 11), "#>ok,clear,");
     EXPECT_EQ(r[3].substr(0, 17 + kDefaultFields.size()), "#>ok,cal,default," + kDefaultFields);
     // Three blocks: boot, after set (the new calibration's unit and D), after clear.
-    const auto named = with_prefix(log, "# calibration=");
+    const auto named = lines_with(log, "# calibration=");
     ASSERT_EQ(named.size(), 3u) << log;
     EXPECT_EQ(named[1], std::string("# calibration=stored crc8=") + crc);
     EXPECT_EQ(named[2].rfind("# calibration=default", 0), 0u);
-    const auto cpis = with_prefix(log, "# cpi=");
+    const auto cpis = lines_with(log, "# cpi=");
     ASSERT_EQ(cpis.size(), 3u);
     EXPECT_EQ(cpis[1], "# cpi=400");
     EXPECT_EQ(cpis[2], "# cpi=203");
-    EXPECT_EQ(with_prefix(log, "# baseline_counts=").at(1), "# baseline_counts=1650");
+    EXPECT_EQ(lines_with(log, "# baseline_counts=").at(1), "# baseline_counts=1650");
     // Tracking never paused: every period sampled, every line sent.
     const auto s = b.w.stats();
     EXPECT_EQ(s.late_samples, 0u);
@@ -147,7 +135,7 @@ TEST(SerialCommands, RefusedLinesChangeNothing) {
     ASSERT_EQ(r.size(), cases.size() + 1) << log;
     for (std::size_t i = 0; i < cases.size(); ++i) EXPECT_EQ(r[i], "#>err," + cases[i].second) << cases[i].first;
     EXPECT_EQ(r.back().substr(0, 17), "#>ok,cal,default,");
-    EXPECT_EQ(with_prefix(log, "# format=").size(), 1u) << "no new segment";
+    EXPECT_EQ(lines_with(log, "# format=").size(), 1u) << "no new segment";
     EXPECT_EQ(b.w.stats().late_samples, 0u);
     expect_no_sample_lost(log);
 }
@@ -191,7 +179,7 @@ TEST(SerialCommands, AFloodOfGarbageNeverStopsSampling) {
     const auto r = replies(log);
     ASSERT_FALSE(r.empty());
     EXPECT_EQ(r.back().substr(0, 17), "#>ok,cal,default,");
-    EXPECT_EQ(with_prefix(log, "# format=").size(), 1u);
+    EXPECT_EQ(lines_with(log, "# format=").size(), 1u);
     EXPECT_EQ(b.w.stats().late_samples, 0u);
     expect_no_sample_lost(log);
 }
